@@ -1,0 +1,94 @@
+"""Validation helpers shared by the problem reader and the region parser.
+
+Every failure raises :class:`~certify.errors.ProblemError` with the message
+``<where>: <field> must be <expected>, got <found>`` so a user can fix the
+file without reading a traceback.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+from certify.errors import ProblemError
+
+
+def describe(value: Any) -> str:
+    """Render a found value for an error message: short, with its type when useful."""
+    if isinstance(value, bool):
+        return f"{str(value).lower()} (a boolean)"
+    if isinstance(value, str):
+        return repr(value)
+    if isinstance(value, dict):
+        return f"a table with keys {sorted(value)}"
+    if isinstance(value, list):
+        text = repr(value)
+        return text if len(text) <= 60 else text[:57] + "...]"
+    return repr(value)
+
+
+def fail(where: str, field: str, expected: str, found: Any) -> ProblemError:
+    """Build the error for ``field`` of ``where`` (a file name or ``--region``)."""
+    return ProblemError(f"{where}: {field} must be {expected}, got {describe(found)}")
+
+
+def number(where: str, field: str, value: Any, *, positive: bool = False,
+           nonnegative: bool = False) -> float:
+    """A finite real number, optionally > 0 or >= 0."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise fail(where, field, "a number", value)
+    x = float(value)
+    if not math.isfinite(x):
+        raise fail(where, field, "a finite number", value)
+    if positive and not x > 0:
+        raise fail(where, field, "> 0", value)
+    if nonnegative and not x >= 0:
+        raise fail(where, field, ">= 0", value)
+    return x
+
+
+def vector(where: str, field: str, value: Any, length: int, *, positive: bool = False,
+           nonnegative: bool = False) -> tuple[float, ...]:
+    """A list of exactly ``length`` finite numbers."""
+    if not isinstance(value, list) or len(value) != length:
+        raise fail(where, field, f"a list of {length} numbers", value)
+    return tuple(number(where, f"{field}[{i}]", v, positive=positive, nonnegative=nonnegative)
+                 for i, v in enumerate(value))
+
+
+def scalar_or_vector(where: str, field: str, value: Any, length: int, *,
+                     positive: bool = False) -> tuple[float, ...]:
+    """One number broadcast to ``length`` entries, or a list of ``length`` numbers."""
+    if isinstance(value, list):
+        return vector(where, field, value, length, positive=positive)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise fail(where, field, f"a number or a list of {length} numbers", value)
+    return (number(where, field, value, positive=positive),) * length
+
+
+def text(where: str, field: str, value: Any, choices: Sequence[str] | None = None) -> str:
+    """A string, optionally one of ``choices``."""
+    if not isinstance(value, str):
+        raise fail(where, field, "a string", value)
+    if choices is not None and value not in choices:
+        listed = ", ".join(repr(c) for c in choices)
+        raise fail(where, field, f"one of {listed}", value)
+    return value
+
+
+def table(where: str, field: str, value: Any, allowed: Sequence[str],
+          required: Sequence[str] = ()) -> dict[str, Any]:
+    """A TOML table whose keys are all in ``allowed`` and include ``required``."""
+    if not isinstance(value, dict):
+        raise fail(where, field, "a table", value)
+    for key in value:
+        if key not in allowed:
+            name = f"{field}.{key}" if field else key
+            listed = ", ".join(allowed)
+            raise ProblemError(f"{where}: unknown key {name!r}; expected one of: {listed}")
+    for key in required:
+        if key not in value:
+            name = f"{field}.{key}" if field else key
+            raise ProblemError(f"{where}: missing required key {name!r}")
+    return value

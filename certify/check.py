@@ -1,0 +1,105 @@
+"""The design check: evaluate a problem's ``[requirements]`` against its
+certified region, each requirement with its required and certified values and
+the margin by which it passes or fails.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from certify.problem import Problem
+from certify.queries import contains, margin, max_disturbance, max_eta, region_summary
+from certify.region import CertifiedRegion, certified_region
+from certify.status import Status
+
+
+@dataclass(frozen=True)
+class RequirementResult:
+    """One requirement of one problem.
+
+    Attributes
+    ----------
+    name : str
+        ``region``, ``min_tension``, ``disturbance_scale``, ``reaching_rate`` or ``area``.
+    required, certified : float or str or None
+        What the file asks and what the method certifies (None when inconclusive).
+    margin : float or None
+        certified − required, in the requirement's unit (for ``region``: the
+        distance, m, by which the region clears the certified boundary; negative
+        when it pokes out).
+    status : Status
+        CERTIFIED (passes), NOT_CERTIFIED (fails) or INCONCLUSIVE.
+    unit : str
+    """
+
+    name: str
+    required: float | str
+    certified: float | str | None
+    margin: float | None
+    status: Status
+    unit: str
+    detail: str = ""
+
+    @property
+    def passed(self) -> bool:
+        return self.status is Status.CERTIFIED
+
+
+@dataclass(frozen=True)
+class ProblemCheck:
+    """Every requirement of one problem."""
+
+    problem: Problem
+    method: str
+    results: tuple[RequirementResult, ...]
+
+    @property
+    def passed(self) -> bool:
+        return all(r.passed for r in self.results)
+
+
+def _at_least(name: str, required: float, answer_status: Status, value: float | None,
+              unit: str, detail: str) -> RequirementResult:
+    if answer_status is Status.INCONCLUSIVE:
+        return RequirementResult(name, required, None, None, Status.INCONCLUSIVE, unit, detail)
+    if value is None:
+        # Unbounded values pass any finite requirement; an empty answer fails it.
+        ok = answer_status is Status.UNBOUNDED
+        shown = "unbounded" if ok else answer_status.value
+        return RequirementResult(name, required, shown, None,
+                                 Status.CERTIFIED if ok else Status.NOT_CERTIFIED, unit, detail)
+    gap = value - required
+    return RequirementResult(name, required, value, gap,
+                             Status.CERTIFIED if gap >= 0 else Status.NOT_CERTIFIED, unit, detail)
+
+
+def check_problem(problem: Problem, region: CertifiedRegion | None = None) -> ProblemCheck:
+    """Evaluate every requirement of ``problem`` with its own bound method."""
+    region = region or certified_region(problem)
+    req = problem.requirements
+    results: list[RequirementResult] = []
+    task = req.region
+    if task is not None:
+        ans = contains(region, task)
+        results.append(RequirementResult(
+            "region", "certified", "certified" if ans.certified else "not certified",
+            -ans.violation, ans.status, "m", task.describe()))
+    if req.min_tension is not None and task is not None:
+        m = margin(region, task)
+        cable = f"cable {m.cable}" if m.cable else ""
+        status = Status.CERTIFIED if m.min_tension is not None else m.status
+        results.append(_at_least("min_tension", req.min_tension, status, m.min_tension, "N",
+                                 cable))
+    if req.disturbance_scale is not None and task is not None:
+        d = max_disturbance(region, task)
+        results.append(_at_least("disturbance_scale", req.disturbance_scale, d.status, d.scale,
+                                 "", "force bound scale s of s*f_hat"))
+    if req.reaching_rate is not None and task is not None:
+        e = max_eta(region, task)
+        results.append(_at_least("reaching_rate", req.reaching_rate, e.status, e.eta, "m/s^2",
+                                 "largest eta on every axis"))
+    if req.area is not None:
+        r = region_summary(region)
+        area = r.area if r.status is Status.CERTIFIED else None
+        results.append(_at_least("area", req.area, r.status, area, "m^2", "certified area"))
+    return ProblemCheck(problem, region.method.name, tuple(results))

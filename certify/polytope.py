@@ -1,0 +1,148 @@
+"""Two-dimensional H-polytopes {p : A p ≤ b}: vertices, area, boundedness, pruning.
+
+The certified region is a union of such polytopes.  Rows are normalised to unit
+normals so that slacks are distances in metres and one tolerance,
+:data:`FEASIBILITY_TOL`, serves every membership test.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+#: A point is inside a half-plane when its signed distance outside is at most this (m).
+FEASIBILITY_TOL = 1e-9
+
+
+def normalise_rows(A: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Scale each row a·p ≤ b to ‖a‖ = 1; rows with a = 0 are kept only if infeasible."""
+    A = np.atleast_2d(np.asarray(A, dtype=float))
+    b = np.asarray(b, dtype=float).reshape(-1)
+    norms = np.linalg.norm(A, axis=1)
+    trivial = norms <= 1e-14
+    if np.any(trivial & (b < -FEASIBILITY_TOL)):
+        # 0 ≤ b < 0: the whole polytope is empty; keep one contradictory row.
+        return np.array([[1.0, 0.0], [-1.0, 0.0]]), np.array([-1.0, -1.0])
+    keep = ~trivial
+    return A[keep] / norms[keep, None], b[keep] / norms[keep]
+
+
+@dataclass(frozen=True, eq=False)
+class Polytope:
+    """The polytope {p ∈ R² : A p ≤ b}, rows of unit norm.
+
+    Build with :meth:`from_rows`, which normalises.
+    """
+
+    A: np.ndarray
+    b: np.ndarray
+
+    @classmethod
+    def from_rows(cls, A: np.ndarray, b: np.ndarray) -> Polytope:
+        A, b = normalise_rows(A, b)
+        A.setflags(write=False)
+        b.setflags(write=False)
+        return cls(A, b)
+
+    def slack(self, points: np.ndarray) -> np.ndarray:
+        """b − A p for each point: (n, rows).  Negative entries are violations (m)."""
+        return self.b - np.atleast_2d(points) @ self.A.T
+
+    def contains(self, points: np.ndarray, tol: float = FEASIBILITY_TOL) -> np.ndarray:
+        """Whether each point (n, 2) satisfies every row within ``tol``."""
+        return np.all(self.slack(points) >= -tol, axis=1)
+
+    @cached_property
+    def is_bounded(self) -> bool:
+        """Bounded iff the normals leave no angular gap of π or more.
+
+        A direction d with A d ≤ 0 exists exactly when all normals fit in a closed
+        half-circle, i.e. when some gap between consecutive normal angles is ≥ π.
+        """
+        if len(self.b) < 3:
+            return False
+        angles = np.sort(np.arctan2(self.A[:, 1], self.A[:, 0]))
+        gaps = np.diff(np.concatenate([angles, angles[:1] + 2 * np.pi]))
+        return bool(np.max(gaps) < np.pi - 1e-12)
+
+    @cached_property
+    def vertices(self) -> np.ndarray:
+        """The vertices, counter-clockwise, as (v, 2); empty (0, 2) if the set is empty.
+
+        Every pair of boundary lines is intersected and the feasible intersections
+        kept; for a bounded set these are exactly its vertices.
+        """
+        A, b = self.A, self.b
+        i, j = np.triu_indices(len(b), k=1)
+        det = A[i, 0] * A[j, 1] - A[i, 1] * A[j, 0]
+        ok = np.abs(det) > 1e-12
+        i, j, det = i[ok], j[ok], det[ok]
+        x = (b[i] * A[j, 1] - b[j] * A[i, 1]) / det
+        y = (A[i, 0] * b[j] - A[j, 0] * b[i]) / det
+        pts = np.column_stack([x, y])
+        pts = pts[self.contains(pts, tol=1e-9 * (1 + np.abs(pts).max(initial=0.0)))]
+        if len(pts) == 0:
+            return np.zeros((0, 2))
+        pts = _unique_points(pts)
+        centre = pts.mean(axis=0)
+        order = np.argsort(np.arctan2(pts[:, 1] - centre[1], pts[:, 0] - centre[0]))
+        out = pts[order]
+        out.setflags(write=False)
+        return out
+
+    @cached_property
+    def is_empty(self) -> bool:
+        """No point satisfies every row (within the tolerance)."""
+        if len(self.vertices):
+            return False
+        if self.is_bounded:
+            return True
+        # Unbounded sets can be non-empty without vertices (a strip, a half-plane).
+        from scipy.optimize import linprog
+
+        res = linprog(np.zeros(2), A_ub=self.A, b_ub=self.b + FEASIBILITY_TOL,
+                      bounds=[(None, None)] * 2, method="highs")
+        return res.status == 2
+
+    @cached_property
+    def area(self) -> float:
+        """Area (m²) of a bounded polytope; 0 for an empty or degenerate one."""
+        if not self.is_bounded:
+            raise ValueError("an unbounded polytope has no finite area")
+        return shoelace(self.vertices)
+
+    def pruned(self) -> Polytope:
+        """The same set described by its edge-defining rows only.
+
+        A row is kept when at least two distinct vertices lie on it; duplicate
+        rows are kept once.  Empty or unbounded polytopes are returned unchanged.
+        """
+        if self.is_empty or not self.is_bounded:
+            return self
+        V = self.vertices
+        tight = np.abs(self.slack(V)) <= 1e-9 * (1 + np.abs(V).max())
+        counts = tight.sum(axis=0)
+        keep = counts >= 2 if len(V) >= 3 else counts >= 1
+        idx = np.flatnonzero(keep)
+        # Drop repeated rows (same normal and offset).
+        rows = np.column_stack([self.A[idx], self.b[idx]])
+        _, first = np.unique(np.round(rows, 10), axis=0, return_index=True)
+        idx = idx[np.sort(first)]
+        return Polytope.from_rows(self.A[idx], self.b[idx])
+
+
+def _unique_points(pts: np.ndarray, tol: float = 1e-10) -> np.ndarray:
+    scale = tol * (1 + np.abs(pts).max())
+    keys = np.round(pts / scale).astype(np.int64)
+    _, idx = np.unique(keys, axis=0, return_index=True)
+    return pts[np.sort(idx)]
+
+
+def shoelace(vertices: np.ndarray) -> float:
+    """Area of the polygon with ordered ``vertices`` (m²)."""
+    if len(vertices) < 3:
+        return 0.0
+    x, y = vertices[:, 0], vertices[:, 1]
+    return float(0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))

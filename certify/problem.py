@@ -1,0 +1,286 @@
+"""Problem files: read a TOML description of a robot, its controller and its
+disturbances, and validate it into immutable objects.
+
+The file's fields are the contract documented in ``docs/problem-file.md``.
+Every error names the file, the field, what was expected and what was found;
+unknown keys are errors so that a misspelt key is never silently ignored.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import tomllib
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from certify._checks import fail, number, scalar_or_vector, table, text, vector
+from certify.errors import ProblemError
+from certify.shapes import TaskRegion, region_from_table
+
+#: Bound methods a problem may name, loosest first.  ``bounds`` implements them.
+METHODS: tuple[str, ...] = ("paper", "tight")
+#: The method used when a problem names none.
+DEFAULT_METHOD = "paper"
+#: Motions a problem may describe, with the number of set-point coordinates.
+MOTIONS: dict[str, int] = {"xy": 2}
+#: Axis names of the six controlled coordinates, in the paper's order.
+AXES = ("x", "y", "z", "psi", "theta", "phi")
+
+
+@dataclass(frozen=True)
+class Robot:
+    """The cable-suspended robot of the seed paper (Fig. 1, Table I).
+
+    Attributes
+    ----------
+    mass : float
+        End-effector mass m (kg).
+    inertia : tuple of 3 floats
+        Body-frame principal moments of inertia I1, I2, I3 (kg m^2).
+    base_half_edge : float
+        a: the base triangle's edge is 2a (m).
+    platform_half_edge : float
+        b: the end-effector triangle's edge is 2b (m).
+    gravity : float
+        g (m/s^2), acting along +z (z points down).
+    """
+
+    mass: float
+    inertia: tuple[float, float, float]
+    base_half_edge: float
+    platform_half_edge: float
+    gravity: float = 9.81
+
+    @property
+    def mass_matrix_diagonal(self) -> np.ndarray:
+        """Diagonal of M at zero orientation: (m, m, m, I1, I2, I3) (paper, Sec. III.B)."""
+        return np.array([self.mass] * 3 + list(self.inertia))
+
+
+@dataclass(frozen=True)
+class Controller:
+    """The sliding-mode set-point controller of the paper (Eqs. 12 and 15).
+
+    Attributes
+    ----------
+    surface_slope : tuple of 6 floats
+        λ_i, the slopes of the sliding surfaces s = ẋ + Λ(x − x_d) (1/s).
+    reaching_rate : tuple of 6 floats
+        η_i, the guaranteed reaching rate ṡ ≥ η (Eq. 16) (units of acceleration).
+    """
+
+    surface_slope: tuple[float, ...]
+    reaching_rate: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class Disturbance:
+    """Bounds |d_j| ≤ f_j on the disturbance force at the end-effector (N)."""
+
+    force: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    @property
+    def bound(self) -> np.ndarray:
+        """The six-vector f of the paper: the force bounds and zero moment bounds."""
+        return np.array([*self.force, 0.0, 0.0, 0.0])
+
+
+@dataclass(frozen=True)
+class Motion:
+    """Which set-points are asked about, and where the motion starts.
+
+    Attributes
+    ----------
+    kind : str
+        ``"xy"``: set-points (x_d, y_d) at the start depth z_c = z_0.
+    start : tuple of 3 floats
+        (x_0, y_0, z_0), the rest position the motion starts from (m).
+    """
+
+    kind: str
+    start: tuple[float, float, float]
+
+    @property
+    def dimension(self) -> int:
+        return MOTIONS[self.kind]
+
+    @property
+    def start_set_point(self) -> np.ndarray:
+        """The start as a set-point of this motion: (x_0, y_0) for ``"xy"``."""
+        return np.array(self.start[: self.dimension])
+
+    @property
+    def depth(self) -> float:
+        """z_c: the fixed depth of an ``"xy"`` motion (m)."""
+        return self.start[2]
+
+
+@dataclass(frozen=True)
+class Requirements:
+    """What ``certify check`` enforces.  Every field is optional.
+
+    Attributes
+    ----------
+    region : Box or Polygon, optional
+        A task region that must be certified.
+    min_tension : float, optional
+        The certified lower bound on every cable's tension over the region (N)
+        must reach this.
+    disturbance_scale : float, optional
+        The largest certified disturbance scale over the region must reach this.
+    reaching_rate : float, optional
+        The largest certified reaching rate η over the region must reach this.
+    area : float, optional
+        The certified area (m^2) must reach this.
+    """
+
+    region: TaskRegion | None = None
+    min_tension: float | None = None
+    disturbance_scale: float | None = None
+    reaching_rate: float | None = None
+    area: float | None = None
+
+    @property
+    def needs_region(self) -> bool:
+        return any(v is not None for v in
+                   (self.min_tension, self.disturbance_scale, self.reaching_rate))
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A whole certification problem, as read from one file.
+
+    ``path`` names the file in messages; ``sha256`` is the digest of its bytes.
+    """
+
+    name: str
+    source: str
+    robot: Robot
+    controller: Controller
+    disturbance: Disturbance
+    motion: Motion
+    method: str = DEFAULT_METHOD
+    requirements: Requirements = field(default_factory=Requirements)
+    path: str = "<memory>"
+    sha256: str = ""
+
+    def with_method(self, method: str) -> Problem:
+        """The same problem certified with another bound method."""
+        if method not in METHODS:
+            listed = ", ".join(repr(m) for m in METHODS)
+            raise ProblemError(f"{self.path}: method must be one of {listed}, got {method!r}")
+        return replace(self, method=method)
+
+    def with_reaching_rate(self, eta: float) -> Problem:
+        """The same problem with η = ``eta`` on every axis."""
+        return replace(self, controller=replace(self.controller, reaching_rate=(eta,) * 6))
+
+    def with_force(self, force: tuple[float, float, float]) -> Problem:
+        """The same problem with disturbance force bounds ``force``."""
+        return replace(self, disturbance=Disturbance(tuple(float(f) for f in force)))
+
+
+_TOP = ("name", "source", "description", "robot", "controller", "disturbance", "motion",
+        "certify", "requirements")
+
+
+def problem_from_dict(data: dict[str, Any], where: str = "<memory>", sha256: str = "") -> Problem:
+    """Validate a parsed TOML document into a :class:`Problem`.
+
+    Parameters
+    ----------
+    data : dict
+        The document, as :func:`tomllib.loads` returns it.
+    where : str
+        The file name used in error messages.
+    """
+    table(where, "", data, allowed=_TOP, required=("name", "robot", "controller", "motion"))
+    name = text(where, "name", data["name"])
+    source = text(where, "source", data.get("source", ""))
+
+    r = table(where, "robot", data["robot"],
+              allowed=("mass", "inertia", "base_half_edge", "platform_half_edge", "gravity"),
+              required=("mass", "inertia", "base_half_edge", "platform_half_edge"))
+    robot = Robot(
+        mass=number(where, "robot.mass", r["mass"], positive=True),
+        inertia=vector(where, "robot.inertia", r["inertia"], 3, positive=True),  # type: ignore[arg-type]
+        base_half_edge=number(where, "robot.base_half_edge", r["base_half_edge"], positive=True),
+        platform_half_edge=number(where, "robot.platform_half_edge", r["platform_half_edge"],
+                                  positive=True),
+        gravity=number(where, "robot.gravity", r.get("gravity", 9.81), positive=True),
+    )
+
+    c = table(where, "controller", data["controller"], allowed=("lambda", "eta"),
+              required=("lambda", "eta"))
+    controller = Controller(
+        surface_slope=scalar_or_vector(where, "controller.lambda", c["lambda"], 6, positive=True),
+        reaching_rate=scalar_or_vector(where, "controller.eta", c["eta"], 6, positive=True),
+    )
+
+    d = table(where, "disturbance", data.get("disturbance", {"force": [0.0, 0.0, 0.0]}),
+              allowed=("force",), required=("force",))
+    disturbance = Disturbance(
+        vector(where, "disturbance.force", d["force"], 3, nonnegative=True))  # type: ignore[arg-type]
+
+    mo = table(where, "motion", data["motion"], allowed=("kind", "start"),
+               required=("kind", "start"))
+    kind = text(where, "motion.kind", mo["kind"], choices=tuple(MOTIONS))
+    start = vector(where, "motion.start", mo["start"], 3)
+    if not start[2] > 0:
+        raise fail(where, "motion.start[2]", "> 0 (the start depth z0; z points down)", start[2])
+    motion = Motion(kind, start)  # type: ignore[arg-type]
+
+    ce = table(where, "certify", data.get("certify", {}), allowed=("method",))
+    method = text(where, "certify.method", ce.get("method", DEFAULT_METHOD), choices=METHODS)
+
+    rq = table(where, "requirements", data.get("requirements", {}),
+               allowed=("region", "min_tension", "disturbance_scale", "reaching_rate", "area"))
+    region = (region_from_table(where, "requirements.region", rq["region"], motion.dimension)
+              if "region" in rq else None)
+
+    def optional(key: str, **kw: bool) -> float | None:
+        return number(where, f"requirements.{key}", rq[key], **kw) if key in rq else None
+
+    requirements = Requirements(
+        region=region,
+        min_tension=optional("min_tension", nonnegative=True),
+        disturbance_scale=optional("disturbance_scale", nonnegative=True),
+        reaching_rate=optional("reaching_rate", positive=True),
+        area=optional("area", nonnegative=True),
+    )
+    if requirements.needs_region and region is None:
+        raise ProblemError(
+            f"{where}: requirements.region is missing; min_tension, disturbance_scale and "
+            "reaching_rate are judged over a region")
+    return Problem(name=name, source=source, robot=robot, controller=controller,
+                   disturbance=disturbance, motion=motion, method=method,
+                   requirements=requirements, path=where, sha256=sha256)
+
+
+def load_problem(path: str | Path) -> Problem:
+    """Read and validate the problem file at ``path``.
+
+    Raises
+    ------
+    ProblemError
+        If the file is missing, unreadable, not TOML, or any field is invalid.
+    """
+    where = str(path)
+    try:
+        raw = Path(path).read_bytes()
+    except FileNotFoundError:
+        raise ProblemError(f"{where}: no such file") from None
+    except IsADirectoryError:
+        raise ProblemError(f"{where}: is a directory, expected a TOML problem file") from None
+    except OSError as exc:
+        raise ProblemError(f"{where}: cannot be read ({exc.strerror})") from None
+    try:
+        data = tomllib.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError:
+        raise ProblemError(f"{where}: is not UTF-8 text, expected a TOML problem file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ProblemError(f"{where}: is not valid TOML ({exc})") from None
+    return problem_from_dict(data, where, hashlib.sha256(raw).hexdigest())

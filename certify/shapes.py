@@ -1,0 +1,173 @@
+"""Task regions: the boxes and polygons of set-points a designer asks about.
+
+A task region is what a query is asked *of* ("is this box certified?"), as
+opposed to the certified region the bound methods produce.  It is read from a
+problem file (``region = { box = [[xmin, xmax], [ymin, ymax]] }`` or
+``region = { polygon = [[x, y], ...] }``) or from the command line
+(``box:xmin,xmax,ymin,ymax`` or ``polygon:x1,y1;x2,y2;...``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon as ShapelyPolygon
+
+from certify._checks import fail, number, table
+from certify.errors import ProblemError, RegionSyntaxError
+
+
+@dataclass(frozen=True)
+class Box:
+    """An axis-aligned box of set-points, one ``(lower, upper)`` interval per axis."""
+
+    bounds: tuple[tuple[float, float], ...]
+
+    @property
+    def dimension(self) -> int:
+        return len(self.bounds)
+
+    @property
+    def lower(self) -> np.ndarray:
+        return np.array([lo for lo, _ in self.bounds])
+
+    @property
+    def upper(self) -> np.ndarray:
+        return np.array([hi for _, hi in self.bounds])
+
+    def to_shapely(self) -> ShapelyPolygon:
+        (x0, x1), (y0, y1) = self.bounds
+        return shapely.box(x0, y0, x1, y1)
+
+    def describe(self) -> str:
+        parts = " x ".join(f"[{lo:g}, {hi:g}]" for lo, hi in self.bounds)
+        return f"box {parts}"
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"box": [list(b) for b in self.bounds]}
+
+
+@dataclass(frozen=True)
+class Polygon:
+    """A simple polygon of set-points given by its vertices, in order."""
+
+    vertices: tuple[tuple[float, float], ...]
+
+    @property
+    def dimension(self) -> int:
+        return 2
+
+    def to_shapely(self) -> ShapelyPolygon:
+        return shapely.geometry.polygon.orient(ShapelyPolygon(self.vertices))
+
+    def describe(self) -> str:
+        return f"polygon with {len(self.vertices)} vertices"
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"polygon": [list(v) for v in self.vertices]}
+
+
+TaskRegion = Box | Polygon
+
+
+def make_box(where: str, field: str, intervals: Any, dimension: int) -> Box:
+    """Validate ``intervals`` as ``dimension`` pairs ``[lower, upper]`` with lower < upper."""
+    if not isinstance(intervals, list) or len(intervals) != dimension:
+        raise fail(where, field, f"a list of {dimension} [lower, upper] pairs", intervals)
+    bounds = []
+    for i, pair in enumerate(intervals):
+        name = f"{field}[{i}]"
+        if not isinstance(pair, list) or len(pair) != 2:
+            raise fail(where, name, "a [lower, upper] pair", pair)
+        lo = number(where, f"{name}[0]", pair[0])
+        hi = number(where, f"{name}[1]", pair[1])
+        if not lo < hi:
+            raise fail(where, name, "an interval with lower < upper", pair)
+        bounds.append((lo, hi))
+    return Box(tuple(bounds))
+
+
+def make_polygon(where: str, field: str, points: Any) -> Polygon:
+    """Validate ``points`` as the vertices of a simple polygon with positive area."""
+    if not isinstance(points, list) or len(points) < 3:
+        raise fail(where, field, "a list of at least 3 [x, y] vertices", points)
+    vertices = []
+    for i, pt in enumerate(points):
+        name = f"{field}[{i}]"
+        if not isinstance(pt, list) or len(pt) != 2:
+            raise fail(where, name, "an [x, y] pair", pt)
+        vertices.append((number(where, f"{name}[0]", pt[0]), number(where, f"{name}[1]", pt[1])))
+    if len(vertices) > 3 and vertices[0] == vertices[-1]:
+        vertices.pop()
+    shape = ShapelyPolygon(vertices)
+    if not shape.area > 0:
+        raise fail(where, field, "a polygon with positive area", points)
+    if not shape.is_valid:
+        reason = shapely.is_valid_reason(shape)
+        raise fail(where, field, f"a simple (not self-intersecting) polygon ({reason})", points)
+    return Polygon(tuple(vertices))
+
+
+def region_from_table(where: str, field: str, value: Any, dimension: int = 2) -> TaskRegion:
+    """Read ``{ box = ... }`` or ``{ polygon = ... }`` from a problem file."""
+    entry = table(where, field, value, allowed=("box", "polygon"))
+    if len(entry) != 1:
+        raise fail(where, field, "a table with exactly one of 'box' or 'polygon'", value)
+    if "box" in entry:
+        return make_box(where, f"{field}.box", entry["box"], dimension)
+    if dimension != 2:
+        raise fail(where, f"{field}.polygon", f"absent for a {dimension}-D motion (use box)",
+                   entry["polygon"])
+    return make_polygon(where, f"{field}.polygon", entry["polygon"])
+
+
+def _floats(option: str, text: str) -> list[float]:
+    try:
+        values = [float(t) for t in text.split(",")]
+    except ValueError:
+        raise RegionSyntaxError(
+            f"{option}: expected comma-separated numbers, got {text!r}") from None
+    if not all(np.isfinite(values)):
+        raise RegionSyntaxError(f"{option}: expected finite numbers, got {text!r}")
+    return values
+
+
+def parse_region(text: str, dimension: int = 2, option: str = "--region") -> TaskRegion:
+    """Parse ``box:xmin,xmax,ymin,ymax`` or ``polygon:x1,y1;x2,y2;...``.
+
+    Raises
+    ------
+    RegionSyntaxError
+        Naming the option, what was expected and what was found.
+    """
+    kind, sep, rest = text.partition(":")
+    if not sep or kind not in ("box", "polygon"):
+        raise RegionSyntaxError(
+            f"{option}: expected 'box:...' or 'polygon:...', got {text!r}")
+    try:
+        if kind == "box":
+            values = _floats(option, rest)
+            if len(values) != 2 * dimension:
+                raise RegionSyntaxError(
+                    f"{option}: a box needs {2 * dimension} numbers "
+                    f"(lower,upper per axis), got {len(values)} in {text!r}")
+            pairs = [[values[2 * i], values[2 * i + 1]] for i in range(dimension)]
+            return make_box(option, "box", pairs, dimension)
+        if dimension != 2:
+            raise RegionSyntaxError(f"{option}: polygons need a 2-D motion, got {text!r}")
+        points = [_floats(option, p) for p in rest.split(";") if p.strip()]
+        return make_polygon(option, "polygon", points)
+    except ProblemError as exc:
+        raise RegionSyntaxError(str(exc)) from None
+
+
+def parse_point(text: str, dimension: int = 2, option: str = "--point") -> np.ndarray:
+    """Parse ``x,y`` (or one number per axis of the motion)."""
+    values = _floats(option, text)
+    if len(values) != dimension:
+        raise RegionSyntaxError(
+            f"{option}: expected {dimension} comma-separated numbers, got {text!r}")
+    return np.array(values)
