@@ -38,7 +38,10 @@ def number(where: str, field: str, value: Any, *, positive: bool = False,
     """A finite real number, optionally > 0 or >= 0."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise fail(where, field, "a number", value)
-    x = float(value)
+    try:
+        x = float(value)
+    except OverflowError:
+        raise fail(where, field, "a finite number", value) from None
     if not math.isfinite(x):
         raise fail(where, field, "a finite number", value)
     if positive and not x > 0:

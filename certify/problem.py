@@ -175,12 +175,14 @@ class Problem:
         return replace(self, method=method)
 
     def with_reaching_rate(self, eta: float) -> Problem:
-        """The same problem with η = ``eta`` on every axis."""
-        return replace(self, controller=replace(self.controller, reaching_rate=(eta,) * 6))
+        """The same problem with η = ``eta`` (> 0, finite) on every axis."""
+        value = number(self.path, "controller.eta", eta, positive=True)
+        return replace(self, controller=replace(self.controller, reaching_rate=(value,) * 6))
 
     def with_force(self, force: tuple[float, float, float]) -> Problem:
-        """The same problem with disturbance force bounds ``force``."""
-        return replace(self, disturbance=Disturbance(tuple(float(f) for f in force)))
+        """The same problem with disturbance force bounds ``force`` (three, each ≥ 0)."""
+        bound = vector(self.path, "disturbance.force", list(force), 3, nonnegative=True)
+        return replace(self, disturbance=Disturbance(bound))  # type: ignore[arg-type]
 
 
 _TOP = ("name", "source", "description", "robot", "controller", "disturbance", "motion",
@@ -200,6 +202,7 @@ def problem_from_dict(data: dict[str, Any], where: str = "<memory>", sha256: str
     table(where, "", data, allowed=_TOP, required=("name", "robot", "controller", "motion"))
     name = text(where, "name", data["name"])
     source = text(where, "source", data.get("source", ""))
+    text(where, "description", data.get("description", ""))
 
     r = table(where, "robot", data["robot"],
               allowed=("mass", "inertia", "base_half_edge", "platform_half_edge", "gravity"),

@@ -103,12 +103,19 @@ def make_polygon(where: str, field: str, points: Any) -> Polygon:
     if len(vertices) > 3 and vertices[0] == vertices[-1]:
         vertices.pop()
     shape = ShapelyPolygon(vertices)
-    if not shape.area > 0:
-        raise fail(where, field, "a polygon with positive area", points)
-    if not shape.is_valid:
+    # Validity first: a symmetric bow-tie has zero signed area but is self-intersecting.
+    if not shape.is_valid and not _collinear(vertices):
         reason = shapely.is_valid_reason(shape)
         raise fail(where, field, f"a simple (not self-intersecting) polygon ({reason})", points)
+    if not shape.area > 0:
+        raise fail(where, field, "a polygon with positive area", points)
     return Polygon(tuple(vertices))
+
+
+def _collinear(vertices: list[tuple[float, float]]) -> bool:
+    """All vertices on one line: degenerate (zero area) rather than self-intersecting."""
+    pts = np.asarray(vertices) - vertices[0]
+    return bool(np.linalg.matrix_rank(pts, tol=1e-12 * (1 + np.abs(pts).max())) <= 1)
 
 
 def region_from_table(where: str, field: str, value: Any, dimension: int = 2) -> TaskRegion:

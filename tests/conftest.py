@@ -1,0 +1,64 @@
+"""Shared fixtures.  Problem-file helpers only; keep this small and generic."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+
+def toml_value(value: Any) -> str:
+    """Render ``value`` as a TOML literal (inline tables for dicts, ``nan``/``inf`` kept)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        items = ", ".join(f"{json.dumps(k)} = {toml_value(v)}" for k, v in value.items())
+        return "{ " + items + " }"
+    raise TypeError(f"cannot render {value!r} as TOML")
+
+
+def toml_document(doc: dict[str, Any]) -> str:
+    """Render a document: top-level dicts become ``[sections]``, everything else a key."""
+    lines = [f"{json.dumps(k)} = {toml_value(v)}" for k, v in doc.items()
+             if not isinstance(v, dict)]
+    for key, section in doc.items():
+        if isinstance(section, dict):
+            lines.append(f"\n[{json.dumps(key)}]")
+            lines += [f"{json.dumps(k)} = {toml_value(v)}" for k, v in section.items()]
+    return "\n".join(lines) + "\n"
+
+
+@pytest.fixture
+def write_toml(tmp_path: Path) -> Callable[..., Path]:
+    """Write a problem file under ``tmp_path`` and return its path.
+
+    ``content`` is TOML text (``str``), raw ``bytes``, or a ``dict`` rendered with
+    :func:`toml_document`.
+    """
+
+    def write(content: str | bytes | dict[str, Any], name: str = "problem.toml") -> Path:
+        path = tmp_path / name
+        if isinstance(content, bytes):
+            path.write_bytes(content)
+        else:
+            text = content if isinstance(content, str) else toml_document(content)
+            path.write_text(text, encoding="utf-8")
+        return path
+
+    return write
