@@ -1,0 +1,1067 @@
+"""Closed-loop simulation of the sliding-mode set-point controller, with cable tensions.
+
+This module checks set-points by simulation rather than by bounds: it runs the
+closed loop of the paper's control law (Eq. 15) from rest at the start
+p0 = ``problem.motion.start`` to a set-point (x_d, y_d) at the same depth z_c,
+under adversarial disturbance policies, and records the smallest and the
+largest cable tension seen.  A set-point *fails* if some cable's tension goes
+below a threshold (default 0 N) at some time of the horizon under some policy.
+A simulation can only find failures: a set-point reported safe is safe for the
+policies and the horizon tried, not certified.
+
+Closed loop (zero orientation, start at rest)
+---------------------------------------------
+Because the law cancels the dynamics, each horizontal axis j ∈ {x, y} obeys
+
+.. math::
+
+    \\ddot x = a_{cmd} + d/m, \\qquad a_{cmd} = -\\lambda \\dot x - k\\,\\mathrm{sgn}(s),
+    \\qquad s = \\dot x + \\lambda (x - x_d),
+
+with λ = ``surface_slope[j]``, η = ``reaching_rate[j]``, F = ``force[j]``,
+k = F/m + η (Eqs. 16 and 20) and |d| ≤ F.  The z axis and the orientation stay
+at rest.  The cables deliver exactly the commanded force per unit mass
+e = a_cmd horizontally and G = g vertically, so the tensions are
+``tensions_closed_form(robot, (x, y, z_c), e, G=g)``.
+
+In the coordinates u = x − x_d and s every semantics has u̇ = −λu + s, and
+
+* ``"ideal"`` (the paper's ideal sliding): while s ≠ 0, ṡ = −k sgn(s) + d/m is
+  piecewise constant, so the reaching instant is exact; from then on the
+  equivalent control a_cmd = −λẋ − d/m holds s = 0 and u = u_s e^{−λ(t−t_s)}.
+* ``"boundary_layer"`` (width φ): sgn(s) is replaced by sat(s/φ).  Outside the
+  layer ṡ is piecewise constant (exact entry instant); inside it
+  ṡ = −(k/φ)s + d/m, a linear equation solved in closed form.  The layer is
+  invariant because |d|/m ≤ F/m < k.
+* ``"sampled"`` (sample time T): a_cmd is computed from the state at the sample
+  instants and held over the sample (zero-order hold), so ẍ is constant over a
+  sample and the motion is an exact parabola.  It chatters about s = 0.
+
+Every disturbance is piecewise constant on the simulation grid, so each step is
+integrated *exactly* (closed forms; no step-size error).  Tensions between the
+grid points are found on a per-step evaluation grid of that exact solution
+(both one-sided limits at every discontinuity of a_cmd: step starts, ends and,
+in ideal sliding, the reaching instants), and the step holding each
+(set-point, policy) pair's minimum and maximum is then re-evaluated on a dense
+grid of ``refine`` points.
+
+Disturbance policies
+--------------------
+Named by strings, listed in :data:`POLICY_FORMS`; :func:`default_policies`
+gives the standard set.  Each is evaluated for every set-point, vectorised over
+arrays of shape (n_points, n_policies, ...).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from certify.problem import Problem
+from certify.robot import NORMALS, cable_offsets
+
+#: Semantics of the switching term, see the module docstring.
+SEMANTICS: tuple[str, ...] = ("ideal", "boundary_layer", "sampled")
+
+#: Accepted policy names (regular-expression forms), for messages and docs.
+POLICY_FORMS: tuple[str, ...] = (
+    "corner(±,±)            constant d = (±F_x, ±F_y)",
+    "late_flip(±,±;ρ)       that corner, flipped to the opposite corner at the first step "
+    "start where |p − p_d| ≤ ρ |p0 − p_d|",
+    "random(i)              bang-bang: each axis's sign redrawn uniformly at every decision "
+    "instant; realization i of the seeded Generator default_rng([seed, i]), the same signal "
+    "for every set-point",
+    "greedy                 at every step start, the corner whose exact one-step look-ahead "
+    "gives the smallest tension over the step",
+)
+
+#: Modelling assumptions every result carries.
+ASSUMPTIONS: tuple[str, ...] = (
+    "orientation held at zero (psi = theta = phi = 0) throughout",
+    "start at rest at problem.motion.start; set-point at the same depth z_c, z stays at rest",
+    "the control law cancels the dynamics exactly (known m, g; M = diag(m, m, m, I))",
+    "cables deliver exactly the commanded wrench: e = a_cmd horizontally, G = g vertically, "
+    "zero moment",
+    "disturbance: horizontal force only, |d_j| <= F_j, piecewise constant on the simulation "
+    "grid",
+    "k_j = F_j/m + eta_j (paper Eqs. 16, 20)",
+    "a simulation can only exhibit failures: 'safe' means no failure found for the "
+    "policies and horizon tried",
+)
+
+_CORNERS: tuple[tuple[float, float], ...] = ((1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0))
+_DEFAULT_STEPS = 240
+_DEFAULT_DECISIONS = 120
+_DEFAULT_REFINE = 33
+
+
+def _sign_text(v: float) -> str:
+    return "+" if v > 0 else "-"
+
+
+def corner_name(signs: tuple[float, float]) -> str:
+    """The policy name of the constant corner with these signs, e.g. ``"corner(+,-)"``."""
+    return f"corner({_sign_text(signs[0])},{_sign_text(signs[1])})"
+
+
+def default_policies(n_random: int = 4,
+                     flip_fractions: Sequence[float] = (0.5, 0.1, 0.01)) -> tuple[str, ...]:
+    """The standard adversarial policy set.
+
+    Parameters
+    ----------
+    n_random : int
+        Number of seeded random bang-bang realizations.
+    flip_fractions : sequence of float
+        ρ values of the late flips: each corner is flipped to its opposite when
+        the remaining distance falls to ρ times the initial distance.
+
+    Returns
+    -------
+    tuple of str
+        The four corners, the late flips, the random realizations and ``"greedy"``.
+    """
+    names = [corner_name(c) for c in _CORNERS]
+    names += [f"late_flip({_sign_text(c[0])},{_sign_text(c[1])};{rho:g})"
+              for rho in flip_fractions for c in _CORNERS]
+    names += [f"random({i})" for i in range(n_random)]
+    names.append("greedy")
+    return tuple(names)
+
+
+# --------------------------------------------------------------------------- results
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Worst tensions seen in closed-loop simulations of a batch of set-points.
+
+    Attributes
+    ----------
+    set_points : ndarray (n, 2)
+        The set-points (x_d, y_d) (m).
+    min_tension : ndarray (n,)
+        Smallest tension over cables, time and policies (N).
+    cable : ndarray (n,) of int
+        1-based number of the cable attaining ``min_tension``.
+    time : ndarray (n,)
+        Time at which it is attained (s).
+    policy : tuple of n str
+        Name of the policy attaining it.
+    max_tension : ndarray (n,)
+        Largest tension over cables, time and policies (N).
+    max_cable, max_time : ndarray (n,)
+        Cable (1-based) and time of ``max_tension``.
+    max_policy : tuple of n str
+        Policy attaining ``max_tension``.
+    safe : ndarray (n,) of bool
+        ``min_tension >= threshold``: no failure found.
+    policy_min_tension, policy_max_tension : ndarray (n, n_policies)
+        The extremes per policy (N).
+    semantics : str
+        ``"ideal"``, ``"boundary_layer"`` or ``"sampled"``.
+    layer_width : float or None
+        φ of the boundary layer (units of s: m/s).
+    sample_time : float or None
+        T of the sampled semantics (s).
+    horizon : float
+        Simulated duration (s).
+    policies : tuple of str
+        Names of the policies tried, the columns of the per-policy arrays.
+    seed : int
+        Seed of the random policies.
+    threshold : float
+        A tension below this is a failure (N).
+    n_steps : int
+        Number of exact integration steps of the horizon.
+    decision_interval : float
+        Interval between decision instants of the random policies (s).
+    refine : int
+        Dense points per step in the refinement of each extreme.
+    assumptions : tuple of str
+        Modelling assumptions of the simulation.
+    """
+
+    set_points: np.ndarray
+    min_tension: np.ndarray
+    cable: np.ndarray
+    time: np.ndarray
+    policy: tuple[str, ...]
+    max_tension: np.ndarray
+    max_cable: np.ndarray
+    max_time: np.ndarray
+    max_policy: tuple[str, ...]
+    safe: np.ndarray
+    policy_min_tension: np.ndarray
+    policy_max_tension: np.ndarray
+    semantics: str
+    layer_width: float | None
+    sample_time: float | None
+    horizon: float
+    policies: tuple[str, ...]
+    seed: int
+    threshold: float
+    n_steps: int
+    decision_interval: float
+    refine: int
+    assumptions: tuple[str, ...] = ASSUMPTIONS
+
+    @property
+    def semantics_description(self) -> str:
+        """The semantics with its parameter, e.g. ``"sampled (T = 0.01 s)"``."""
+        if self.semantics == "boundary_layer":
+            return f"boundary_layer (phi = {self.layer_width:g} m/s)"
+        if self.semantics == "sampled":
+            return f"sampled (T = {self.sample_time:g} s)"
+        return "ideal sliding (equivalent control on s = 0)"
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """One closed-loop run sampled at given times (for inspection, plots and tests).
+
+    Attributes
+    ----------
+    times : ndarray (T,)
+        Sample times (s); at a discontinuity of a_cmd the value after it is given.
+    position : ndarray (T, 2)
+        (x, y) (m).
+    velocity : ndarray (T, 2)
+        (ẋ, ẏ) (m/s).
+    command : ndarray (T, 2)
+        a_cmd per axis, the force per unit mass the cables supply (m/s^2).
+    disturbance : ndarray (T, 2)
+        (d_x, d_y) (N).
+    surface : ndarray (T, 2)
+        s per axis (m/s).
+    tension : ndarray (T, 6)
+        Cable tensions (N).
+    reaching_time : ndarray (2,)
+        Per axis: ideal, the instant s reaches 0; boundary layer, the instant
+        |s| reaches φ; sampled, the first sample instant at which sgn(s) differs
+        from its initial sign.  NaN if it does not happen within the horizon (or
+        s starts at 0, then 0).
+    policy, semantics : str
+    layer_width, sample_time : float or None
+    horizon : float
+    """
+
+    times: np.ndarray
+    position: np.ndarray
+    velocity: np.ndarray
+    command: np.ndarray
+    disturbance: np.ndarray
+    surface: np.ndarray
+    tension: np.ndarray
+    reaching_time: np.ndarray
+    policy: str
+    semantics: str
+    layer_width: float | None
+    sample_time: float | None
+    horizon: float
+
+
+@dataclass(frozen=True)
+class SafeBoundary:
+    """Star-shaped estimate of the simulated-safe set of set-points about the start.
+
+    Attributes
+    ----------
+    angles : ndarray (n_rays,)
+        Ray directions θ (rad).
+    radii : ndarray (n_rays,)
+        Estimated distance r at which p0 + r(cos θ, sin θ) first fails (m);
+        ``r_max`` for rays that never fail within it.
+    vertices : ndarray (n_rays, 2)
+        p0 + radii (cos θ, sin θ) (m).
+    area : float
+        Shoelace area of the polygon of ``vertices`` (m^2).
+    never_fails : ndarray (n_rays,) of bool
+        The ray's set-point at ``r_max`` is still safe: its radius is a floor.
+    start_fails : bool
+        The start itself fails (then every radius is 0).
+    r_max : float
+        Cap of the radius search (m).
+    tolerance : float
+        Bracket width at which bisection stops (m).
+    method : str
+        How the boundary was estimated.
+    star_shaped_assumption : str
+        The assumption the bisection rests on.
+    safe_side, fail_side : SimulationResult
+        Simulations of the bracket ends: p0 + (radius − ...) safe, p0 + (radius + ...)
+        failing (for ``never_fails`` rays the "fail" side is r_max and is safe).
+    """
+
+    angles: np.ndarray
+    radii: np.ndarray
+    vertices: np.ndarray
+    area: float
+    never_fails: np.ndarray
+    start_fails: bool
+    r_max: float
+    tolerance: float
+    method: str
+    star_shaped_assumption: str
+    safe_side: SimulationResult
+    fail_side: SimulationResult
+
+
+# --------------------------------------------------------------------------- model
+
+
+class _Model:
+    """Constants of the x-y closed loop and a fast tension evaluation."""
+
+    def __init__(self, problem: Problem) -> None:
+        if problem.motion.kind != "xy":
+            raise ValueError(f"simulate handles motion.kind 'xy' only, got {problem.motion.kind!r}")
+        r = problem.robot
+        c = problem.controller
+        self.m = float(r.mass)
+        self.g = float(r.gravity)
+        self.a = float(r.base_half_edge)
+        self.z = float(problem.motion.depth)
+        self.lam = np.array(c.surface_slope[:2], dtype=float)
+        self.eta = np.array(c.reaching_rate[:2], dtype=float)
+        self.F = np.array(problem.disturbance.force[:2], dtype=float)
+        self.k = self.F / self.m + self.eta
+        self.start = np.array(problem.motion.start[:2], dtype=float)
+        off = cable_offsets(r)
+        self.ox = off[:, 0]
+        self.oy = off[:, 1]
+        self.oz2 = (off[:, 2] - self.z) ** 2
+        self.nx = NORMALS[:, 0]
+        self.ny = NORMALS[:, 1]
+        self.znx = self.z * self.nx
+        self.zny = self.z * self.ny
+        self.scale = self.m / (6.0 * self.a * self.z)
+        self.ag = self.a * self.g
+
+    def tensions(self, x: np.ndarray, y: np.ndarray,
+                 commands: Sequence[np.ndarray]) -> list[np.ndarray]:
+        """t_i = m q_i/(6 a z) N_i at (x, y, z_c), G = g, for each command e (..., 2).
+
+        The factor m q_i/(6 a z) and the position part of N_i are computed once
+        and shared by the commands; returns one (..., 6) array per command.
+        """
+        x = x[..., None]
+        y = y[..., None]
+        dx = self.ox - x
+        dy = self.oy - y
+        q = dx * dx
+        q += dy * dy
+        q += self.oz2
+        np.sqrt(q, out=q)
+        q *= self.scale
+        n0 = self.g * (x * self.nx + y * self.ny)
+        n0 += self.ag
+        out = []
+        for e in commands:
+            N = e[..., 0:1] * self.znx + e[..., 1:2] * self.zny
+            N += n0
+            N *= q
+            out.append(N)
+        return out
+
+
+# --------------------------------------------------------------------------- exact kernels
+
+
+def _phi1(lam: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """(1 − e^{−λt})/λ = ∫_0^t e^{−λσ} dσ."""
+    return -np.expm1(-lam * t) / lam
+
+
+def _phi2(lam: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """(t − φ1(t))/λ = ∫_0^t e^{−λ(t−σ)} σ dσ = (λt + expm1(−λt))/λ².
+
+    The absolute rounding error is about ε t/λ, negligible next to the positions.
+    """
+    x = lam * t
+    return (x + np.expm1(-x)) / (lam * lam)
+
+
+def _psi(lam: np.ndarray, beta: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """∫_0^t e^{−λ(t−σ)} e^{−βσ} dσ = e^{−λt} (e^{(λ−β)t} − 1)/(λ − β), stably."""
+    d = lam - beta
+    dt = d * t
+    small = np.abs(dt) < 1e-8
+    ratio = np.where(small, t * (1.0 + 0.5 * dt),
+                     np.expm1(np.where(small, 1.0, dt)) / np.where(small, 1.0, d))
+    return np.exp(-lam * t) * ratio
+
+
+def _reach(lam: np.ndarray, u: np.ndarray, s: np.ndarray, c: np.ndarray,
+           tau: Any) -> tuple[np.ndarray, np.ndarray]:
+    """u and s at tau with ṡ = c constant and u̇ = −λu + s, from (u, s)."""
+    return u * np.exp(-lam * tau) + s * _phi1(lam, tau) + c * _phi2(lam, tau), s + c * tau
+
+
+#: Sides of an evaluation at a discontinuity of a_cmd.
+LEFT, RIGHT = "left", "right"
+
+
+class _Kernel:
+    """Exact step propagation of one semantics.
+
+    A state is a tuple of arrays of shape (n, P, 2) whose first member is
+    u = x − x_d.  ``prepare`` returns a step context for a disturbance per unit
+    mass ``delta`` held over a step of length ``h``; ``evaluate`` gives
+    (u, v, s, [a_cmd per side]) at offsets ``tau`` in [0, h] from the step start,
+    ``sides`` choosing the limit from the left or the right at a discontinuity
+    of a_cmd; ``points`` lists the (tau, sides, mask) at which the tensions of a
+    step are evaluated.
+    """
+
+    def __init__(self, model: _Model) -> None:
+        self.lam = model.lam
+        self.k = model.k
+
+    def initial(self, u: np.ndarray) -> tuple[np.ndarray, ...]:
+        raise NotImplementedError
+
+    def prepare(self, state: tuple[np.ndarray, ...], delta: np.ndarray,
+                h: Any) -> dict[str, Any]:
+        raise NotImplementedError
+
+    def evaluate(self, ctx: dict[str, Any], tau: Any,
+                 sides: Sequence[str] = (RIGHT,)) -> tuple[Any, ...]:
+        raise NotImplementedError
+
+    def end(self, ctx: dict[str, Any], h: float) -> tuple[np.ndarray, ...]:
+        raise NotImplementedError
+
+    def points(self, ctx: dict[str, Any], h: float,
+               first: bool, changed: bool) -> list[tuple[Any, tuple[str, ...], Any]]:
+        raise NotImplementedError
+
+    @staticmethod
+    def _events(te: np.ndarray, h: float, sides: tuple[str, ...]) -> list:
+        pts = []
+        hit = te <= h
+        for j in range(te.shape[-1]):
+            mask = hit[..., j]
+            if mask.any():
+                pts.append((np.where(mask, te[..., j], h)[..., None], sides, mask))
+        return pts
+
+
+class _Ideal(_Kernel):
+    """Ideal sliding: exact reaching instant, then equivalent control on s = 0."""
+
+    def initial(self, u):
+        s = self.lam * u  # at rest
+        return u, s, s == 0.0
+
+    def prepare(self, state, delta, h):
+        u, s, slid = state
+        sg = np.sign(s)
+        c = -self.k * sg + delta
+        te = np.where(slid, np.inf, np.abs(s) / (self.k - sg * delta))
+        ue, _ = _reach(self.lam, u, s, c, np.minimum(te, h))
+        return {"u": u, "s": s, "slid": slid, "delta": delta, "sg": sg, "c": c, "te": te,
+                "tsl": np.where(slid, 0.0, te), "usl": np.where(slid, u, ue)}
+
+    def evaluate(self, ctx, tau, sides=(RIGHT,)):
+        lam = self.lam
+        te = ctx["te"]
+        after = ctx["slid"] | (tau >= te)          # sliding (right limit at te)
+        ur, sr = _reach(lam, ctx["u"], ctx["s"], ctx["c"], tau)
+        vr = sr - lam * ur
+        us = ctx["usl"] * np.exp(-lam * np.maximum(tau - ctx["tsl"], 0.0))
+        u = np.where(after, us, ur)
+        v = np.where(after, -lam * us, vr)
+        s = np.where(after, 0.0, sr)
+        a_reach = -lam * vr - self.k * ctx["sg"]
+        a_slide = lam * lam * us - ctx["delta"]
+        out = []
+        for side in sides:
+            sl = after if side == RIGHT else ctx["slid"] | (tau > te)
+            out.append(np.where(sl, a_slide, a_reach))
+        return u, v, s, out
+
+    def end(self, ctx, h):
+        u, _, s, _ = self.evaluate(ctx, h, ())
+        return u, s, ctx["slid"] | (h >= ctx["te"])
+
+    def points(self, ctx, h, first, changed):
+        pts: list = [(0.5 * h, (RIGHT,), None), (h, (LEFT,), None)]
+        if first or changed:
+            pts.append((0.0, (RIGHT,), None))
+        return pts + self._events(ctx["te"], h, (LEFT, RIGHT))
+
+
+class _BoundaryLayer(_Kernel):
+    """sgn(s) replaced by sat(s/φ): exact entry into the layer, linear dynamics inside."""
+
+    def __init__(self, model: _Model, width: float) -> None:
+        super().__init__(model)
+        self.phi = float(width)
+        self.beta = self.k / self.phi
+
+    def initial(self, u):
+        s = self.lam * u
+        return u, s, np.abs(s) <= self.phi
+
+    def prepare(self, state, delta, h):
+        u, s, inside = state
+        sg = np.sign(s)
+        c = -self.k * sg + delta
+        te = np.where(inside, np.inf, (np.abs(s) - self.phi) / (self.k - sg * delta))
+        ue, _ = _reach(self.lam, u, s, c, np.minimum(te, h))
+        return {"u": u, "s": s, "inside": inside, "delta": delta, "sg": sg, "c": c, "te": te,
+                "tl": np.where(inside, 0.0, te), "ul": np.where(inside, u, ue),
+                "sl": np.where(inside, s, sg * self.phi), "sinf": delta / self.beta}
+
+    def evaluate(self, ctx, tau, sides=(RIGHT,)):
+        lam = self.lam
+        layer = ctx["inside"] | (tau >= ctx["te"])
+        uo, so = _reach(lam, ctx["u"], ctx["s"], ctx["c"], tau)
+        dt = np.maximum(tau - ctx["tl"], 0.0)
+        sinf = ctx["sinf"]
+        ds = ctx["sl"] - sinf
+        si = sinf + ds * np.exp(-self.beta * dt)
+        ui = ctx["ul"] * np.exp(-lam * dt) + sinf * _phi1(lam, dt) + ds * _psi(lam, self.beta, dt)
+        u = np.where(layer, ui, uo)
+        s = np.where(layer, si, so)
+        v = s - lam * u
+        a = -lam * v - self.k * np.where(layer, si / self.phi, ctx["sg"])
+        return u, v, s, [a for _ in sides]        # a_cmd is continuous
+
+    def end(self, ctx, h):
+        u, _, s, _ = self.evaluate(ctx, h, ())
+        return u, s, ctx["inside"] | (h >= ctx["te"])
+
+    def points(self, ctx, h, first, changed):
+        pts: list = [(0.5 * h, (RIGHT,), None), (h, (LEFT,), None)]
+        if first:
+            pts.append((0.0, (RIGHT,), None))
+        return pts + self._events(ctx["te"], h, (RIGHT,))
+
+
+class _Sampled(_Kernel):
+    """Zero-order hold: a_cmd from the state at the sample instant, held; exact parabola.
+
+    One step is one sample.  At the step end the left limit is the held command
+    and the right limit the next command, which depends on the state only.
+    """
+
+    def initial(self, u):
+        return u, np.zeros_like(u)
+
+    def command(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return -self.lam * v - self.k * np.sign(v + self.lam * u)
+
+    def prepare(self, state, delta, h):
+        u, v = state
+        a = self.command(u, v)
+        return {"u": u, "v": v, "a": a, "w": a + delta, "h": h}
+
+    def evaluate(self, ctx, tau, sides=(RIGHT,)):
+        v = ctx["v"] + ctx["w"] * tau
+        u = ctx["u"] + ctx["v"] * tau + 0.5 * ctx["w"] * tau * tau
+        held = np.broadcast_to(ctx["a"], u.shape)
+        out = []
+        for side in sides:
+            if side == RIGHT and np.any(tau >= ctx["h"]):
+                out.append(np.where(tau >= ctx["h"], self.command(u, v), held))
+            else:
+                out.append(held)
+        return u, v, v + self.lam * u, out
+
+    def end(self, ctx, h):
+        u, v, _, _ = self.evaluate(ctx, h, ())
+        return u, v
+
+    def points(self, ctx, h, first, changed):
+        pts: list = [(h, (LEFT, RIGHT), None)]
+        if first:
+            pts.append((0.0, (RIGHT,), None))
+        return pts
+
+
+# --------------------------------------------------------------------------- policies
+
+
+_CORNER_RE = re.compile(r"^corner\(([+-]),([+-])\)$")
+_FLIP_RE = re.compile(r"^late_flip\(([+-]),([+-]);([0-9.eE+-]+)\)$")
+_RANDOM_RE = re.compile(r"^random\((\d+)\)$")
+
+
+def _parse_policy(name: str) -> tuple[str, tuple[float, float], float]:
+    text = name.replace(" ", "")
+    if text == "greedy":
+        return "greedy", (0.0, 0.0), 0.0
+    if mt := _CORNER_RE.match(text):
+        return "corner", (float(mt[1] + "1"), float(mt[2] + "1")), 0.0
+    if mt := _FLIP_RE.match(text):
+        try:
+            rho = float(mt[3])
+        except ValueError:
+            rho = -1.0
+        if not 0.0 <= rho <= 1.0:
+            raise ValueError(f"policy {name!r}: the flip fraction must be in [0, 1]")
+        return "late_flip", (float(mt[1] + "1"), float(mt[2] + "1")), rho
+    if mt := _RANDOM_RE.match(text):
+        return "random", (0.0, 0.0), float(int(mt[1]))
+    forms = "; ".join(f.split()[0] for f in POLICY_FORMS)
+    raise ValueError(f"unknown disturbance policy {name!r}; expected one of: {forms}")
+
+
+class _Policies:
+    """Signs of the disturbance of every (set-point, policy) column, per step."""
+
+    def __init__(self, names: tuple[str, ...], model: _Model, u0: np.ndarray, seed: int,
+                 n_decisions: int) -> None:
+        self.names = names
+        parsed = [_parse_policy(nm) for nm in names]
+        n = u0.shape[0]
+        P = len(names)
+        self.fm = model.F / model.m
+        self.signs = np.array([p[1] for p in parsed], dtype=float).reshape(P, 2)
+        self.flip_cols = np.array([i for i, p in enumerate(parsed) if p[0] == "late_flip"], int)
+        rho = np.array([parsed[i][2] for i in self.flip_cols], dtype=float)
+        self.flip_radius = rho[None, :] * np.linalg.norm(u0, axis=-1)[:, None]
+        self.flipped = np.zeros((n, len(self.flip_cols)), dtype=bool)
+        self.random_cols = np.array([i for i, p in enumerate(parsed) if p[0] == "random"], int)
+        self.random_signs = np.empty((n_decisions, len(self.random_cols), 2))
+        for j, col in enumerate(self.random_cols):
+            rng = np.random.default_rng([int(seed), int(parsed[col][2])])
+            self.random_signs[:, j, :] = rng.choice([-1.0, 1.0], size=(n_decisions, 2))
+        greedy = [i for i, p in enumerate(parsed) if p[0] == "greedy"]
+        if len(greedy) > 1:
+            raise ValueError("'greedy' is listed more than once")
+        self.greedy_col = greedy[0] if greedy else None
+        self.current = np.broadcast_to(self.signs, (n, P, 2)).copy()
+
+    def signs_at(self, u: np.ndarray, decision: int | None,
+                 greedy: Callable[[], np.ndarray] | None) -> tuple[np.ndarray, bool]:
+        """Signs (n, P, 2) at a step start from the errors u (n, P, 2); and whether any changed."""
+        cur = self.current
+        old = cur.copy()
+        if self.flip_cols.size:
+            dist = np.linalg.norm(u[:, self.flip_cols, :], axis=-1)
+            self.flipped |= dist <= self.flip_radius
+            base = self.signs[self.flip_cols]
+            cur[:, self.flip_cols, :] = np.where(self.flipped[..., None], -base, base)
+        if self.random_cols.size and decision is not None:
+            cur[:, self.random_cols, :] = self.random_signs[decision]
+        if self.greedy_col is not None and greedy is not None:
+            cur[:, self.greedy_col, :] = greedy()
+        return cur.copy(), bool(np.any(cur != old))
+
+
+# --------------------------------------------------------------------------- the core loop
+
+
+class _Extreme:
+    """Running minimum (sense +1) or maximum (sense −1) over cables and time, per column,
+    with the start of the step where it was found (for the refinement)."""
+
+    def __init__(self, shape: tuple[int, int], sense: int) -> None:
+        self.sense = sense
+        self.value = np.full(shape, np.inf)  # sense * tension
+        self.cable = np.zeros(shape, dtype=int)
+        self.time = np.zeros(shape)
+        self.hit = np.zeros(shape, dtype=bool)
+        self.state: tuple[np.ndarray, ...] | None = None
+        self.delta = np.zeros((*shape, 2))
+        self.t0 = np.zeros(shape)
+        self.h = np.zeros(shape)
+
+    def update(self, tension: np.ndarray, t: Any, mask: Any) -> None:
+        signed = tension if self.sense > 0 else -tension
+        cab = signed.argmin(axis=-1)
+        val = np.take_along_axis(signed, cab[..., None], axis=-1)[..., 0]
+        better = val < self.value
+        if mask is not None:
+            better &= mask
+        if better.any():
+            self.value = np.where(better, val, self.value)
+            self.cable = np.where(better, cab, self.cable)
+            tt = np.asarray(t, dtype=float)
+            if tt.ndim:
+                tt = tt[..., 0]
+            self.time = np.where(better, tt, self.time)
+            self.hit |= better
+
+    def record(self, state: tuple[np.ndarray, ...], delta: np.ndarray, t0: float,
+               h: float) -> None:
+        """Store the step start of the columns whose extreme moved during this step."""
+        hit = self.hit
+        if not hit.any():
+            return
+        h3 = hit[..., None]
+        if self.state is None:
+            self.state = tuple(np.array(x) for x in state)
+        else:
+            self.state = tuple(np.where(h3, new, old)
+                               for new, old in zip(state, self.state, strict=True))
+        self.delta = np.where(h3, delta, self.delta)
+        self.t0 = np.where(hit, t0, self.t0)
+        self.h = np.where(hit, h, self.h)
+        self.hit = np.zeros_like(hit)
+
+    @property
+    def tension(self) -> np.ndarray:
+        return self.value if self.sense > 0 else -self.value
+
+
+Observer = Callable[[int, float, float, dict[str, Any], np.ndarray], None]
+
+
+def _make_kernel(model: _Model, semantics: str, layer_width: float | None) -> _Kernel:
+    if semantics == "ideal":
+        return _Ideal(model)
+    if semantics == "boundary_layer":
+        return _BoundaryLayer(model, float(layer_width))  # type: ignore[arg-type]
+    return _Sampled(model)
+
+
+def _grid(semantics: str, horizon: float, sample_time: float | None,
+          n_steps: int | None) -> np.ndarray:
+    if semantics == "sampled":
+        T = float(sample_time)  # type: ignore[arg-type]
+        count = max(1, math.ceil(horizon / T - 1e-9))
+        grid = np.minimum(np.arange(count + 1) * T, horizon)
+        grid[-1] = horizon
+        return grid
+    steps = _DEFAULT_STEPS if n_steps is None else int(n_steps)
+    if steps < 1:
+        raise ValueError(f"n_steps must be >= 1, got {n_steps}")
+    return np.linspace(0.0, horizon, steps + 1)
+
+
+def _run(model: _Model, kernel: _Kernel, set_points: np.ndarray, policies: _Policies,
+         grid: np.ndarray, every: int, refine: int,
+         observer: Observer | None = None) -> tuple[_Extreme, _Extreme]:
+    """Integrate every (set-point, policy) column over the grid; track the tension extremes."""
+    n = set_points.shape[0]
+    P = len(policies.names)
+    x_d = set_points[:, None, 0]
+    y_d = set_points[:, None, 1]
+    u = np.broadcast_to(model.start - set_points, (P, n, 2)).transpose(1, 0, 2).copy()
+    state = kernel.initial(u)
+    lo = _Extreme((n, P), +1)
+    hi = _Extreme((n, P), -1)
+    corners = np.array(_CORNERS)
+    corner_delta = np.broadcast_to(corners * policies.fm, (n, 4, 2))
+    g = policies.greedy_col
+
+    def tensions(ctx: dict[str, Any], tau: Any, sides: Sequence[str]) -> list[np.ndarray]:
+        uu, _, _, commands = kernel.evaluate(ctx, tau, sides)
+        return model.tensions(x_d + uu[..., 0], y_d + uu[..., 1], commands)
+
+    for step in range(len(grid) - 1):
+        t0 = float(grid[step])
+        h = float(grid[step + 1] - grid[step])
+
+        def greedy_choice(state: tuple[np.ndarray, ...] = state, h: float = h) -> np.ndarray:
+            sub = tuple(np.broadcast_to(x[:, g:g + 1, :], (n, 4, 2)) for x in state)
+            ctx = kernel.prepare(sub, corner_delta, h)
+            worst = np.full((n, 4), np.inf)
+            for tau, sides, mask in kernel.points(ctx, h, True, True):
+                for tens in tensions(ctx, tau, sides):
+                    tmin = tens.min(axis=-1)
+                    worst = np.minimum(worst, tmin if mask is None else
+                                       np.where(mask, tmin, np.inf))
+            return corners[worst.argmin(axis=1)]
+
+        decision = step // every if step % every == 0 else None
+        signs, changed = policies.signs_at(state[0], decision,
+                                           greedy_choice if g is not None else None)
+        delta = signs * policies.fm
+        ctx = kernel.prepare(state, delta, h)
+        if observer is not None:
+            observer(step, t0, h, ctx, delta)
+        for tau, sides, mask in kernel.points(ctx, h, step == 0, changed):
+            tt = t0 + np.asarray(tau)
+            for tens in tensions(ctx, tau, sides):
+                lo.update(tens, tt, mask)
+                hi.update(tens, tt, mask)
+        lo.record(state, delta, t0, h)
+        hi.record(state, delta, t0, h)
+        state = kernel.end(ctx, h)
+
+    # Refinement: a dense evaluation of the step holding each column's extreme.
+    if refine > 0:
+        for ext in (lo, hi):
+            if ext.state is None:
+                continue
+            hh = ext.h[..., None]
+            ctx = kernel.prepare(ext.state, ext.delta, hh)
+            for frac in np.linspace(0.0, 1.0, refine + 2)[1:-1]:
+                tau = frac * hh
+                (tens,) = tensions(ctx, tau, (RIGHT,))
+                ext.update(tens, ext.t0[..., None] + tau, None)
+    return lo, hi
+
+
+# --------------------------------------------------------------------------- public API
+
+
+def _validate(problem: Problem, semantics: str, layer_width: float | None,
+              sample_time: float | None, horizon: float | None) -> tuple[_Model, float]:
+    model = _Model(problem)
+    if semantics not in SEMANTICS:
+        raise ValueError(f"semantics must be one of {SEMANTICS}, got {semantics!r}")
+    if semantics == "boundary_layer" and not (layer_width is not None and layer_width > 0):
+        raise ValueError(f"semantics 'boundary_layer' needs layer_width > 0, got {layer_width!r}")
+    if semantics == "sampled" and not (sample_time is not None and sample_time > 0):
+        raise ValueError(f"semantics 'sampled' needs sample_time > 0, got {sample_time!r}")
+    if np.any(model.F / model.m >= model.k):  # pragma: no cover - k = F/m + eta, eta > 0
+        raise ValueError("the switching gain k must exceed F/m")
+    hz = 6.0 / float(np.min(model.lam)) if horizon is None else float(horizon)
+    if not (hz > 0 and math.isfinite(hz)):
+        raise ValueError(f"horizon must be a finite number > 0, got {horizon!r}")
+    return model, hz
+
+
+def simulate(problem: Problem, set_points: Any, *, semantics: str = "ideal",
+             layer_width: float | None = None, sample_time: float | None = None,
+             policies: Sequence[str] | None = None, seed: int = 0,
+             horizon: float | None = None, threshold: float = 0.0,
+             n_steps: int | None = None, decision_interval: float | None = None,
+             refine: int = _DEFAULT_REFINE) -> SimulationResult:
+    """Simulate the closed loop to each set-point under every policy; report the worst tensions.
+
+    Parameters
+    ----------
+    problem : Problem
+        An ``"xy"`` problem: robot, controller (λ, η of the x and y axes), force bounds.
+    set_points : array_like (n, 2)
+        Set-points (x_d, y_d) at the start depth (m).
+    semantics : {"ideal", "boundary_layer", "sampled"}
+        Meaning of the switching term (module docstring).
+    layer_width : float, optional
+        φ > 0 (m/s), required for ``"boundary_layer"``.
+    sample_time : float, optional
+        T > 0 (s), required for ``"sampled"``; it is also the integration step.
+    policies : sequence of str, optional
+        Disturbance policy names (:data:`POLICY_FORMS`); default :func:`default_policies`.
+    seed : int
+        Seed of the random bang-bang policies.
+    horizon : float, optional
+        Simulated duration (s); default 6/min(λ_x, λ_y).
+    threshold : float
+        A tension below this (N) is a failure.
+    n_steps : int, optional
+        Exact integration steps of the horizon for ``"ideal"`` and ``"boundary_layer"``
+        (default 400); ignored by ``"sampled"`` (steps of T).
+    decision_interval : float, optional
+        Interval between redraws of the random policies (s); default horizon/120,
+        rounded to a whole number of steps.
+    refine : int
+        Dense evaluation points per step in the refinement of each extreme.
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    ValueError
+        On a non-"xy" problem, an unknown semantics or policy, or a missing or
+        non-positive semantics parameter.
+    """
+    model, hz = _validate(problem, semantics, layer_width, sample_time, horizon)
+    pts = np.atleast_2d(np.asarray(set_points, dtype=float))
+    if pts.ndim != 2 or pts.shape[1] != 2:
+        raise ValueError(f"set_points must have shape (n, 2), got {np.shape(set_points)}")
+    names = default_policies() if policies is None else tuple(policies)
+    if not names:
+        raise ValueError("at least one policy is needed")
+    grid = _grid(semantics, hz, sample_time, n_steps)
+    K = len(grid) - 1
+    h_nominal = float(grid[1] - grid[0])
+    di = hz / _DEFAULT_DECISIONS if decision_interval is None else float(decision_interval)
+    every = max(1, round(di / h_nominal))
+    kernel = _make_kernel(model, semantics, layer_width)
+    pol = _Policies(names, model, model.start - pts, seed, K // every + 1)
+    lo, hi = _run(model, kernel, pts, pol, grid, every, int(refine))
+
+    P = len(names)
+    pmin = lo.tension
+    pmax = hi.tension
+    rows = np.arange(pts.shape[0])
+    jmin = pmin.argmin(axis=1) if P else np.zeros(0, int)
+    jmax = pmax.argmax(axis=1) if P else np.zeros(0, int)
+    min_t = pmin[rows, jmin]
+    return SimulationResult(
+        set_points=pts, min_tension=min_t, cable=lo.cable[rows, jmin] + 1,
+        time=lo.time[rows, jmin], policy=tuple(names[j] for j in jmin),
+        max_tension=pmax[rows, jmax], max_cable=hi.cable[rows, jmax] + 1,
+        max_time=hi.time[rows, jmax], max_policy=tuple(names[j] for j in jmax),
+        safe=min_t >= threshold, policy_min_tension=pmin, policy_max_tension=pmax,
+        semantics=semantics,
+        layer_width=float(layer_width) if semantics == "boundary_layer" else None,
+        sample_time=float(sample_time) if semantics == "sampled" else None,
+        horizon=hz, policies=names, seed=int(seed), threshold=float(threshold), n_steps=K,
+        decision_interval=every * h_nominal, refine=int(refine))
+
+
+def trajectory(problem: Problem, set_point: Any, policy: str = "corner(+,+)", *,
+               semantics: str = "ideal", layer_width: float | None = None,
+               sample_time: float | None = None, seed: int = 0,
+               horizon: float | None = None, n_steps: int | None = None,
+               decision_interval: float | None = None,
+               times: Any = None) -> Trajectory:
+    """One closed-loop run of :func:`simulate`'s integrator, sampled at ``times``.
+
+    Parameters
+    ----------
+    problem, semantics, layer_width, sample_time, seed, horizon, n_steps, decision_interval
+        As for :func:`simulate`.
+    set_point : array_like (2,)
+        (x_d, y_d) (m).
+    policy : str
+        One disturbance policy name.
+    times : array_like, optional
+        Times in [0, horizon] (s); default 2001 equally spaced times.
+
+    Returns
+    -------
+    Trajectory
+    """
+    model, hz = _validate(problem, semantics, layer_width, sample_time, horizon)
+    pd = np.asarray(set_point, dtype=float).reshape(1, 2)
+    ts = np.linspace(0.0, hz, 2001) if times is None else np.sort(np.asarray(times, float))
+    if ts.size and (ts[0] < 0 or ts[-1] > hz * (1 + 1e-12)):
+        raise ValueError("times must lie in [0, horizon]")
+    grid = _grid(semantics, hz, sample_time, n_steps)
+    h_nominal = float(grid[1] - grid[0])
+    di = hz / _DEFAULT_DECISIONS if decision_interval is None else float(decision_interval)
+    every = max(1, round(di / h_nominal))
+    kernel = _make_kernel(model, semantics, layer_width)
+    pol = _Policies((policy,), model, model.start - pd, seed, (len(grid) - 1) // every + 1)
+    T = ts.size
+    out = {key: np.full((T, 2), np.nan) for key in ("u", "v", "a", "d", "s")}
+    reach = np.full(2, np.nan)
+    s_init = kernel.lam * (model.start - pd[0])
+    reach[s_init == 0.0] = 0.0
+    last = len(grid) - 2
+
+    def observe(step: int, t0: float, h: float, ctx: dict[str, Any], delta: np.ndarray) -> None:
+        stop = t0 + h
+        sel = (ts >= t0) & ((ts < stop) | (step == last))
+        for i in np.flatnonzero(sel):
+            uu, vv, ss, (aa,) = kernel.evaluate(ctx, np.array(ts[i] - t0), (RIGHT,))
+            for key, val in zip("uvas", (uu, vv, aa, ss), strict=True):
+                out[key][i] = val[0, 0]
+            out["d"][i] = delta[0, 0] * model.m
+        if isinstance(kernel, (_Ideal, _BoundaryLayer)):
+            te = ctx["te"][0, 0]
+            new = np.isnan(reach) & (te <= h)
+            reach[new] = t0 + te[new]
+        else:
+            s_now = ctx["v"][0, 0] + kernel.lam * ctx["u"][0, 0]
+            new = np.isnan(reach) & (np.sign(s_now) != np.sign(s_init))
+            reach[new] = t0
+
+    _run(model, kernel, pd, pol, grid, every, 0, observer=observe)
+    pos = pd[0] + out["u"]
+    (tension,) = model.tensions(pos[:, 0], pos[:, 1], [out["a"]])
+    return Trajectory(times=ts, position=pos, velocity=out["v"], command=out["a"],
+                      disturbance=out["d"], surface=out["s"], tension=tension,
+                      reaching_time=reach, policy=policy, semantics=semantics,
+                      layer_width=float(layer_width) if semantics == "boundary_layer" else None,
+                      sample_time=float(sample_time) if semantics == "sampled" else None,
+                      horizon=hz)
+
+
+def _shoelace(v: np.ndarray) -> float:
+    x, y = v[:, 0], v[:, 1]
+    return float(0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+
+
+def simulated_safe_boundary(problem: Problem, *, n_rays: int = 64, semantics: str = "ideal",
+                            layer_width: float | None = None,
+                            sample_time: float | None = None,
+                            policies: Sequence[str] | None = None, seed: int = 0,
+                            horizon: float | None = None, threshold: float = 0.0,
+                            n_steps: int | None = None,
+                            decision_interval: float | None = None,
+                            refine: int = _DEFAULT_REFINE, tolerance: float = 1e-4,
+                            r_max: float | None = None) -> SafeBoundary:
+    """Estimate the simulated-safe set of set-points by bisection along rays from the start.
+
+    On ray θ the set-point p0 + r(cos θ, sin θ) is simulated (under every policy)
+    and r is bisected, all rays at once, to the distance at which it first fails.
+
+    Parameters
+    ----------
+    problem, semantics, layer_width, sample_time, policies, seed, horizon, threshold,
+    n_steps, decision_interval, refine
+        As for :func:`simulate`.
+    n_rays : int
+        Number of equally spaced ray directions, starting at θ = 0.
+    tolerance : float
+        Stop when every bracket is narrower than this (m).
+    r_max : float, optional
+        Cap of the radius search (m); default 2 × base_half_edge.
+
+    Returns
+    -------
+    SafeBoundary
+        Radii are the safe ends of the final brackets (a conservative estimate
+        within ``tolerance``, if the star-shaped assumption holds).
+    """
+    if n_rays < 3:
+        raise ValueError(f"n_rays must be >= 3, got {n_rays}")
+    if not tolerance > 0:
+        raise ValueError(f"tolerance must be > 0, got {tolerance}")
+    cap = 2.0 * problem.robot.base_half_edge if r_max is None else float(r_max)
+    p0 = np.array(problem.motion.start[:2], dtype=float)
+    theta = 2.0 * np.pi * np.arange(n_rays) / n_rays
+    direction = np.stack([np.cos(theta), np.sin(theta)], axis=1)
+    kw: dict[str, Any] = {"semantics": semantics, "layer_width": layer_width,
+                          "sample_time": sample_time, "policies": policies, "seed": seed,
+                          "horizon": horizon, "threshold": threshold, "n_steps": n_steps,
+                          "decision_interval": decision_interval, "refine": refine}
+
+    def run(r: np.ndarray) -> SimulationResult:
+        return simulate(problem, p0 + r[:, None] * direction, **kw)
+
+    start = simulate(problem, p0[None, :], **kw)
+    start_fails = not bool(start.safe[0])
+    lo = np.zeros(n_rays)
+    hi = np.full(n_rays, cap)
+    at_cap = run(hi)
+    never = at_cap.safe.copy()
+    if start_fails:
+        hi = np.zeros(n_rays)
+        never[:] = False
+    active = ~never & ~start_fails
+    while np.any(active & (hi - lo > tolerance)):
+        mid = 0.5 * (lo + hi)
+        res = run(mid)
+        safe = res.safe
+        upd = active & (hi - lo > tolerance)
+        lo = np.where(upd & safe, mid, lo)
+        hi = np.where(upd & ~safe, mid, hi)
+    radii = np.where(never, cap, lo)
+    vertices = p0 + radii[:, None] * direction
+    safe_side = run(radii)
+    fail_side = run(np.where(never, cap, hi))
+    names = safe_side.policies
+    sem = safe_side.semantics_description
+    method = (f"bisection of the failure distance on {n_rays} rays from the start, all rays at "
+              f"once, to a bracket width <= {tolerance:g} m, radius capped at {cap:g} m; each "
+              f"set-point simulated exactly ({sem}, horizon {safe_side.horizon:g} s, "
+              f"{safe_side.n_steps} steps, threshold {threshold:g} N) under {len(names)} "
+              f"disturbance policies ({', '.join(names)}; seed {seed}); radius = safe end of "
+              f"the bracket; area = shoelace area of the ray polygon")
+    return SafeBoundary(
+        angles=theta, radii=radii, vertices=vertices, area=_shoelace(vertices),
+        never_fails=never, start_fails=start_fails, r_max=cap, tolerance=float(tolerance),
+        method=method,
+        star_shaped_assumption=("the simulated-safe set is assumed star-shaped about the "
+                                "start: on each ray every set-point closer than the first "
+                                "failure is safe (not checked)"),
+        safe_side=safe_side, fail_side=fail_side)
