@@ -27,10 +27,16 @@ Methods
     e = −λẋ − d/m, with 0 ≤ σẋ ≤ λ|x_d − x_0|; hence
     σe ∈ [−λ²|x_d − x_0| − F/m, k] with k = F/m + η, instead of the paper's
     [−λ²|x_d − x_0| − F/m, 3F/m + η].
+``phase``
+    Splits the motion at T̄, a bound on every axis's reaching time.  Before T̄
+    the end-effector has barely left the start; after it both axes slide, so
+    the acceleration is tied to the distance left and the axes progress
+    together (:func:`phase_bounds`).
 """
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -196,6 +202,105 @@ def tight_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
     return QuadrantBounds(quadrant, (phase,), *_no_extra())
 
 
+def hexagon_reach(problem: Problem, quadrant: Quadrant) -> np.ndarray:
+    """How far, per axis, set-points of ``quadrant`` can lie from the start and still
+    be inside the hexagon {p : n_i·p + a ≥ 0}, outside which no method certifies.
+
+    Every method's states include the rest at the set-point with e = ±F/m
+    (or the set-point itself), where N_i ≥ 0 forces n_i·p + a ≥ 0, so this
+    cap excludes nothing certifiable; it only makes reaching-time bounds finite.
+    """
+    a = problem.robot.base_half_edge
+    r = a / np.sqrt(3.0)
+    angles = np.deg2rad([0.0, 60.0, 120.0, 180.0, 240.0, 300.0])
+    corners = r * np.column_stack([np.cos(angles), np.sin(angles)])
+    sigma = np.asarray(quadrant, dtype=float)
+    reach = np.max(sigma * (corners - problem.motion.start_set_point), axis=0)
+    return np.maximum(reach, 0.0)
+
+
+def _points_phase(name: str, M: list[np.ndarray], c: list[np.ndarray]) -> Phase:
+    return Phase(name, np.array(M), np.array(c))
+
+
+def phase_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
+    """Reaching and sliding bounded apart, each soundly (ideal sliding).
+
+    Per axis j, let D_j = σ_j (x_{d,j} − x_{0,j}) ≤ D̄_j (the hexagon reach,
+    added as a row), u_j = σ_j (x_j − x_{0,j}) the progress and r_j = D_j − u_j
+    the distance left.  While reaching σṡ ∈ [η, η + 2F/m], so reaching ends by
+    t_s ≤ λ D_j/η_j ≤ T̄ = max_j λ_j D̄_j/η_j, and throughout σẋ ≤ λ_j D_j.
+
+    *Early* (t ≤ T̄): u_j ∈ [0, λ_j T̄ D_j] and σ e_j ∈ [−λ² D_j − F/m, k_j]
+    (reaching: σe = k − λσẋ; sliding: σe = −λ² r − σd/m).
+
+    *Late* (t ≥ T̄, both axes in ideal sliding): σ e_j = −λ_j² r_j − σ d_j/m and
+    r_j(t) = ρ_j D_j e^{−λ_j t} with ρ_j ∈ [1 − λ_j T̄, e^{λ_j T̄}] (reaching moved
+    the axis at most λ T̄ D_j, at a time t_s ≤ T̄).  With one λ on both axes
+    the fractions φ_j = r_j/D_j therefore share the factor e^{−λt} and lie in
+    the wedge {φ ∈ [0, 1]² : φ_y ≤ κ φ_x, φ_x ≤ κ φ_y}, κ = ρ_hi/ρ_lo, whose
+    vertices are (0, 0), (1, 1/κ), (1/κ, 1), (1, 1); with different λ's, in
+    [0, 1]².  The late states are the vertices of that set times the corners
+    of the disturbance box, all affine in the set-point.
+    """
+    sigma = np.asarray(quadrant, dtype=float)
+    start = problem.motion.start_set_point
+    reach = hexagon_reach(problem, quadrant)
+    terms = [_axis_terms(problem, j) for j in range(2)]
+    lam = np.array([t[1] for t in terms])
+    eta = np.array([t[2] for t in terms])
+    f = np.array([t[3] for t in terms])
+    k = np.array([t[4] for t in terms])
+    t_bar = float(np.max(lam * reach / eta))
+    # D_j = σ_j p_j − σ_j x0_j as (row, const).
+    D_row = [_unit(j, sigma[j]) for j in range(2)]
+    D_const = -sigma * start
+
+    # Early window: a box in (u, σe) per axis, mapped back to (x, e).
+    lower, upper = [], []
+    e_lower, e_upper = [], []
+    for j in range(2):
+        u_hi = Affine(lam[j] * t_bar * D_row[j], lam[j] * t_bar * D_const[j])
+        se_lo = Affine(-lam[j] ** 2 * D_row[j], -lam[j] ** 2 * D_const[j] - f[j])
+        se_hi = Affine(np.zeros(2), k[j])
+        x_a = Affine(np.zeros(2), start[j])                                  # u = 0
+        x_b = Affine(sigma[j] * u_hi.row, start[j] + sigma[j] * u_hi.const)  # u = u_hi
+        e_a = Affine(sigma[j] * se_lo.row, sigma[j] * se_lo.const)
+        e_b = Affine(sigma[j] * se_hi.row, sigma[j] * se_hi.const)
+        lo_x, hi_x = (x_a, x_b) if sigma[j] > 0 else (x_b, x_a)
+        lo_e, hi_e = (e_a, e_b) if sigma[j] > 0 else (e_b, e_a)
+        lower.append(lo_x)
+        upper.append(hi_x)
+        e_lower.append(lo_e)
+        e_upper.append(hi_e)
+    early = box_phase("early: t <= T", lower + e_lower, upper + e_upper)
+
+    # Late window: fractions φ left, disturbance corners w.
+    rho_lo = 1.0 - lam * t_bar
+    if np.isclose(lam[0], lam[1], rtol=1e-12) and np.all(rho_lo > 0):
+        kappa = float(np.max(np.exp(lam * t_bar) / rho_lo))
+        fractions = [(0.0, 0.0), (1.0, 1.0 / kappa), (1.0 / kappa, 1.0), (1.0, 1.0)]
+    else:
+        fractions = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+    M, c = [], []
+    for phi in fractions:
+        for w in itertools.product(*[(-fj, fj) for fj in f]):
+            Mv = np.zeros((4, 2))
+            cv = np.zeros(4)
+            for j in range(2):
+                # x_j = x_{d,j} − σ_j φ_j D_j ;  e_j = σ_j (−λ_j² φ_j D_j + w_j)
+                Mv[j] = _unit(j) - sigma[j] * phi[j] * D_row[j]
+                cv[j] = -sigma[j] * phi[j] * D_const[j]
+                Mv[2 + j] = -sigma[j] * lam[j] ** 2 * phi[j] * D_row[j]
+                cv[2 + j] = sigma[j] * (-lam[j] ** 2 * phi[j] * D_const[j] + w[j])
+            M.append(Mv)
+            c.append(cv)
+    late = _points_phase("late: t >= T, both axes sliding", M, c)
+    A_extra = np.array(D_row)
+    b_extra = reach - D_const
+    return QuadrantBounds(quadrant, (early, late), A_extra, b_extra)
+
+
 METHOD_REGISTRY: dict[str, BoundMethod] = {
     "paper": BoundMethod(
         "paper",
@@ -208,6 +313,14 @@ METHOD_REGISTRY: dict[str, BoundMethod] = {
         "bounds the force the cables carry, e = ẍ − d/m, not ẍ and d separately",
         (*COMMON_ASSUMPTIONS, IDEAL_SLIDING),
         tight_bounds,
+    ),
+    "phase": BoundMethod(
+        "phase",
+        "bounds reaching (near the start) and sliding (acceleration tied to the distance "
+        "left, axes progressing together) separately, the worse kept per cable",
+        (*COMMON_ASSUMPTIONS, IDEAL_SLIDING,
+         "set-points within the hexagon reach of the start (no certifiable point is cut)"),
+        phase_bounds,
     ),
 }
 

@@ -21,7 +21,7 @@ from certify.errors import ProblemError
 from certify.shapes import TaskRegion, region_from_table
 
 #: Bound methods a problem may name, loosest first.  ``bounds`` implements them.
-METHODS: tuple[str, ...] = ("paper", "tight")
+METHODS: tuple[str, ...] = ("paper", "tight", "phase")
 #: The method used when a problem names none.
 DEFAULT_METHOD = "paper"
 #: Motions a problem may describe, with the number of set-point coordinates.

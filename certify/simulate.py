@@ -333,11 +333,12 @@ class _Model:
         self.k = self.F / self.m + self.eta
         self.start = np.array(problem.motion.start[:2], dtype=float)
         off = cable_offsets(r)
-        self.ox = off[:, 0]
-        self.oy = off[:, 1]
-        self.oz2 = (off[:, 2] - self.z) ** 2
-        self.nx = NORMALS[:, 0]
-        self.ny = NORMALS[:, 1]
+        col = (6, 1, 1)  # cable axis first, broadcast over (n, P)
+        self.ox = off[:, 0].reshape(col)
+        self.oy = off[:, 1].reshape(col)
+        self.oz2 = ((off[:, 2] - self.z) ** 2).reshape(col)
+        self.nx = NORMALS[:, 0].reshape(col)
+        self.ny = NORMALS[:, 1].reshape(col)
         self.znx = self.z * self.nx
         self.zny = self.z * self.ny
         self.scale = self.m / (6.0 * self.a * self.z)
@@ -347,23 +348,25 @@ class _Model:
                  commands: Sequence[np.ndarray]) -> list[np.ndarray]:
         """t_i = m q_i/(6 a z) N_i at (x, y, z_c), G = g, for each command e (..., 2).
 
-        The factor m q_i/(6 a z) and the position part of N_i are computed once
-        and shared by the commands; returns one (..., 6) array per command.
+        Returns one array of shape (6, ...) per command, cable first (so that
+        reductions over the cables are fast).  The factor m q_i/(6 a z) and the
+        position part of N_i are computed once and shared by the commands.
         """
-        x = x[..., None]
-        y = y[..., None]
-        dx = self.ox - x
-        dy = self.oy - y
+        dx = self.ox - x[None]
+        dy = self.oy - y[None]
         q = dx * dx
         q += dy * dy
         q += self.oz2
         np.sqrt(q, out=q)
         q *= self.scale
-        n0 = self.g * (x * self.nx + y * self.ny)
+        n0 = x[None] * self.nx
+        n0 += y[None] * self.ny
+        n0 *= self.g
         n0 += self.ag
         out = []
         for e in commands:
-            N = e[..., 0:1] * self.znx + e[..., 1:2] * self.zny
+            N = e[None, ..., 0] * self.znx
+            N += e[None, ..., 1] * self.zny
             N += n0
             N *= q
             out.append(N)
@@ -676,14 +679,17 @@ class _Extreme:
         self.h = np.zeros(shape)
 
     def update(self, tension: np.ndarray, t: Any, mask: Any) -> None:
-        signed = tension if self.sense > 0 else -tension
-        cab = signed.argmin(axis=-1)
-        val = np.take_along_axis(signed, cab[..., None], axis=-1)[..., 0]
+        """Fold in tensions of shape (6, n, P) at times t (scalar or (n, P, 1))."""
+        val = tension.min(axis=0) if self.sense > 0 else -tension.max(axis=0)
         better = val < self.value
         if mask is not None:
             better &= mask
         if better.any():
             self.value = np.where(better, val, self.value)
+            signed = val if self.sense > 0 else -val
+            cab = np.zeros(better.shape, dtype=int)
+            for i in range(tension.shape[0] - 1, -1, -1):
+                cab[tension[i] == signed] = i
             self.cable = np.where(better, cab, self.cable)
             tt = np.asarray(t, dtype=float)
             if tt.ndim:
@@ -768,7 +774,7 @@ def _run(model: _Model, kernel: _Kernel, set_points: np.ndarray, policies: _Poli
             worst = np.full((n, 4), np.inf)
             for tau, sides, mask in kernel.points(ctx, h, True, True):
                 for tens in tensions(ctx, tau, sides):
-                    tmin = tens.min(axis=-1)
+                    tmin = tens.min(axis=0)
                     worst = np.minimum(worst, tmin if mask is None else
                                        np.where(mask, tmin, np.inf))
             return corners[worst.argmin(axis=1)]
@@ -967,6 +973,7 @@ def trajectory(problem: Problem, set_point: Any, policy: str = "corner(+,+)", *,
     _run(model, kernel, pd, pol, grid, every, 0, observer=observe)
     pos = pd[0] + out["u"]
     (tension,) = model.tensions(pos[:, 0], pos[:, 1], [out["a"]])
+    tension = tension.T
     return Trajectory(times=ts, position=pos, velocity=out["v"], command=out["a"],
                       disturbance=out["d"], surface=out["s"], tension=tension,
                       reaching_time=reach, policy=policy, semantics=semantics,
