@@ -422,6 +422,10 @@ class _Kernel:
     step are evaluated.
     """
 
+    #: Whether a_cmd jumps when the disturbance changes (then the step start is
+    #: evaluated, from the right, in the columns whose disturbance changed).
+    jumps_with_disturbance = False
+
     def __init__(self, model: _Model) -> None:
         self.lam = model.lam
         self.k = model.k
@@ -441,7 +445,7 @@ class _Kernel:
         raise NotImplementedError
 
     def points(self, ctx: dict[str, Any], h: float,
-               first: bool, changed: bool) -> list[tuple[Any, tuple[str, ...], Any]]:
+               first: bool) -> list[tuple[Any, tuple[str, ...], Any]]:
         raise NotImplementedError
 
     @staticmethod
@@ -464,15 +468,21 @@ class _Ideal(_Kernel):
 
     def prepare(self, state, delta, h):
         u, s, slid = state
+        if slid.all():  # every column on s = 0: only the sliding solution is needed
+            return {"all": True, "u": u, "slid": slid, "delta": delta, "te": None}
         sg = np.sign(s)
         c = -self.k * sg + delta
         te = np.where(slid, np.inf, np.abs(s) / (self.k - sg * delta))
         ue, _ = _reach(self.lam, u, s, c, np.minimum(te, h))
-        return {"u": u, "s": s, "slid": slid, "delta": delta, "sg": sg, "c": c, "te": te,
-                "tsl": np.where(slid, 0.0, te), "usl": np.where(slid, u, ue)}
+        return {"all": False, "u": u, "s": s, "slid": slid, "delta": delta, "sg": sg, "c": c,
+                "te": te, "tsl": np.where(slid, 0.0, te), "usl": np.where(slid, u, ue)}
 
     def evaluate(self, ctx, tau, sides=(RIGHT,)):
         lam = self.lam
+        if ctx["all"]:
+            us = ctx["u"] * np.exp(-lam * tau)
+            a = lam * lam * us - ctx["delta"]
+            return us, -lam * us, np.zeros_like(us), [a for _ in sides]
         te = ctx["te"]
         after = ctx["slid"] | (tau >= te)          # sliding (right limit at te)
         ur, sr = _reach(lam, ctx["u"], ctx["s"], ctx["c"], tau)
@@ -491,13 +501,20 @@ class _Ideal(_Kernel):
 
     def end(self, ctx, h):
         u, _, s, _ = self.evaluate(ctx, h, ())
+        if ctx["all"]:
+            return u, s, ctx["slid"]
         return u, s, ctx["slid"] | (h >= ctx["te"])
 
-    def points(self, ctx, h, first, changed):
+    def points(self, ctx, h, first):
         pts: list = [(0.5 * h, (RIGHT,), None), (h, (LEFT,), None)]
-        if first or changed:
+        if first:
             pts.append((0.0, (RIGHT,), None))
+        if ctx["te"] is None:
+            return pts
         return pts + self._events(ctx["te"], h, (LEFT, RIGHT))
+
+    #: a_cmd jumps where the disturbance changes (equivalent control −λẋ − d/m).
+    jumps_with_disturbance = True
 
 
 class _BoundaryLayer(_Kernel):
@@ -514,23 +531,35 @@ class _BoundaryLayer(_Kernel):
 
     def prepare(self, state, delta, h):
         u, s, inside = state
+        if inside.all():  # every column inside the layer
+            return {"all": True, "u": u, "s": s, "inside": inside, "delta": delta, "te": None,
+                    "sinf": delta / self.beta}
         sg = np.sign(s)
         c = -self.k * sg + delta
         te = np.where(inside, np.inf, (np.abs(s) - self.phi) / (self.k - sg * delta))
         ue, _ = _reach(self.lam, u, s, c, np.minimum(te, h))
-        return {"u": u, "s": s, "inside": inside, "delta": delta, "sg": sg, "c": c, "te": te,
-                "tl": np.where(inside, 0.0, te), "ul": np.where(inside, u, ue),
+        return {"all": False, "u": u, "s": s, "inside": inside, "delta": delta, "sg": sg,
+                "c": c, "te": te, "tl": np.where(inside, 0.0, te), "ul": np.where(inside, u, ue),
                 "sl": np.where(inside, s, sg * self.phi), "sinf": delta / self.beta}
+
+    def _layer(self, u0: np.ndarray, s0: np.ndarray, sinf: np.ndarray,
+               dt: Any) -> tuple[np.ndarray, np.ndarray]:
+        lam = self.lam
+        ds = s0 - sinf
+        s = sinf + ds * np.exp(-self.beta * dt)
+        u = u0 * np.exp(-lam * dt) + sinf * _phi1(lam, dt) + ds * _psi(lam, self.beta, dt)
+        return u, s
 
     def evaluate(self, ctx, tau, sides=(RIGHT,)):
         lam = self.lam
+        if ctx["all"]:
+            u, s = self._layer(ctx["u"], ctx["s"], ctx["sinf"], tau)
+            v = s - lam * u
+            a = -lam * v - self.k * (s / self.phi)
+            return u, v, s, [a for _ in sides]
         layer = ctx["inside"] | (tau >= ctx["te"])
         uo, so = _reach(lam, ctx["u"], ctx["s"], ctx["c"], tau)
-        dt = np.maximum(tau - ctx["tl"], 0.0)
-        sinf = ctx["sinf"]
-        ds = ctx["sl"] - sinf
-        si = sinf + ds * np.exp(-self.beta * dt)
-        ui = ctx["ul"] * np.exp(-lam * dt) + sinf * _phi1(lam, dt) + ds * _psi(lam, self.beta, dt)
+        ui, si = self._layer(ctx["ul"], ctx["sl"], ctx["sinf"], np.maximum(tau - ctx["tl"], 0.0))
         u = np.where(layer, ui, uo)
         s = np.where(layer, si, so)
         v = s - lam * u
@@ -539,12 +568,16 @@ class _BoundaryLayer(_Kernel):
 
     def end(self, ctx, h):
         u, _, s, _ = self.evaluate(ctx, h, ())
+        if ctx["all"]:
+            return u, s, ctx["inside"]
         return u, s, ctx["inside"] | (h >= ctx["te"])
 
-    def points(self, ctx, h, first, changed):
+    def points(self, ctx, h, first):
         pts: list = [(0.5 * h, (RIGHT,), None), (h, (LEFT,), None)]
         if first:
             pts.append((0.0, (RIGHT,), None))
+        if ctx["te"] is None:
+            return pts
         return pts + self._events(ctx["te"], h, (RIGHT,))
 
 
@@ -582,7 +615,7 @@ class _Sampled(_Kernel):
         u, v, _, _ = self.evaluate(ctx, h, ())
         return u, v
 
-    def points(self, ctx, h, first, changed):
+    def points(self, ctx, h, first):
         pts: list = [(h, (LEFT, RIGHT), None)]
         if first:
             pts.append((0.0, (RIGHT,), None))
@@ -644,8 +677,9 @@ class _Policies:
         self.current = np.broadcast_to(self.signs, (n, P, 2)).copy()
 
     def signs_at(self, u: np.ndarray, decision: int | None,
-                 greedy: Callable[[], np.ndarray] | None) -> tuple[np.ndarray, bool]:
-        """Signs (n, P, 2) at a step start from the errors u (n, P, 2); and whether any changed."""
+                 greedy: Callable[[], np.ndarray] | None) -> tuple[np.ndarray, np.ndarray]:
+        """Signs (n, P, 2) at a step start from the errors u (n, P, 2), and the columns
+        (indices into P) in which some set-point's signs changed."""
         cur = self.current
         old = cur.copy()
         if self.flip_cols.size:
@@ -657,7 +691,7 @@ class _Policies:
             cur[:, self.random_cols, :] = self.random_signs[decision]
         if self.greedy_col is not None and greedy is not None:
             cur[:, self.greedy_col, :] = greedy()
-        return cur.copy(), bool(np.any(cur != old))
+        return cur.copy(), np.flatnonzero(np.any(cur != old, axis=(0, 2)))
 
 
 # --------------------------------------------------------------------------- the core loop
@@ -678,24 +712,36 @@ class _Extreme:
         self.t0 = np.zeros(shape)
         self.h = np.zeros(shape)
 
-    def update(self, tension: np.ndarray, t: Any, mask: Any) -> None:
-        """Fold in tensions of shape (6, n, P) at times t (scalar or (n, P, 1))."""
+    def update(self, tension: np.ndarray, t: Any, mask: Any,
+               cols: np.ndarray | None = None) -> None:
+        """Fold in tensions of shape (6, n, P) at times t (scalar or (n, P, 1)).
+
+        With ``cols``, the tensions are those of these columns only, (6, n, len(cols)).
+        """
         val = tension.min(axis=0) if self.sense > 0 else -tension.max(axis=0)
-        better = val < self.value
+        current = self.value if cols is None else self.value[:, cols]
+        better = val < current
         if mask is not None:
             better &= mask
-        if better.any():
+        if not better.any():
+            return
+        signed = val if self.sense > 0 else -val
+        cab = np.zeros(better.shape, dtype=int)
+        for i in range(tension.shape[0] - 1, -1, -1):
+            cab[tension[i] == signed] = i
+        tt = np.asarray(t, dtype=float)
+        if tt.ndim:
+            tt = tt[..., 0]
+        if cols is None:
             self.value = np.where(better, val, self.value)
-            signed = val if self.sense > 0 else -val
-            cab = np.zeros(better.shape, dtype=int)
-            for i in range(tension.shape[0] - 1, -1, -1):
-                cab[tension[i] == signed] = i
             self.cable = np.where(better, cab, self.cable)
-            tt = np.asarray(t, dtype=float)
-            if tt.ndim:
-                tt = tt[..., 0]
             self.time = np.where(better, tt, self.time)
             self.hit |= better
+        else:
+            self.value[:, cols] = np.where(better, val, current)
+            self.cable[:, cols] = np.where(better, cab, self.cable[:, cols])
+            self.time[:, cols] = np.where(better, tt, self.time[:, cols])
+            self.hit[:, cols] |= better
 
     def record(self, state: tuple[np.ndarray, ...], delta: np.ndarray, t0: float,
                h: float) -> None:
@@ -772,7 +818,7 @@ def _run(model: _Model, kernel: _Kernel, set_points: np.ndarray, policies: _Poli
             sub = tuple(np.broadcast_to(x[:, g:g + 1, :], (n, 4, 2)) for x in state)
             ctx = kernel.prepare(sub, corner_delta, h)
             worst = np.full((n, 4), np.inf)
-            for tau, sides, mask in kernel.points(ctx, h, True, True):
+            for tau, sides, mask in kernel.points(ctx, h, True):
                 for tens in tensions(ctx, tau, sides):
                     tmin = tens.min(axis=0)
                     worst = np.minimum(worst, tmin if mask is None else
@@ -786,11 +832,18 @@ def _run(model: _Model, kernel: _Kernel, set_points: np.ndarray, policies: _Poli
         ctx = kernel.prepare(state, delta, h)
         if observer is not None:
             observer(step, t0, h, ctx, delta)
-        for tau, sides, mask in kernel.points(ctx, h, step == 0, changed):
+        for tau, sides, mask in kernel.points(ctx, h, step == 0):
             tt = t0 + np.asarray(tau)
             for tens in tensions(ctx, tau, sides):
                 lo.update(tens, tt, mask)
                 hi.update(tens, tt, mask)
+        if kernel.jumps_with_disturbance and step > 0 and changed.size:
+            # a_cmd jumped at the step start in these columns: evaluate them from the right
+            sub = {key: (val[:, changed] if isinstance(val, np.ndarray) and val.ndim == 3
+                         else val) for key, val in ctx.items()}
+            (tens,) = tensions(sub, 0.0, (RIGHT,))
+            lo.update(tens, t0, None, changed)
+            hi.update(tens, t0, None, changed)
         lo.record(state, delta, t0, h)
         hi.record(state, delta, t0, h)
         state = kernel.end(ctx, h)

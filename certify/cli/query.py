@@ -1,0 +1,85 @@
+"""``certify query KIND PROBLEM``: one question about the certified region."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from collections.abc import Callable
+from typing import Any
+
+from certify.cli._common import ExitCode, exit_for
+from certify.errors import CertifyError
+from certify.problem import METHODS, Problem, load_problem
+from certify.queries import (
+    Answer,
+    chebyshev,
+    contains,
+    largest_box,
+    margin,
+    max_disturbance,
+    max_eta,
+    project,
+    region_summary,
+)
+from certify.region import CertifiedRegion, certified_region
+from certify.shapes import TaskRegion, parse_point, parse_region
+from certify.status import Status
+
+QUERY_KINDS = ("region", "chebyshev", "box", "max-eta", "max-disturbance", "margin",
+               "project", "contains")
+NEEDS_TASK = {"max-eta", "max-disturbance", "margin", "contains"}
+
+def _task(args: argparse.Namespace, problem: Problem) -> TaskRegion:
+    if args.region is not None:
+        return parse_region(args.region, problem.motion.dimension)
+    if problem.requirements.region is not None:
+        return problem.requirements.region
+    raise CertifyError(f"{problem.path}: query {args.kind} needs a region: give --region "
+                       "or set requirements.region in the file")
+
+
+def _answer(args: argparse.Namespace, problem: Problem, region: CertifiedRegion) -> Answer:
+    kind = args.kind
+    if kind == "project":
+        if args.point is None:
+            raise CertifyError("query project needs --point x,y")
+        return project(region, parse_point(args.point, problem.motion.dimension))
+    if kind in NEEDS_TASK:
+        task = _task(args, problem)
+        fn: dict[str, Callable[[CertifiedRegion, TaskRegion], Answer]] = {
+            "max-eta": max_eta, "max-disturbance": max_disturbance,
+            "margin": margin, "contains": contains}
+        return fn[kind](region, task)
+    simple: dict[str, Callable[[CertifiedRegion], Answer]] = {
+        "region": region_summary, "chebyshev": chebyshev, "box": largest_box}
+    return simple[kind](region)
+
+
+def cmd_query(args: argparse.Namespace) -> ExitCode:
+    problem = load_problem(args.problem)
+    if args.method:
+        problem = problem.with_method(args.method)
+    region = certified_region(problem)
+    answer = _answer(args, problem, region)
+    if args.json:
+        print(json.dumps(answer.to_dict(), indent=2, allow_nan=False))
+    else:
+        print(answer.summary())
+        if answer.status is not Status.CERTIFIED:
+            print(f"status: {answer.status.value}")
+        if args.kind == "region" and answer.status is Status.CERTIFIED:
+            for piece in region.nonempty_pieces:
+                verts = "; ".join(f"({x:.4g}, {y:.4g})" for x, y in piece.vertices + 0.0)
+                print(f"  quadrant {list(piece.quadrant)}: {verts}")
+    return exit_for(answer.status)
+
+
+def add_parser(sub: Any) -> None:
+    q = sub.add_parser("query", help="answer one question about the certified region")
+    q.add_argument("kind", choices=QUERY_KINDS)
+    q.add_argument("problem", help="a TOML problem file")
+    q.add_argument("--region", help="box:xmin,xmax,ymin,ymax or polygon:x1,y1;x2,y2;...")
+    q.add_argument("--point", help="x,y (for project)")
+    q.add_argument("--method", choices=METHODS, help="bound method (default: the file's)")
+    q.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    q.set_defaults(run=cmd_query)
