@@ -54,6 +54,8 @@ COMMON_ASSUMPTIONS: tuple[str, ...] = (
     "motion at the fixed start depth z_c (x-y motion, d_z = 0)",
     "sliding-mode law of Eq. 15 with k_i = f_i/M_ii + η_i",
     "|d_j| ≤ f_j for all time",
+    "set-points within the hexagon {n_i·p + a ≥ 0} reach of the start (cuts nothing "
+    "certifiable)",
 )
 IDEAL_SLIDING = "ideal sliding: equivalent control on s = 0 (no chattering)"
 
@@ -87,12 +89,22 @@ class QuadrantBounds:
 
     ``A_extra p ≤ b_extra`` are rows the method needs to hold for its bounds to
     be valid (beyond the quadrant itself); they join the certified piece.
+    Every method includes the hexagon-reach rows σ_j (p_j − p_{0,j}) ≤ reach_j
+    (:func:`hexagon_reach`), which exclude nothing certifiable and bound the
+    positions the motion can visit, so that cable lengths can be bounded.
     """
 
     quadrant: Quadrant
     phases: tuple[Phase, ...]
     A_extra: np.ndarray
     b_extra: np.ndarray
+    reach: np.ndarray
+
+    def position_box(self, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The box [lo, hi] holding every position visited (no overshoot) on the way
+        to any set-point these rows allow."""
+        far = start + np.asarray(self.quadrant) * self.reach
+        return np.minimum(start, far), np.maximum(start, far)
 
 
 @dataclass(frozen=True)
@@ -151,8 +163,13 @@ def box_phase(name: str, lower: list[Affine], upper: list[Affine]) -> Phase:
     return Phase(name, M, c)
 
 
-def _no_extra() -> tuple[np.ndarray, np.ndarray]:
-    return np.zeros((0, 2)), np.zeros(0)
+def reach_rows(problem: Problem, quadrant: Quadrant) -> tuple[np.ndarray, np.ndarray,
+                                                              np.ndarray]:
+    """(A, b, reach): the rows σ_j (p_j − p_{0,j}) ≤ reach_j of :func:`hexagon_reach`."""
+    sigma = np.asarray(quadrant, dtype=float)
+    reach = hexagon_reach(problem, quadrant)
+    A = np.diag(sigma)
+    return A, reach + A @ problem.motion.start_set_point, reach
 
 
 def paper_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
@@ -178,7 +195,7 @@ def paper_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
         e_lower.append(Affine(acc_lo.row, acc_lo.const - f))
         e_upper.append(Affine(acc_hi.row, acc_hi.const + f))
     phase = box_phase("whole motion", lower + e_lower, upper + e_upper)
-    return QuadrantBounds(quadrant, (phase,), *_no_extra())
+    return QuadrantBounds(quadrant, (phase,), *reach_rows(problem, quadrant))
 
 
 def tight_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
@@ -199,7 +216,7 @@ def tight_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
             e_lower.append(Affine(np.zeros(2), -k))
             e_upper.append(Affine(toward.row, toward.const + f))
     phase = box_phase("whole motion", lower + e_lower, upper + e_upper)
-    return QuadrantBounds(quadrant, (phase,), *_no_extra())
+    return QuadrantBounds(quadrant, (phase,), *reach_rows(problem, quadrant))
 
 
 def hexagon_reach(problem: Problem, quadrant: Quadrant) -> np.ndarray:
@@ -296,9 +313,7 @@ def phase_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
             M.append(Mv)
             c.append(cv)
     late = _points_phase("late: t >= T, both axes sliding", M, c)
-    A_extra = np.array(D_row)
-    b_extra = reach - D_const
-    return QuadrantBounds(quadrant, (early, late), A_extra, b_extra)
+    return QuadrantBounds(quadrant, (early, late), *reach_rows(problem, quadrant))
 
 
 METHOD_REGISTRY: dict[str, BoundMethod] = {
@@ -318,8 +333,7 @@ METHOD_REGISTRY: dict[str, BoundMethod] = {
         "phase",
         "bounds reaching (near the start) and sliding (acceleration tied to the distance "
         "left, axes progressing together) separately, the worse kept per cable",
-        (*COMMON_ASSUMPTIONS, IDEAL_SLIDING,
-         "set-points within the hexagon reach of the start (no certifiable point is cut)"),
+        (*COMMON_ASSUMPTIONS, IDEAL_SLIDING),
         phase_bounds,
     ),
 }

@@ -18,6 +18,19 @@ and N_i ≥ 0 throughout the motion iff, for every cable i, phase and vertex j,
 
 For the paper's box this is the substitution "each state at its minimum or
 maximum value" that yields Eqs. 36–41.
+
+Tension limits t_min ≤ t_i ≤ t_max (``[certify]``) tighten this.  With
+t_i = m q_i/(6 a z_c) N_i and q_i between its extremes q_i^- and q_i^+ over the
+box of positions the motion can visit (:meth:`QuadrantBounds.position_box`;
+q_i is convex in p, so its maximum is at a corner and its minimum at the
+nearest point of the box), sufficient conditions linear in p are
+
+.. math::
+
+    N_i ≥ τ_i^- = \\frac{6 a z_c\\, t_{min}}{m q_i^-}, \\qquad
+    N_i ≤ τ_i^+ = \\frac{6 a z_c\\, t_{max}}{m q_i^+}
+
+at every vertex.
 """
 
 from __future__ import annotations
@@ -25,8 +38,8 @@ from __future__ import annotations
 import numpy as np
 
 from certify.bounds import QuadrantBounds
-from certify.problem import Problem
-from certify.robot import NORMALS
+from certify.problem import Problem, Robot
+from certify.robot import NORMALS, cable_offsets
 
 
 def numerator_weights(problem: Problem) -> tuple[np.ndarray, float]:
@@ -49,16 +62,53 @@ def numerator_lower_bound(problem: Problem, bounds: QuadrantBounds,
     return worst + const
 
 
+def cable_length_range(robot: Robot, depth: float, lo: np.ndarray,
+                       hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Smallest and largest length of each cable over the x-y box [lo, hi] at ``depth``."""
+    offsets = cable_offsets(robot)
+    near = np.clip(offsets[:, :2], lo, hi)
+    dz2 = (offsets[:, 2] - depth) ** 2
+    q_min = np.sqrt(np.sum((offsets[:, :2] - near) ** 2, axis=1) + dz2)
+    corners = np.array([[lo[0], lo[1]], [lo[0], hi[1]], [hi[0], lo[1]], [hi[0], hi[1]]])
+    d2 = np.sum((offsets[:, None, :2] - corners[None]) ** 2, axis=2)
+    q_max = np.sqrt(np.max(d2, axis=1) + dz2)
+    return q_min, q_max
+
+
+def numerator_limits(problem: Problem, bounds: QuadrantBounds) -> tuple[np.ndarray, np.ndarray]:
+    """(τ^-, τ^+) per cable: the bounds N_i must respect for the tension limits."""
+    limits = problem.tension_limits
+    robot = problem.robot
+    depth = problem.motion.depth
+    q_min, q_max = cable_length_range(robot, depth,
+                                      *bounds.position_box(problem.motion.start_set_point))
+    per_newton = 6 * robot.base_half_edge * depth / robot.mass
+    lower = per_newton * limits.minimum / q_min
+    upper = (np.full(6, np.inf) if limits.maximum is None
+             else per_newton * limits.maximum / q_max)
+    return lower, upper
+
+
 def tension_rows(problem: Problem, bounds: QuadrantBounds) -> tuple[np.ndarray, np.ndarray]:
     """All rows A p ≤ b of the tension conditions of one quadrant (unpruned).
 
-    Row order: phase, then cable, then vertex.
+    Row order: phase, then cable, then vertex; the rows of a maximum tension,
+    when one is set, follow in the same order.
     """
     w, const = numerator_weights(problem)
+    tau_lo, tau_hi = numerator_limits(problem, bounds)
     A_parts, b_parts = [], []
     for phase in bounds.phases:
-        A_parts.append(-np.einsum("ik,vkd->ivd", w, phase.M).reshape(-1, 2))
-        b_parts.append((np.einsum("ik,vk->iv", w, phase.c) + const).reshape(-1))
+        wM = np.einsum("ik,vkd->ivd", w, phase.M)
+        wc = np.einsum("ik,vk->iv", w, phase.c) + const
+        A_parts.append(-wM.reshape(-1, 2))
+        b_parts.append((wc - tau_lo[:, None]).reshape(-1))
+    if problem.tension_limits.maximum is not None:
+        for phase in bounds.phases:
+            wM = np.einsum("ik,vkd->ivd", w, phase.M)
+            wc = np.einsum("ik,vk->iv", w, phase.c) + const
+            A_parts.append(wM.reshape(-1, 2))
+            b_parts.append((tau_hi[:, None] - wc).reshape(-1))
     return np.vstack(A_parts), np.concatenate(b_parts)
 
 

@@ -119,6 +119,23 @@ class Motion:
 
 
 @dataclass(frozen=True)
+class TensionLimits:
+    """Every cable's tension must stay within [minimum, maximum] during the motion (N).
+
+    ``minimum`` > 0 models a pretension below which a cable sags; ``maximum``
+    a winch limit (None: no limit).
+    """
+
+    minimum: float = 0.0
+    maximum: float | None = None
+
+    @property
+    def active(self) -> bool:
+        """Whether the limits ask more than plain positive tension."""
+        return self.minimum > 0 or self.maximum is not None
+
+
+@dataclass(frozen=True)
 class Requirements:
     """What ``certify check`` enforces.  Every field is optional.
 
@@ -164,6 +181,7 @@ class Problem:
     motion: Motion
     method: str = DEFAULT_METHOD
     requirements: Requirements = field(default_factory=Requirements)
+    tension_limits: TensionLimits = field(default_factory=TensionLimits)
     path: str = "<memory>"
     sha256: str = ""
 
@@ -236,8 +254,15 @@ def problem_from_dict(data: dict[str, Any], where: str = "<memory>", sha256: str
         raise fail(where, "motion.start[2]", "> 0 (the start depth z0; z points down)", start[2])
     motion = Motion(kind, start)  # type: ignore[arg-type]
 
-    ce = table(where, "certify", data.get("certify", {}), allowed=("method",))
+    ce = table(where, "certify", data.get("certify", {}),
+               allowed=("method", "min_tension", "max_tension"))
     method = text(where, "certify.method", ce.get("method", DEFAULT_METHOD), choices=METHODS)
+    t_min = number(where, "certify.min_tension", ce.get("min_tension", 0.0), nonnegative=True)
+    t_max = (number(where, "certify.max_tension", ce["max_tension"], positive=True)
+             if "max_tension" in ce else None)
+    if t_max is not None and not t_max > t_min:
+        raise fail(where, "certify.max_tension", f"> certify.min_tension ({t_min:g})", t_max)
+    limits = TensionLimits(t_min, t_max)
 
     rq = table(where, "requirements", data.get("requirements", {}),
                allowed=("region", "min_tension", "disturbance_scale", "reaching_rate", "area"))
@@ -260,6 +285,7 @@ def problem_from_dict(data: dict[str, Any], where: str = "<memory>", sha256: str
             "reaching_rate are judged over a region")
     return Problem(name=name, source=source, robot=robot, controller=controller,
                    disturbance=disturbance, motion=motion, method=method,
+                   tension_limits=limits,
                    requirements=requirements, path=where, sha256=sha256)
 
 

@@ -28,83 +28,102 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from certify.conditions import numerator_weights
+from certify.conditions import cable_length_range, numerator_weights
 from certify.problem import Problem
 from certify.queries._answer import Answer
 from certify.region import CertifiedRegion, certified_region
-from certify.robot import cable_offsets
 from certify.shapes import TaskRegion
 from certify.status import Status
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
 class MarginAnswer(Answer):
-    """The smallest certified tension over ``task`` and the cable attaining it."""
+    """Certified bounds on every cable's tension over ``task``, and the cables attaining
+    them.  ``max_tension`` is given when the problem sets a maximum."""
 
     kind: ClassVar[str] = "margin"
     task: TaskRegion
     min_tension: float | None
     cable: int | None
     per_cable: tuple[float, ...] | None
+    max_tension: float | None = None
+    max_cable: int | None = None
+    limits: tuple[float, float | None] = (0.0, None)
+
+    @property
+    def lower_margin(self) -> float | None:
+        """Certified minimum minus the required minimum (N)."""
+        return None if self.min_tension is None else self.min_tension - self.limits[0]
+
+    @property
+    def upper_margin(self) -> float | None:
+        """Required maximum minus the certified maximum (N), when a maximum is set."""
+        if self.max_tension is None or self.limits[1] is None:
+            return None
+        return self.limits[1] - self.max_tension
 
     def payload(self) -> dict[str, Any]:
         return {"min_tension": self.min_tension, "cable": self.cable,
                 "per_cable": None if self.per_cable is None else list(self.per_cable),
+                "max_tension": self.max_tension, "max_cable": self.max_cable,
+                "tension_limits": {"min": self.limits[0], "max": self.limits[1]},
+                "lower_margin": self.lower_margin, "upper_margin": self.upper_margin,
                 "region_tested": self.task.as_dict()}
 
     def summary(self) -> str:
         if self.min_tension is None:
             return f"margin: {self.status.value}"
-        return (f"every cable's tension ≥ {self.min_tension:.6g} N over {self.task.describe()} "
-                f"(cable {self.cable} is the tightest; {self.status.value})")
-
-
-def _length_range(offsets: np.ndarray, depth: float, lo: np.ndarray,
-                  hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """min and max over the box [lo, hi] (x-y, at depth) of each cable's length."""
-    near = np.clip(offsets[:, :2], lo, hi)
-    dz2 = (offsets[:, 2] - depth) ** 2
-    qmin = np.sqrt(np.sum((offsets[:, :2] - near) ** 2, axis=1) + dz2)
-    corners = np.array([[lo[0], lo[1]], [lo[0], hi[1]], [hi[0], lo[1]], [hi[0], hi[1]]])
-    d = offsets[:, None, :2] - corners[None]
-    qmax = np.sqrt(np.max(np.sum(d**2, axis=2), axis=1) + dz2)
-    return qmin, qmax
+        text = (f"every cable's tension ≥ {self.min_tension:.6g} N over {self.task.describe()} "
+                f"(cable {self.cable} is the tightest)")
+        if self.max_tension is not None:
+            text += f"; ≤ {self.max_tension:.6g} N (cable {self.max_cable})"
+        return f"{text}; {self.status.value}"
 
 
 def margin(region: CertifiedRegion | Problem, task: TaskRegion) -> MarginAnswer:
-    """Certified lower bound (N) on every cable's tension over set-points of ``task``,
-    all admissible disturbances and the whole motion.
+    """Certified bounds (N) on every cable's tension over set-points of ``task``, all
+    admissible disturbances and the whole motion.
 
-    Returns status CERTIFIED when the bound is ≥ 0 (every cable stays in
-    tension), NOT_CERTIFIED when it is negative, or when a method's validity
-    rows exclude part of the task (then no number is given).
+    Returns status CERTIFIED when the bounds respect the problem's tension
+    limits (by default: every cable stays in tension), NOT_CERTIFIED
+    otherwise, or when the task leaves the hexagon reach (then no number is given).
     """
     if isinstance(region, Problem):
         region = certified_region(region)
     problem = region.problem
     robot = problem.robot
     w, const = numerator_weights(problem)
-    offsets = cable_offsets(robot)
     depth = problem.motion.depth
     scale = robot.mass / (6 * robot.base_half_edge * depth)
+    limits = problem.tension_limits
     lower = np.full(6, np.inf)
-    how = ("N_i minimised exactly over the task region's vertices per quadrant and the "
-           "method's state vertices; cable lengths bounded over the box of reachable positions")
+    upper = np.full(6, -np.inf)
+    how = ("N_i bounded exactly over the task region's vertices per quadrant and the "
+           "method's state vertices; cable lengths bounded over the box of visited positions")
     for quadrant, vertices in region.split(task):
         bounds = region.method(problem, quadrant)
-        if len(bounds.b_extra) and np.any(vertices @ bounds.A_extra.T > bounds.b_extra + 1e-12):
+        if np.any(vertices @ bounds.A_extra.T > bounds.b_extra + 1e-12):
             return MarginAnswer(status=Status.NOT_CERTIFIED, region=region, how=how, task=task,
-                                min_tension=None, cable=None, per_cable=None)
+                                min_tension=None, cable=None, per_cable=None,
+                                limits=(limits.minimum, limits.maximum))
         for phase in bounds.phases:
             states = phase.vertices_at(vertices).reshape(-1, 4)
-            n_min = (states @ w.T).min(axis=0) + const
-            qmin, qmax = _length_range(offsets, depth, states[:, :2].min(axis=0),
-                                       states[:, :2].max(axis=0))
-            t_min = scale * np.where(n_min >= 0, qmin, qmax) * n_min
-            lower = np.minimum(lower, t_min)
+            n = states @ w.T + const
+            n_min, n_max = n.min(axis=0), n.max(axis=0)
+            q_min, q_max = cable_length_range(robot, depth, states[:, :2].min(axis=0),
+                                              states[:, :2].max(axis=0))
+            lower = np.minimum(lower, scale * np.where(n_min >= 0, q_min, q_max) * n_min)
+            upper = np.maximum(upper, scale * np.where(n_max >= 0, q_max, q_min) * n_max)
     cable = int(np.argmin(lower))
     value = float(lower[cable])
+    ok = value >= limits.minimum
+    max_value = max_cable = None
+    if limits.maximum is not None:
+        max_cable = int(np.argmax(upper)) + 1
+        max_value = float(upper[max_cable - 1])
+        ok = ok and max_value <= limits.maximum
     return MarginAnswer(
-        status=Status.CERTIFIED if value >= 0 else Status.NOT_CERTIFIED, region=region,
+        status=Status.CERTIFIED if ok else Status.NOT_CERTIFIED, region=region,
         how=how, task=task, min_tension=value, cable=cable + 1,
-        per_cable=tuple(float(t) for t in lower))
+        per_cable=tuple(float(t) for t in lower), max_tension=max_value, max_cable=max_cable,
+        limits=(limits.minimum, limits.maximum))
