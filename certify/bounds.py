@@ -38,10 +38,11 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from certify.errors import ProblemError
 from certify.problem import Problem
 
 Quadrant = tuple[int, int]
@@ -99,12 +100,16 @@ class QuadrantBounds:
     A_extra: np.ndarray
     b_extra: np.ndarray
     reach: np.ndarray
+    overshoot: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    undershoot: np.ndarray = field(default_factory=lambda: np.zeros(2))
 
     def position_box(self, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The box [lo, hi] holding every position visited (no overshoot) on the way
-        to any set-point these rows allow."""
-        far = start + np.asarray(self.quadrant) * self.reach
-        return np.minimum(start, far), np.maximum(start, far)
+        """The box [lo, hi] holding every position visited on the way to any set-point
+        these rows allow (with the switching semantics' overshoot)."""
+        sigma = np.asarray(self.quadrant, dtype=float)
+        near = start - sigma * self.undershoot
+        far = start + sigma * (self.reach + self.overshoot)
+        return np.minimum(near, far), np.maximum(near, far)
 
 
 @dataclass(frozen=True)
@@ -179,6 +184,11 @@ def paper_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
     ẍ ∈ [λ² (x_0 − x_d), 2F/m + η] for σ = +1, [−(2F/m + η), λ² (x_0 − x_d)] for
     σ = −1, and e = ẍ − d/m ∈ [ẍ_lo − F/m, ẍ_hi + F/m].
     """
+    if problem.switching.kind != "ideal":
+        raise ProblemError(
+            f"{problem.path}: certify.method 'paper' assumes ideal sliding (the seed's "
+            f"Section III.B); use 'tight' or 'phase' with switching = "
+            f"{problem.switching.kind!r}")
     lower, upper = [], []
     e_lower, e_upper = [], []
     for axis, sigma in enumerate(quadrant):
@@ -198,25 +208,143 @@ def paper_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
     return QuadrantBounds(quadrant, (phase,), *reach_rows(problem, quadrant))
 
 
+@dataclass(frozen=True)
+class Band:
+    """How far one axis strays from ideal sliding under the switching semantics.
+
+    With D = σ(x_d − x_0), r = σ(x_d − x) the distance left and σ the direction of
+    motion, every method's ideal-sliding facts widen to
+
+    - positions: σ(x − x_0) ∈ [−undershoot, D + overshoot];
+    - speed: σẋ ≤ λ D + speed;
+    - force per unit mass: σe ∈ [−λ²D − F/m − e_low, k + e_high];
+    - once every axis is near its surface (the late window): σe = −λ² r + β with
+      β ∈ [beta_low, beta_high], and r = ρ D e^{−λt} + ε with ε ∈ [eps_low, eps_high];
+    - the surface (or the layer) is reached at a rate of at least ``rate``.
+
+    Derivations, per semantics (f = F/m, k = f + η):
+
+    *ideal*: all zero, β ∈ [−f, f], rate η.
+
+    *boundary layer* φ: outside the layer (s < −φ) σṡ = k + σd/m ≥ η; inside,
+    ṡ = −(k/φ)s + d/m keeps s ∈ [−φ, s̄], s̄ = φ f/k.  Then ṙ = −λ r − s gives
+    −s̄/λ ≤ r ≤ D, and e = −λ² r − (λ + k/φ)s, so σe ∈ [−λ²D − λs̄ − f,
+    k + λ(φ + s̄)], β ∈ [−λs̄ − f, λφ + k], ε ∈ [−s̄/λ, s̄/λ + φ²/k] (the
+    transient in the layer decays at rate k/φ).
+
+    *sampled* T: over one sample, λ|ẋ(t) − ẋ(t_k)| ≤ ε_T = λT(λV + k + f) with
+    V ≥ |ẋ|, so σṡ ≥ η − ε_T before the first crossing of s = 0 and afterwards
+    |s| ≤ s_T = (k + f + ε_T) T.  Solving with V = λD̄ + s_T,
+    s_T = [(k + f)T(1 + λT) + λ³T²D̄] / (1 − λ²T²).  Then |r| overshoots by at most
+    s_T/λ either way, e = −λẋ(t_k) − k sgn s(t_k) gives
+    σe ∈ [−λ²D − 2λs_T − k, k + 2λs_T], β ∈ ±(λs_T + k + λ²VT) and
+    ε ∈ [−s_T/λ − 2 s_T T̄, 2 s_T/λ].
+    """
+
+    overshoot: float = 0.0
+    undershoot: float = 0.0
+    speed: float = 0.0
+    e_low: float = 0.0
+    e_high: float = 0.0
+    beta_low: float = 0.0
+    beta_high: float = 0.0
+    eps_low: float = 0.0
+    eps_high: float = 0.0
+    rate: float = 0.0
+
+
+def axis_band(problem: Problem, axis: int, reach: float, t_bar: float | None = None) -> Band:
+    """The :class:`Band` of one horizontal axis for the problem's switching semantics.
+
+    ``reach`` bounds D on this axis; ``t_bar`` (the late window's start) is only
+    needed for the sampled semantics' ε.
+    """
+    _, lam, eta, f, k = _axis_terms(problem, axis)
+    sw = problem.switching
+    if sw.kind == "ideal":
+        return Band(beta_low=-f, beta_high=f, rate=eta)
+    if sw.kind == "boundary_layer":
+        phi = float(sw.layer_width)  # type: ignore[arg-type]
+        s_bar = phi * f / k
+        return Band(overshoot=s_bar / lam, speed=s_bar, e_low=lam * s_bar,
+                    e_high=lam * (phi + s_bar), beta_low=-lam * s_bar - f,
+                    beta_high=lam * phi + k, eps_low=-s_bar / lam,
+                    eps_high=s_bar / lam + phi**2 / k, rate=eta)
+    T = float(sw.sample_time)  # type: ignore[arg-type]
+    if not lam * T < 1:
+        raise ProblemError(f"{problem.path}: certify.sample_time must be < 1/lambda = "
+                           f"{1 / lam:g} s for a sound bound, got {T:g}")
+    s_T = ((k + f) * T * (1 + lam * T) + lam**3 * T**2 * reach) / (1 - lam**2 * T**2)
+    V = lam * reach + s_T
+    eps_rate = lam * T * (lam * V + k + f)
+    if not eta > eps_rate:
+        raise ProblemError(
+            f"{problem.path}: certify.sample_time must be short enough that eta exceeds the "
+            f"sampling error {eps_rate:.3g} on axis {'xy'[axis]} (got T = {T:g} s)")
+    tb = 0.0 if t_bar is None else t_bar
+    beta = lam * s_T + k + lam**2 * V * T
+    return Band(overshoot=s_T / lam, undershoot=s_T / lam, speed=2 * s_T,
+                e_low=2 * lam * s_T + eta, e_high=2 * lam * s_T, beta_low=-beta,
+                beta_high=beta, eps_low=-s_T / lam - 2 * s_T * tb, eps_high=2 * s_T / lam,
+                rate=eta - eps_rate)
+
+
+def _bands(problem: Problem, quadrant: Quadrant) -> tuple[np.ndarray, list[Band], float]:
+    """(reach, per-axis bands, T̄): T̄ = max_j λ_j D̄_j / rate_j bounds every axis's
+    time to reach its surface (or layer)."""
+    reach = hexagon_reach(problem, quadrant)
+    first = [axis_band(problem, j, float(reach[j])) for j in range(2)]
+    lam = np.array([problem.controller.surface_slope[j] for j in range(2)])
+    t_bar = float(np.max(lam * reach / np.array([b.rate for b in first])))
+    bands = [axis_band(problem, j, float(reach[j]), t_bar) for j in range(2)]
+    return reach, bands, t_bar
+
+
+def _oriented(sigma: float, lo: Affine, hi: Affine) -> tuple[Affine, Affine]:
+    """Map an interval of σ·v back to an interval of v."""
+    a = Affine(sigma * lo.row, sigma * lo.const)
+    b = Affine(sigma * hi.row, sigma * hi.const)
+    return (a, b) if sigma > 0 else (b, a)
+
+
+def _distance(problem: Problem, quadrant: Quadrant, axis: int) -> Affine:
+    """D_j = σ_j (x_{d,j} − x_{0,j}) as an affine function of the set-point."""
+    sigma = quadrant[axis]
+    return Affine(_unit(axis, sigma), -sigma * problem.motion.start[axis])
+
+
+def _bounded(problem: Problem, quadrant: Quadrant, phases: tuple[Phase, ...],
+             reach: np.ndarray, bands: list[Band]) -> QuadrantBounds:
+    A, b, _ = reach_rows(problem, quadrant)
+    return QuadrantBounds(quadrant, phases, A, b, reach,
+                          overshoot=np.array([bd.overshoot for bd in bands]),
+                          undershoot=np.array([bd.undershoot for bd in bands]))
+
+
 def tight_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
     """Bounds on what the cables carry, e = −λẋ − k sgn(s) (reaching) or
-    −λẋ − d/m (ideal sliding): σe ∈ [−λ²|D| − F/m, k]."""
+    −λẋ − d/m (ideal sliding): σe ∈ [−λ²D − F/m, k], widened by the switching
+    semantics' :class:`Band`; positions σ(x − x_0) ∈ [−undershoot, D + overshoot]."""
+    reach, bands, _ = _bands(problem, quadrant)
     lower, upper = [], []
     e_lower, e_upper = [], []
-    for axis, sigma in enumerate(quadrant):
-        x0, lam, _, f, k = _axis_terms(problem, axis)
-        lo, hi = _position_interval(problem, axis, sigma)
-        lower.append(lo)
-        upper.append(hi)
-        toward = Affine(_unit(axis, -lam**2), lam**2 * x0)      # λ²(x_0 − x_d) = −σλ²|D|
-        if sigma > 0:
-            e_lower.append(Affine(toward.row, toward.const - f))
-            e_upper.append(Affine(np.zeros(2), k))
-        else:
-            e_lower.append(Affine(np.zeros(2), -k))
-            e_upper.append(Affine(toward.row, toward.const + f))
+    for j, sigma in enumerate(quadrant):
+        _, lam, _, f, k = _axis_terms(problem, j)
+        band = bands[j]
+        D = _distance(problem, quadrant, j)
+        x0 = problem.motion.start[j]
+        u_lo = Affine(np.zeros(2), -band.undershoot)
+        u_hi = Affine(D.row, D.const + band.overshoot)
+        lo, hi = _oriented(sigma, u_lo, u_hi)
+        lower.append(Affine(lo.row, lo.const + x0))
+        upper.append(Affine(hi.row, hi.const + x0))
+        se_lo = Affine(-lam**2 * D.row, -lam**2 * D.const - f - band.e_low)
+        se_hi = Affine(np.zeros(2), k + band.e_high)
+        lo, hi = _oriented(sigma, se_lo, se_hi)
+        e_lower.append(lo)
+        e_upper.append(hi)
     phase = box_phase("whole motion", lower + e_lower, upper + e_upper)
-    return QuadrantBounds(quadrant, (phase,), *reach_rows(problem, quadrant))
+    return _bounded(problem, quadrant, (phase,), reach, bands)
 
 
 def hexagon_reach(problem: Problem, quadrant: Quadrant) -> np.ndarray:
@@ -240,80 +368,85 @@ def _points_phase(name: str, M: list[np.ndarray], c: list[np.ndarray]) -> Phase:
     return Phase(name, np.array(M), np.array(c))
 
 
+def _points_phase(name: str, M: list[np.ndarray], c: list[np.ndarray]) -> Phase:
+    return Phase(name, np.array(M), np.array(c))
+
+
 def phase_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
-    """Reaching and sliding bounded apart, each soundly (ideal sliding).
+    """Reaching and sliding bounded apart, each soundly.
 
     Per axis j, let D_j = σ_j (x_{d,j} − x_{0,j}) ≤ D̄_j (the hexagon reach,
     added as a row), u_j = σ_j (x_j − x_{0,j}) the progress and r_j = D_j − u_j
-    the distance left.  While reaching σṡ ∈ [η, η + 2F/m], so reaching ends by
-    t_s ≤ λ D_j/η_j ≤ T̄ = max_j λ_j D̄_j/η_j, and throughout σẋ ≤ λ_j D_j.
+    the distance left.  While reaching σṡ ≥ rate (η in ideal sliding) from
+    s_0 = −λ D_j, so every axis is on its surface (or in its layer) by
+    T̄ = max_j λ_j D̄_j / rate_j, and throughout σẋ ≤ λ_j D_j (+ the band's speed).
 
-    *Early* (t ≤ T̄): u_j ∈ [0, λ_j T̄ D_j] and σ e_j ∈ [−λ² D_j − F/m, k_j]
-    (reaching: σe = k − λσẋ; sliding: σe = −λ² r − σd/m).
+    *Early* (t ≤ T̄): u_j ∈ [−undershoot, (λ_j D_j + speed) T̄] and σ e_j in
+    the interval of :func:`tight_bounds`.
 
-    *Late* (t ≥ T̄, both axes in ideal sliding): σ e_j = −λ_j² r_j − σ d_j/m and
-    r_j(t) = ρ_j D_j e^{−λ_j t} with ρ_j ∈ [1 − λ_j T̄, e^{λ_j T̄}] (reaching moved
-    the axis at most λ T̄ D_j, at a time t_s ≤ T̄).  With one λ on both axes
-    the fractions φ_j = r_j/D_j therefore share the factor e^{−λt} and lie in
-    the wedge {φ ∈ [0, 1]² : φ_y ≤ κ φ_x, φ_x ≤ κ φ_y}, κ = ρ_hi/ρ_lo, whose
-    vertices are (0, 0), (1, 1/κ), (1/κ, 1), (1, 1); with different λ's, in
+    *Late* (t ≥ T̄, every axis near its surface): σ e_j = −λ_j² r_j + β_j and
+    r_j(t) = ρ_j D_j e^{−λ_j t} + ε_j with ρ_j ∈ [1 − λ_j T̄, e^{λ_j T̄}] (the
+    reaching phase moved the axis at most λ_j T̄ D_j, at a time ≤ T̄), β and ε
+    from the :class:`Band` (ideal sliding: β = −σ d/m, ε = 0).  With one λ on
+    both axes the fractions φ_j = ρ_j e^{−λt} share the factor e^{−λt} and lie
+    in the wedge {φ ∈ [0, 1]² : φ_y ≤ κ φ_x, φ_x ≤ κ φ_y}, κ = ρ_hi/ρ_lo, with
+    vertices (0, 0), (1, 1/κ), (1/κ, 1), (1, 1); with different λ's, in
     [0, 1]².  The late states are the vertices of that set times the corners
-    of the disturbance box, all affine in the set-point.
+    of the β and ε boxes, all affine in the set-point: the position term is
+    evaluated along the path from start to set-point, not at the corners of
+    the box of positions.
     """
     sigma = np.asarray(quadrant, dtype=float)
-    start = problem.motion.start_set_point
-    reach = hexagon_reach(problem, quadrant)
+    reach, bands, t_bar = _bands(problem, quadrant)
     terms = [_axis_terms(problem, j) for j in range(2)]
     lam = np.array([t[1] for t in terms])
-    eta = np.array([t[2] for t in terms])
     f = np.array([t[3] for t in terms])
     k = np.array([t[4] for t in terms])
-    t_bar = float(np.max(lam * reach / eta))
-    # D_j = σ_j p_j − σ_j x0_j as (row, const).
-    D_row = [_unit(j, sigma[j]) for j in range(2)]
-    D_const = -sigma * start
+    dist = [_distance(problem, quadrant, j) for j in range(2)]
 
-    # Early window: a box in (u, σe) per axis, mapped back to (x, e).
     lower, upper = [], []
     e_lower, e_upper = [], []
     for j in range(2):
-        u_hi = Affine(lam[j] * t_bar * D_row[j], lam[j] * t_bar * D_const[j])
-        se_lo = Affine(-lam[j] ** 2 * D_row[j], -lam[j] ** 2 * D_const[j] - f[j])
-        se_hi = Affine(np.zeros(2), k[j])
-        x_a = Affine(np.zeros(2), start[j])                                  # u = 0
-        x_b = Affine(sigma[j] * u_hi.row, start[j] + sigma[j] * u_hi.const)  # u = u_hi
-        e_a = Affine(sigma[j] * se_lo.row, sigma[j] * se_lo.const)
-        e_b = Affine(sigma[j] * se_hi.row, sigma[j] * se_hi.const)
-        lo_x, hi_x = (x_a, x_b) if sigma[j] > 0 else (x_b, x_a)
-        lo_e, hi_e = (e_a, e_b) if sigma[j] > 0 else (e_b, e_a)
-        lower.append(lo_x)
-        upper.append(hi_x)
-        e_lower.append(lo_e)
-        e_upper.append(hi_e)
+        band, D, x0 = bands[j], dist[j], problem.motion.start[j]
+        u_lo = Affine(np.zeros(2), -band.undershoot)
+        u_hi = Affine(lam[j] * t_bar * D.row,
+                      lam[j] * t_bar * D.const + band.speed * t_bar)
+        lo, hi = _oriented(sigma[j], u_lo, u_hi)
+        lower.append(Affine(lo.row, lo.const + x0))
+        upper.append(Affine(hi.row, hi.const + x0))
+        se_lo = Affine(-lam[j] ** 2 * D.row, -lam[j] ** 2 * D.const - f[j] - band.e_low)
+        se_hi = Affine(np.zeros(2), k[j] + band.e_high)
+        lo, hi = _oriented(sigma[j], se_lo, se_hi)
+        e_lower.append(lo)
+        e_upper.append(hi)
     early = box_phase("early: t <= T", lower + e_lower, upper + e_upper)
 
-    # Late window: fractions φ left, disturbance corners w.
     rho_lo = 1.0 - lam * t_bar
     if np.isclose(lam[0], lam[1], rtol=1e-12) and np.all(rho_lo > 0):
         kappa = float(np.max(np.exp(lam * t_bar) / rho_lo))
         fractions = [(0.0, 0.0), (1.0, 1.0 / kappa), (1.0 / kappa, 1.0), (1.0, 1.0)]
     else:
         fractions = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+    offsets = [sorted({bd.eps_low, bd.eps_high}) for bd in bands]
+    betas = [sorted({bd.beta_low, bd.beta_high}) for bd in bands]
     M, c = [], []
     for phi in fractions:
-        for w in itertools.product(*[(-fj, fj) for fj in f]):
-            Mv = np.zeros((4, 2))
-            cv = np.zeros(4)
-            for j in range(2):
-                # x_j = x_{d,j} − σ_j φ_j D_j ;  e_j = σ_j (−λ_j² φ_j D_j + w_j)
-                Mv[j] = _unit(j) - sigma[j] * phi[j] * D_row[j]
-                cv[j] = -sigma[j] * phi[j] * D_const[j]
-                Mv[2 + j] = -sigma[j] * lam[j] ** 2 * phi[j] * D_row[j]
-                cv[2 + j] = sigma[j] * (-lam[j] ** 2 * phi[j] * D_const[j] + w[j])
-            M.append(Mv)
-            c.append(cv)
-    late = _points_phase("late: t >= T, both axes sliding", M, c)
-    return QuadrantBounds(quadrant, (early, late), *reach_rows(problem, quadrant))
+        for eps in itertools.product(*offsets):
+            for beta in itertools.product(*betas):
+                Mv = np.zeros((4, 2))
+                cv = np.zeros(4)
+                for j in range(2):
+                    D = dist[j]
+                    # r_j = φ_j D_j + ε_j;  x_j = x_{d,j} − σ_j r_j;  e_j = σ_j(−λ² r_j + β_j)
+                    r_row, r_const = phi[j] * D.row, phi[j] * D.const + eps[j]
+                    Mv[j] = _unit(j) - sigma[j] * r_row
+                    cv[j] = -sigma[j] * r_const
+                    Mv[2 + j] = -sigma[j] * lam[j] ** 2 * r_row
+                    cv[2 + j] = sigma[j] * (-lam[j] ** 2 * r_const + beta[j])
+                M.append(Mv)
+                c.append(cv)
+    late = _points_phase("late: t >= T, every axis near its surface", M, c)
+    return _bounded(problem, quadrant, (early, late), reach, bands)
 
 
 METHOD_REGISTRY: dict[str, BoundMethod] = {
@@ -326,14 +459,14 @@ METHOD_REGISTRY: dict[str, BoundMethod] = {
     "tight": BoundMethod(
         "tight",
         "bounds the force the cables carry, e = ẍ − d/m, not ẍ and d separately",
-        (*COMMON_ASSUMPTIONS, IDEAL_SLIDING),
+        COMMON_ASSUMPTIONS,
         tight_bounds,
     ),
     "phase": BoundMethod(
         "phase",
         "bounds reaching (near the start) and sliding (acceleration tied to the distance "
         "left, axes progressing together) separately, the worse kept per cable",
-        (*COMMON_ASSUMPTIONS, IDEAL_SLIDING),
+        COMMON_ASSUMPTIONS,
         phase_bounds,
     ),
 }

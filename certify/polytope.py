@@ -71,18 +71,15 @@ class Polytope:
     def vertices(self) -> np.ndarray:
         """The vertices, counter-clockwise, as (v, 2); empty (0, 2) if the set is empty.
 
-        Every pair of boundary lines is intersected and the feasible intersections
-        kept; for a bounded set these are exactly its vertices.
+        A bounded set is clipped out of a large square one half-plane at a time
+        (Sutherland–Hodgman), each new vertex then polished to the exact
+        intersection of the two rows tight at it; an unbounded one (or a
+        bounded one reaching the square) falls back to intersecting every pair
+        of boundary lines and keeping the feasible points.
         """
-        A, b = self.A, self.b
-        i, j = np.triu_indices(len(b), k=1)
-        det = A[i, 0] * A[j, 1] - A[i, 1] * A[j, 0]
-        ok = np.abs(det) > 1e-12
-        i, j, det = i[ok], j[ok], det[ok]
-        x = (b[i] * A[j, 1] - b[j] * A[i, 1]) / det
-        y = (A[i, 0] * b[j] - A[j, 0] * b[i]) / det
-        pts = np.column_stack([x, y])
-        pts = pts[self.contains(pts, tol=1e-9 * (1 + np.abs(pts).max(initial=0.0)))]
+        pts = _clip(self.A, self.b) if self.is_bounded else None
+        if pts is None:
+            pts = _pairwise_vertices(self.A, self.b)
         if len(pts) == 0:
             return np.zeros((0, 2))
         pts = _unique_points(pts)
@@ -131,6 +128,73 @@ class Polytope:
         _, first = np.unique(np.round(rows, 10), axis=0, return_index=True)
         idx = idx[np.sort(first)]
         return Polytope.from_rows(self.A[idx], self.b[idx])
+
+
+#: Half-width of the square bounded polytopes are clipped from (m).
+_CLIP_BOX = 1e4
+
+
+def _pairwise_vertices(A: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Feasible intersections of every pair of boundary lines."""
+    i, j = np.triu_indices(len(b), k=1)
+    det = A[i, 0] * A[j, 1] - A[i, 1] * A[j, 0]
+    ok = np.abs(det) > 1e-12
+    i, j, det = i[ok], j[ok], det[ok]
+    x = (b[i] * A[j, 1] - b[j] * A[i, 1]) / det
+    y = (A[i, 0] * b[j] - A[j, 0] * b[i]) / det
+    pts = np.column_stack([x, y])
+    keep = np.zeros(len(pts), dtype=bool)
+    # The tolerance scales with each point's own size, not the largest point's.
+    tol = 1e-9 * (1 + np.abs(pts).max(axis=1, initial=0.0))
+    for start in range(0, len(pts), 4096):
+        chunk = pts[start:start + 4096]
+        keep[start:start + 4096] = np.all(chunk @ A.T - b <= tol[start:start + 4096, None],
+                                          axis=1)
+    return pts[keep]
+
+
+def _clip(A: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+    """Clip a square by each half-plane; None when the result reaches the square."""
+    R = _CLIP_BOX
+    poly = np.array([[-R, -R], [R, -R], [R, R], [-R, R]])
+    for a, beta in zip(A, b, strict=True):
+        d = poly @ a - beta
+        inside = d <= 0
+        if inside.all():
+            continue
+        if not inside.any():
+            return np.zeros((0, 2))
+        d_next = np.roll(d, -1)
+        nxt = np.roll(poly, -1, axis=0)
+        out = []
+        for k in range(len(poly)):
+            if inside[k]:
+                out.append(poly[k])
+            if (d[k] < 0 < d_next[k]) or (d[k] > 0 > d_next[k]):
+                t = d[k] / (d[k] - d_next[k])
+                out.append(poly[k] + t * (nxt[k] - poly[k]))
+        poly = np.array(out)
+    if np.any(np.abs(poly) >= 0.5 * R) or shoelace(poly) <= 1e-18:
+        # Reaching the square, or degenerate (a segment or a point): clipping
+        # loses vertices there, the pairwise intersection does not.
+        return None
+    return _polish(A, b, poly)
+
+
+def _polish(A: np.ndarray, b: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Move each vertex to the intersection of the two rows tightest at it, when
+    that intersection is feasible, so vertices are exact to rounding."""
+    out = pts.copy()
+    slack = np.abs(pts @ A.T - b)
+    for n, row in enumerate(slack):
+        i, j = np.argsort(row)[:2]
+        M = np.array([A[i], A[j]])
+        if abs(np.linalg.det(M)) < 1e-12:
+            continue
+        p = np.linalg.solve(M, np.array([b[i], b[j]]))
+        if np.all(A @ p - b <= 1e-9 * (1 + np.abs(p).max())):
+            out[n] = p
+    return out
 
 
 def _unique_points(pts: np.ndarray, tol: float = 1e-10) -> np.ndarray:

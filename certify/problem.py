@@ -118,6 +118,39 @@ class Motion:
         return self.start[2]
 
 
+#: How the switching term sgn(s) of Eq. 15 is realised.
+SWITCHING = ("ideal", "boundary_layer", "sampled")
+
+
+@dataclass(frozen=True)
+class Switching:
+    """The semantics of the switching term, which the bounds must cover.
+
+    Attributes
+    ----------
+    kind : str
+        ``"ideal"``: ideal sliding, the equivalent control on s = 0 (the paper's
+        assumption); ``"boundary_layer"``: sgn(s) replaced by sat(s/φ);
+        ``"sampled"``: the law computed every ``sample_time`` seconds and held
+        (zero-order hold), which chatters about s = 0.
+    layer_width : float or None
+        φ (m/s) for ``"boundary_layer"``.
+    sample_time : float or None
+        T (s) for ``"sampled"``.
+    """
+
+    kind: str = "ideal"
+    layer_width: float | None = None
+    sample_time: float | None = None
+
+    def describe(self) -> str:
+        if self.kind == "boundary_layer":
+            return f"boundary layer sat(s/φ), φ = {self.layer_width:g} m/s"
+        if self.kind == "sampled":
+            return f"sampled switching, zero-order hold, T = {self.sample_time:g} s (chatters)"
+        return "ideal sliding: equivalent control on s = 0 (no chattering)"
+
+
 @dataclass(frozen=True)
 class TensionLimits:
     """Every cable's tension must stay within [minimum, maximum] during the motion (N).
@@ -182,6 +215,7 @@ class Problem:
     method: str = DEFAULT_METHOD
     requirements: Requirements = field(default_factory=Requirements)
     tension_limits: TensionLimits = field(default_factory=TensionLimits)
+    switching: Switching = field(default_factory=Switching)
     path: str = "<memory>"
     sha256: str = ""
 
@@ -192,6 +226,10 @@ class Problem:
             raise ProblemError(f"{self.path}: method must be one of {listed}, got {method!r}")
         return replace(self, method=method)
 
+    def with_switching(self, switching: Switching) -> Problem:
+        """The same problem under other switching semantics."""
+        return replace(self, switching=switching)
+
     def with_reaching_rate(self, eta: float) -> Problem:
         """The same problem with η = ``eta`` (> 0, finite) on every axis."""
         value = number(self.path, "controller.eta", eta, positive=True)
@@ -201,6 +239,24 @@ class Problem:
         """The same problem with disturbance force bounds ``force`` (three, each ≥ 0)."""
         bound = vector(self.path, "disturbance.force", list(force), 3, nonnegative=True)
         return replace(self, disturbance=Disturbance(bound))  # type: ignore[arg-type]
+
+
+def read_switching(where: str, ce: dict[str, Any]) -> Switching:
+    """``[certify] switching``, with the width or sample time it needs."""
+    kind = text(where, "certify.switching", ce.get("switching", "ideal"), choices=SWITCHING)
+    needs = {"boundary_layer": "layer_width", "sampled": "sample_time"}
+    for other_kind, key in needs.items():
+        if key in ce and kind != other_kind:
+            raise fail(where, f"certify.{key}", f"absent unless switching = {other_kind!r}",
+                       ce[key])
+    if kind in needs and needs[kind] not in ce:
+        raise ProblemError(f"{where}: certify.{needs[kind]} is missing; switching = "
+                           f"{kind!r} needs it")
+    width = (number(where, "certify.layer_width", ce["layer_width"], positive=True)
+             if "layer_width" in ce else None)
+    period = (number(where, "certify.sample_time", ce["sample_time"], positive=True)
+              if "sample_time" in ce else None)
+    return Switching(kind, width, period)
 
 
 _TOP = ("name", "source", "description", "robot", "controller", "disturbance", "motion",
@@ -255,7 +311,8 @@ def problem_from_dict(data: dict[str, Any], where: str = "<memory>", sha256: str
     motion = Motion(kind, start)  # type: ignore[arg-type]
 
     ce = table(where, "certify", data.get("certify", {}),
-               allowed=("method", "min_tension", "max_tension"))
+               allowed=("method", "min_tension", "max_tension", "switching", "layer_width",
+                        "sample_time"))
     method = text(where, "certify.method", ce.get("method", DEFAULT_METHOD), choices=METHODS)
     t_min = number(where, "certify.min_tension", ce.get("min_tension", 0.0), nonnegative=True)
     t_max = (number(where, "certify.max_tension", ce["max_tension"], positive=True)
@@ -263,6 +320,7 @@ def problem_from_dict(data: dict[str, Any], where: str = "<memory>", sha256: str
     if t_max is not None and not t_max > t_min:
         raise fail(where, "certify.max_tension", f"> certify.min_tension ({t_min:g})", t_max)
     limits = TensionLimits(t_min, t_max)
+    switching = read_switching(where, ce)
 
     rq = table(where, "requirements", data.get("requirements", {}),
                allowed=("region", "min_tension", "disturbance_scale", "reaching_rate", "area"))
@@ -285,7 +343,7 @@ def problem_from_dict(data: dict[str, Any], where: str = "<memory>", sha256: str
             "reaching_rate are judged over a region")
     return Problem(name=name, source=source, robot=robot, controller=controller,
                    disturbance=disturbance, motion=motion, method=method,
-                   tension_limits=limits,
+                   tension_limits=limits, switching=switching,
                    requirements=requirements, path=where, sha256=sha256)
 
 

@@ -84,7 +84,11 @@ class CertifiedRegion:
 
     @property
     def assumptions(self) -> tuple[str, ...]:
-        return self.method.assumptions
+        """The method's assumptions and the switching semantics its bounds cover."""
+        switching = self.problem.switching.describe()
+        if switching in self.method.assumptions:
+            return self.method.assumptions
+        return (*self.method.assumptions, switching)
 
     @cached_property
     def status(self) -> Status:

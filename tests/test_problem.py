@@ -46,7 +46,7 @@ ALLOWED = {
     "controller": "lambda, eta",
     "disturbance": "force",
     "motion": "kind, start",
-    "certify": "method, min_tension, max_tension",
+    "certify": "method, min_tension, max_tension, switching, layer_width, sample_time",
     "requirements": "region, min_tension, disturbance_scale, reaching_rate, area",
     "requirements.region": "box, polygon",
 }
