@@ -52,13 +52,16 @@ QUADRANTS: tuple[Quadrant, ...] = ((1, 1), (-1, 1), (-1, -1), (1, -1))
 COMMON_ASSUMPTIONS: tuple[str, ...] = (
     "orientation held at zero (ψ = θ = φ = 0) from start to set-point",
     "start at rest at the problem's start point",
-    "motion at the fixed start depth z_c (x-y motion, d_z = 0)",
+    "x-y motion holding the start depth z_c (the z axis on its sliding surface)",
     "sliding-mode law of Eq. 15 with k_i = f_i/M_ii + η_i",
     "|d_j| ≤ f_j for all time",
     "set-points within the hexagon {n_i·p + a ≥ 0} reach of the start (cuts nothing "
     "certifiable)",
 )
 IDEAL_SLIDING = "ideal sliding: equivalent control on s = 0 (no chattering)"
+
+#: The state components every phase describes, in order.
+STATE = ("x", "y", "z", "e_x", "e_y", "G")
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,9 +72,11 @@ class Phase:
     ----------
     name : str
         E.g. ``"whole motion"``.
-    M : ndarray, shape (V, 4, 2)
-    c : ndarray, shape (V, 4)
-        The phase's states lie in conv{M_j p + c_j}; state order (x, y, e_x, e_y).
+    M : ndarray, shape (V, 6, d)
+    c : ndarray, shape (V, 6)
+        The phase's states lie in conv{M_j p + c_j}, in the order of
+        :data:`STATE`: position (x, y, z), horizontal force per unit mass
+        (e_x, e_y) and vertical G = g − z̈ + d_z/m; d is the set-point's dimension.
     """
 
     name: str
@@ -79,7 +84,7 @@ class Phase:
     c: np.ndarray
 
     def vertices_at(self, set_points: np.ndarray) -> np.ndarray:
-        """States v_j(p) for set-points (n, 2): shape (n, V, 4)."""
+        """States v_j(p) for set-points (n, d): shape (n, V, 6)."""
         p = np.atleast_2d(set_points)
         return np.einsum("vkd,nd->nvk", self.M, p) + self.c[None]
 
@@ -103,13 +108,21 @@ class QuadrantBounds:
     overshoot: np.ndarray = field(default_factory=lambda: np.zeros(2))
     undershoot: np.ndarray = field(default_factory=lambda: np.zeros(2))
 
+    depth_range: tuple[float, float] | None = None
+
     def position_box(self, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The box [lo, hi] holding every position visited on the way to any set-point
-        these rows allow (with the switching semantics' overshoot)."""
+        """The box [lo, hi] in (x, y, z) holding every position visited on the way to
+        any set-point these rows allow (with the switching semantics' overshoot).
+
+        ``start`` is the 3-D start; the depth stays at z_0 unless ``depth_range``
+        says otherwise.
+        """
         sigma = np.asarray(self.quadrant, dtype=float)
-        near = start - sigma * self.undershoot
-        far = start + sigma * (self.reach + self.overshoot)
-        return np.minimum(near, far), np.maximum(near, far)
+        near = start[:2] - sigma * self.undershoot
+        far = start[:2] + sigma * (self.reach + self.overshoot)
+        z_lo, z_hi = self.depth_range or (start[2], start[2])
+        return (np.append(np.minimum(near, far), z_lo),
+                np.append(np.maximum(near, far), z_hi))
 
 
 @dataclass(frozen=True)
@@ -134,7 +147,7 @@ class Affine:
 
 
 def _axis_terms(problem: Problem, axis: int) -> tuple[float, float, float, float, float]:
-    """(x_0, λ, η, F/m, k) of one horizontal axis."""
+    """(x_0, λ, η, F/m, k) of one translational axis (0, 1, 2 = x, y, z)."""
     m = problem.robot.mass
     lam = problem.controller.surface_slope[axis]
     eta = problem.controller.reaching_rate[axis]
@@ -156,16 +169,33 @@ def _position_interval(problem: Problem, axis: int, sigma: int) -> tuple[Affine,
 
 
 def box_phase(name: str, lower: list[Affine], upper: list[Affine]) -> Phase:
-    """The phase whose states fill the box lower ≤ v ≤ upper (each bound affine in p)."""
+    """The phase whose states fill the box lower ≤ v ≤ upper (each bound affine in p).
+
+    Components whose two bounds coincide are not branched on, so a box with n
+    proper intervals has 2^n vertices.
+    """
     n = len(lower)
-    corners = np.array(np.meshgrid(*[[0, 1]] * n, indexing="ij")).reshape(n, -1).T
-    M = np.empty((len(corners), n, 2))
-    c = np.empty((len(corners), n))
-    for j, pick in enumerate(corners):
-        for k, hi in enumerate(pick):
-            bound = upper[k] if hi else lower[k]
-            M[j, k], c[j, k] = bound.row, bound.const
+    choices = [[lower[k]] if _same(lower[k], upper[k]) else [lower[k], upper[k]]
+               for k in range(n)]
+    corners = list(itertools.product(*choices))
+    M = np.array([[bound.row for bound in corner] for corner in corners])
+    c = np.array([[bound.const for bound in corner] for corner in corners])
     return Phase(name, M, c)
+
+
+def _same(a: Affine, b: Affine) -> bool:
+    return a.const == b.const and bool(np.array_equal(a.row, b.row))
+
+
+def xy_state_box(problem: Problem, name: str, position: list[tuple[Affine, Affine]],
+                 force: list[tuple[Affine, Affine]]) -> Phase:
+    """A box phase of x-y motion: (x, y) and (e_x, e_y) in intervals; the depth
+    z_c and G = g here, spread by :func:`with_vertical` when the z axis moves."""
+    depth = Affine(np.zeros(2), problem.motion.depth)
+    g = Affine(np.zeros(2), problem.robot.gravity)
+    lower = [position[0][0], position[1][0], depth, force[0][0], force[1][0], g]
+    upper = [position[0][1], position[1][1], depth, force[0][1], force[1][1], g]
+    return box_phase(name, lower, upper)
 
 
 def reach_rows(problem: Problem, quadrant: Quadrant) -> tuple[np.ndarray, np.ndarray,
@@ -204,8 +234,10 @@ def paper_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
             acc_lo, acc_hi = Affine(np.zeros(2), -eta_max), toward
         e_lower.append(Affine(acc_lo.row, acc_lo.const - f))
         e_upper.append(Affine(acc_hi.row, acc_hi.const + f))
-    phase = box_phase("whole motion", lower + e_lower, upper + e_upper)
-    return QuadrantBounds(quadrant, (phase,), *reach_rows(problem, quadrant))
+    phase = xy_state_box(problem, "whole motion", list(zip(lower, upper, strict=True)),
+                         list(zip(e_lower, e_upper, strict=True)))
+    return QuadrantBounds(quadrant, (with_vertical(problem, phase),),
+                          *reach_rows(problem, quadrant))
 
 
 @dataclass(frozen=True)
@@ -313,12 +345,54 @@ def _distance(problem: Problem, quadrant: Quadrant, axis: int) -> Affine:
     return Affine(_unit(axis, sigma), -sigma * problem.motion.start[axis])
 
 
+def vertical_at_rest(problem: Problem) -> tuple[tuple[float, float], tuple[float, float]]:
+    """((z_lo, z_hi), (G_lo, G_hi)) while an x-y motion holds the depth.
+
+    The z axis starts on its surface (s_z(0) = 0).  In ideal sliding it stays
+    there, z = z_c and z̈ = 0, so the cables carry G = g + d_z/m ∈ g ± F_z/m (the
+    paper takes d_z = 0, i.e. G = g).  Under other semantics the z axis
+    chatters about z_c within its :class:`Band`, and σ e_z may reach either end
+    of the band's force interval, so G ∈ g ± (k_z + e_high).
+    """
+    z_c, g = problem.motion.depth, problem.robot.gravity
+    _, _, _, f, k = _axis_terms(problem, 2)
+    if problem.switching.kind == "ideal":
+        return (z_c, z_c), (g - f, g + f)
+    band = axis_band(problem, 2, 0.0)
+    wobble = max(band.overshoot, band.undershoot)
+    spread = max(k + band.e_high, f + band.e_low)
+    return (z_c - wobble, z_c + wobble), (g - spread, g + spread)
+
+
+def with_vertical(problem: Problem, phase: Phase) -> Phase:
+    """``phase`` with its (z, G) replaced by every corner of :func:`vertical_at_rest`.
+
+    N is bilinear in ((z, G), (x, y, e)), so the product of the two sets is
+    covered by the products of their vertices.
+    """
+    (z_lo, z_hi), (G_lo, G_hi) = vertical_at_rest(problem)
+    corners = sorted({(z, G) for z in (z_lo, z_hi) for G in (G_lo, G_hi)})
+    if len(corners) == 1:
+        c = phase.c.copy()
+        c[:, 2], c[:, 5] = corners[0]
+        return Phase(phase.name, phase.M, c)
+    M = np.concatenate([phase.M] * len(corners))
+    c = np.concatenate([phase.c] * len(corners)).copy()
+    V = len(phase.c)
+    for n, (z, G) in enumerate(corners):
+        c[n * V:(n + 1) * V, 2] = z
+        c[n * V:(n + 1) * V, 5] = G
+    return Phase(phase.name, M, c)
+
+
 def _bounded(problem: Problem, quadrant: Quadrant, phases: tuple[Phase, ...],
              reach: np.ndarray, bands: list[Band]) -> QuadrantBounds:
     A, b, _ = reach_rows(problem, quadrant)
-    return QuadrantBounds(quadrant, phases, A, b, reach,
-                          overshoot=np.array([bd.overshoot for bd in bands]),
-                          undershoot=np.array([bd.undershoot for bd in bands]))
+    depth = vertical_at_rest(problem)[0]
+    return QuadrantBounds(quadrant, tuple(with_vertical(problem, ph) for ph in phases), A, b,
+                          reach, overshoot=np.array([bd.overshoot for bd in bands]),
+                          undershoot=np.array([bd.undershoot for bd in bands]),
+                          depth_range=depth)
 
 
 def tight_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
@@ -343,7 +417,8 @@ def tight_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
         lo, hi = _oriented(sigma, se_lo, se_hi)
         e_lower.append(lo)
         e_upper.append(hi)
-    phase = box_phase("whole motion", lower + e_lower, upper + e_upper)
+    phase = xy_state_box(problem, "whole motion", list(zip(lower, upper, strict=True)),
+                         list(zip(e_lower, e_upper, strict=True)))
     return _bounded(problem, quadrant, (phase,), reach, bands)
 
 
@@ -419,7 +494,8 @@ def phase_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
         lo, hi = _oriented(sigma[j], se_lo, se_hi)
         e_lower.append(lo)
         e_upper.append(hi)
-    early = box_phase("early: t <= T", lower + e_lower, upper + e_upper)
+    early = xy_state_box(problem, "early: t <= T", list(zip(lower, upper, strict=True)),
+                         list(zip(e_lower, e_upper, strict=True)))
 
     rho_lo = 1.0 - lam * t_bar
     if np.isclose(lam[0], lam[1], rtol=1e-12) and np.all(rho_lo > 0):
@@ -433,16 +509,17 @@ def phase_bounds(problem: Problem, quadrant: Quadrant) -> QuadrantBounds:
     for phi in fractions:
         for eps in itertools.product(*offsets):
             for beta in itertools.product(*betas):
-                Mv = np.zeros((4, 2))
-                cv = np.zeros(4)
+                Mv = np.zeros((6, 2))
+                cv = np.zeros(6)
+                cv[2], cv[5] = problem.motion.depth, problem.robot.gravity
                 for j in range(2):
                     D = dist[j]
                     # r_j = φ_j D_j + ε_j;  x_j = x_{d,j} − σ_j r_j;  e_j = σ_j(−λ² r_j + β_j)
                     r_row, r_const = phi[j] * D.row, phi[j] * D.const + eps[j]
                     Mv[j] = _unit(j) - sigma[j] * r_row
                     cv[j] = -sigma[j] * r_const
-                    Mv[2 + j] = -sigma[j] * lam[j] ** 2 * r_row
-                    cv[2 + j] = sigma[j] * (-lam[j] ** 2 * r_const + beta[j])
+                    Mv[3 + j] = -sigma[j] * lam[j] ** 2 * r_row
+                    cv[3 + j] = sigma[j] * (-lam[j] ** 2 * r_const + beta[j])
                 M.append(Mv)
                 c.append(cv)
     late = _points_phase("late: t >= T, every axis near its surface", M, c)

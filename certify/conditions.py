@@ -5,16 +5,17 @@ At zero orientation and fixed depth z_c (x-y motion, G = g),
 
 .. math::  t_i ≥ 0 \\iff N_i(v) = z_c\\, n_i \\cdot e + g\\,(n_i \\cdot (x, y) + a) ≥ 0,
 
-linear in the state v = (x, y, e_x, e_y): N_i(v) = w_i · v + a g with
-w_i = (g n_i, z_c n_i) (reference page; the paper's u_xy,i of Eq. 35).  A
-linear function is smallest over a polytope at one of its vertices, so with a
-phase's states in conv{M_j p + c_j}
+linear in (x, y, e) at a fixed depth (reference page; the paper's u_xy,i of
+Eq. 35).  In general N_i = z n_i·e + (n_i·(x, y) + a) G is bilinear: linear in
+(x, y, e) for fixed (z, G) and in (z, G) for fixed (x, y, e), so over a
+product of a (z, G) box and an (x, y, e) polytope, and in particular over a
+phase's vertex set conv{M_j p + c_j}, it is smallest at a vertex:
 
-.. math::  \\min_v N_i = \\min_j\\; w_i \\cdot (M_j p + c_j) + a g,
+.. math::  \\min_v N_i = \\min_j N_i(M_j p + c_j),
 
-and N_i ≥ 0 throughout the motion iff, for every cable i, phase and vertex j,
-
-.. math::  -(w_i M_j)\\, p ≤ w_i \\cdot c_j + a g.
+and N_i ≥ 0 throughout the motion iff N_ij(p) = α_ij · p + β_ij ≥ 0 for every
+cable i, phase and vertex j (:func:`vertex_numerators` checks N is affine in
+p at each vertex).
 
 For the paper's box this is the substitution "each state at its minimum or
 maximum value" that yields Eqs. 36–41.
@@ -35,57 +36,93 @@ at every vertex.
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
-from certify.bounds import QuadrantBounds
+from certify.bounds import Phase, QuadrantBounds
 from certify.problem import Problem, Robot
 from certify.robot import NORMALS, cable_offsets
 
 
-def numerator_weights(problem: Problem) -> tuple[np.ndarray, float]:
-    """(w, a g): N_i(v) = w_i · v + a g for v = (x, y, e_x, e_y); w has shape (6, 4)."""
-    g = problem.robot.gravity
-    z = problem.motion.depth
-    w = np.hstack([g * NORMALS, z * NORMALS])
-    return w, problem.robot.base_half_edge * g
+def numerator_at(problem: Problem, states: np.ndarray) -> np.ndarray:
+    """N_i = z n_i·e + (n_i·(x, y) + a) G at states (..., 6) in :data:`STATE` order;
+    returns (..., 6), one value per cable."""
+    v = np.asarray(states, dtype=float)
+    z, e, xy, G = v[..., 2:3], v[..., 3:5], v[..., 0:2], v[..., 5:6]
+    a = problem.robot.base_half_edge
+    return z * (e @ NORMALS.T) + (xy @ NORMALS.T + a) * G
+
+
+def vertex_numerators(problem: Problem, phase: Phase) -> tuple[np.ndarray, np.ndarray]:
+    """N_i at each vertex as an affine function of the set-point: (alpha, beta) with
+    N_ij(p) = alpha[i, j] · p + beta[i, j]; shapes (6, V, d) and (6, V).
+
+    N is bilinear in the state, so N at a vertex v_j(p) = M_j p + c_j is affine
+    in p only when, at that vertex, the depth or the force e is fixed and the
+    position (x, y) or G is fixed.  Every method builds its vertices so; a
+    vertex that breaks this is a bug and raises.
+    """
+    M, c = phase.M, phase.c
+    a = problem.robot.base_half_edge
+    Mz, cz = M[:, 2, :], c[:, 2]
+    Me, ce = M[:, 3:5, :], c[:, 3:5]
+    Mxy, cxy = M[:, 0:2, :], c[:, 0:2]
+    MG, cG = M[:, 5, :], c[:, 5]
+    nMe = np.einsum("ik,vkd->ivd", NORMALS, Me)          # n_i · (e's rows)
+    nce = ce @ NORMALS.T                                  # (V, 6)
+    nMxy = np.einsum("ik,vkd->ivd", NORMALS, Mxy)
+    ncxy = cxy @ NORMALS.T + a
+    cross = (np.abs(Mz).sum(axis=1)[None, :] * np.abs(nMe).sum(axis=2)
+             + np.abs(MG).sum(axis=1)[None, :] * np.abs(nMxy).sum(axis=2))
+    if np.any(cross > 1e-12):
+        raise ValueError(f"phase {phase.name!r}: N is not affine in the set-point at a vertex")
+    alpha = (cz[None, :, None] * nMe + nce.T[:, :, None] * Mz[None]
+             + cG[None, :, None] * nMxy + ncxy.T[:, :, None] * MG[None])
+    beta = cz[None, :] * nce.T + ncxy.T * cG[None, :]
+    return alpha, beta
 
 
 def numerator_lower_bound(problem: Problem, bounds: QuadrantBounds,
                           set_points: np.ndarray) -> np.ndarray:
     """min over the method's states of N_i, per set-point and cable: shape (n, 6)."""
-    w, const = numerator_weights(problem)
     worst = None
     for phase in bounds.phases:
-        values = np.einsum("nvk,ik->niv", phase.vertices_at(set_points), w).min(axis=2)
+        values = numerator_at(problem, phase.vertices_at(set_points)).min(axis=1)
         worst = values if worst is None else np.minimum(worst, values)
     assert worst is not None
-    return worst + const
+    return worst
 
 
-def cable_length_range(robot: Robot, depth: float, lo: np.ndarray,
+def cable_length_range(robot: Robot, lo: np.ndarray,
                        hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Smallest and largest length of each cable over the x-y box [lo, hi] at ``depth``."""
+    """Smallest and largest length of each cable over the box [lo, hi] in (x, y, z).
+
+    q_i(p) = |A_i − B_i − p| is convex: smallest at the point of the box nearest
+    A_i − B_i, largest at a corner.
+    """
     offsets = cable_offsets(robot)
-    near = np.clip(offsets[:, :2], lo, hi)
-    dz2 = (offsets[:, 2] - depth) ** 2
-    q_min = np.sqrt(np.sum((offsets[:, :2] - near) ** 2, axis=1) + dz2)
-    corners = np.array([[lo[0], lo[1]], [lo[0], hi[1]], [hi[0], lo[1]], [hi[0], hi[1]]])
-    d2 = np.sum((offsets[:, None, :2] - corners[None]) ** 2, axis=2)
-    q_max = np.sqrt(np.max(d2, axis=1) + dz2)
+    near = np.clip(offsets, lo, hi)
+    q_min = np.linalg.norm(offsets - near, axis=1)
+    corners = np.array(list(itertools.product(*zip(lo, hi, strict=True))))
+    q_max = np.max(np.linalg.norm(offsets[:, None, :] - corners[None], axis=2), axis=1)
     return q_min, q_max
 
 
 def numerator_limits(problem: Problem, bounds: QuadrantBounds) -> tuple[np.ndarray, np.ndarray]:
-    """(τ^-, τ^+) per cable: the bounds N_i must respect for the tension limits."""
+    """(τ^-, τ^+) per cable: the bounds N_i must respect for the tension limits.
+
+    t_i = m q_i N_i/(6 a z), so N_i ≥ 6 a z_max t_min/(m q_min) and
+    N_i ≤ 6 a z_min t_max/(m q_max) suffice over the box of visited positions.
+    """
     limits = problem.tension_limits
     robot = problem.robot
-    depth = problem.motion.depth
-    q_min, q_max = cable_length_range(robot, depth,
-                                      *bounds.position_box(problem.motion.start_set_point))
-    per_newton = 6 * robot.base_half_edge * depth / robot.mass
-    lower = per_newton * limits.minimum / q_min
+    lo, hi = bounds.position_box(np.asarray(problem.motion.start, dtype=float))
+    q_min, q_max = cable_length_range(robot, lo, hi)
+    per_newton = 6 * robot.base_half_edge / robot.mass
+    lower = per_newton * hi[2] * limits.minimum / q_min
     upper = (np.full(6, np.inf) if limits.maximum is None
-             else per_newton * limits.maximum / q_max)
+             else per_newton * lo[2] * limits.maximum / q_max)
     return lower, upper
 
 
@@ -95,20 +132,14 @@ def tension_rows(problem: Problem, bounds: QuadrantBounds) -> tuple[np.ndarray, 
     Row order: phase, then cable, then vertex; the rows of a maximum tension,
     when one is set, follow in the same order.
     """
-    w, const = numerator_weights(problem)
     tau_lo, tau_hi = numerator_limits(problem, bounds)
-    A_parts, b_parts = [], []
-    for phase in bounds.phases:
-        wM = np.einsum("ik,vkd->ivd", w, phase.M)
-        wc = np.einsum("ik,vk->iv", w, phase.c) + const
-        A_parts.append(-wM.reshape(-1, 2))
-        b_parts.append((wc - tau_lo[:, None]).reshape(-1))
+    pairs = [vertex_numerators(problem, phase) for phase in bounds.phases]
+    d = pairs[0][0].shape[2]
+    A_parts = [-alpha.reshape(-1, d) for alpha, _ in pairs]
+    b_parts = [(beta - tau_lo[:, None]).reshape(-1) for _, beta in pairs]
     if problem.tension_limits.maximum is not None:
-        for phase in bounds.phases:
-            wM = np.einsum("ik,vkd->ivd", w, phase.M)
-            wc = np.einsum("ik,vk->iv", w, phase.c) + const
-            A_parts.append(wM.reshape(-1, 2))
-            b_parts.append((tau_hi[:, None] - wc).reshape(-1))
+        A_parts += [alpha.reshape(-1, d) for alpha, _ in pairs]
+        b_parts += [(tau_hi[:, None] - beta).reshape(-1) for _, beta in pairs]
     return np.vstack(A_parts), np.concatenate(b_parts)
 
 

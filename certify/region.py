@@ -45,7 +45,8 @@ class Piece:
 
     @property
     def is_bounded(self) -> bool:
-        return self.polytope.is_bounded
+        """An empty piece is bounded too."""
+        return self.polytope.is_bounded or self.polytope.is_empty
 
     @property
     def vertices(self) -> np.ndarray:
@@ -53,7 +54,10 @@ class Piece:
 
     @property
     def area(self) -> float:
-        return self.polytope.area if self.is_bounded else float("inf")
+        """Area (m²): 0 when empty, inf when unbounded."""
+        if self.is_empty:
+            return 0.0
+        return self.polytope.area if self.polytope.is_bounded else float("inf")
 
 
 def build_piece(problem: Problem, method: BoundMethod, quadrant: Quadrant) -> Piece:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Sequence
 
-from certify.cli import check, query, report
+from certify.cli import baseline, check, query, report
 from certify.cli._common import ExitCode, Parser
 from certify.errors import CertifyError
 
@@ -22,16 +22,35 @@ def build_parser() -> Parser:
         "Certify the set-points a sliding-mode controlled cable-suspended robot reaches with "
         "every cable in tension."))
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
-    for module in (query, check, report):
+    for module in (query, check, report, baseline):
         module.add_parser(sub)
     return parser
+
+
+#: Options whose values may start with a minus sign ("--point -0.5,0.1").
+_SIGNED_VALUES = ("--point", "--region")
+
+
+def _join_signed_values(argv: Sequence[str]) -> list[str]:
+    """argparse takes "-0.5,0.1" for an option; glue such values to their option."""
+    out: list[str] = []
+    args = list(argv)
+    i = 0
+    while i < len(args):
+        if args[i] in _SIGNED_VALUES and i + 1 < len(args) and args[i + 1].startswith("-"):
+            out.append(f"{args[i]}={args[i + 1]}")
+            i += 2
+        else:
+            out.append(args[i])
+            i += 1
+    return out
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``certify`` console script."""
     parser = build_parser()
     try:
-        args = parser.parse_args(argv)
+        args = parser.parse_args(_join_signed_values(sys.argv[1:] if argv is None else argv))
         return int(args.run(args))
     except CertifyError as exc:
         print(f"error: {exc}", file=sys.stderr)

@@ -5,8 +5,9 @@ bound method: a larger η or a larger disturbance bound widens every state
 interval the method uses (k = F/m + η grows with both), so the certified
 region can only shrink.  The search brackets the largest certified value by
 doubling, then bisects; the value reported is the largest one *verified*
-certified (:func:`certify.queries.membership.violation` ≤ tolerance), so it
-is sound to the bisection's resolution and never above the true supremum.
+certified (:func:`certify.queries.membership.violation` ≤ the feasibility
+tolerance, 1e-9 m), so it is at most the supremum of the values certified to
+that tolerance, and within the bisection's resolution of it.
 """
 
 from __future__ import annotations

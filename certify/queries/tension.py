@@ -28,7 +28,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from certify.conditions import cable_length_range, numerator_weights
+from certify.conditions import cable_length_range, numerator_at
 from certify.problem import Problem
 from certify.queries._answer import Answer
 from certify.region import CertifiedRegion, certified_region
@@ -92,14 +92,13 @@ def margin(region: CertifiedRegion | Problem, task: TaskRegion) -> MarginAnswer:
         region = certified_region(region)
     problem = region.problem
     robot = problem.robot
-    w, const = numerator_weights(problem)
-    depth = problem.motion.depth
-    scale = robot.mass / (6 * robot.base_half_edge * depth)
+    per_newton = robot.mass / (6 * robot.base_half_edge)
     limits = problem.tension_limits
     lower = np.full(6, np.inf)
     upper = np.full(6, -np.inf)
     how = ("N_i bounded exactly over the task region's vertices per quadrant and the "
-           "method's state vertices; cable lengths bounded over the box of visited positions")
+           "method's state vertices; cable lengths and depth bounded over the box of "
+           "visited positions")
     for quadrant, vertices in region.split(task):
         bounds = region.method(problem, quadrant)
         if np.any(vertices @ bounds.A_extra.T > bounds.b_extra + 1e-12):
@@ -107,13 +106,16 @@ def margin(region: CertifiedRegion | Problem, task: TaskRegion) -> MarginAnswer:
                                 min_tension=None, cable=None, per_cable=None,
                                 limits=(limits.minimum, limits.maximum))
         for phase in bounds.phases:
-            states = phase.vertices_at(vertices).reshape(-1, 4)
-            n = states @ w.T + const
+            states = phase.vertices_at(vertices).reshape(-1, 6)
+            n = numerator_at(problem, states)
             n_min, n_max = n.min(axis=0), n.max(axis=0)
-            q_min, q_max = cable_length_range(robot, depth, states[:, :2].min(axis=0),
-                                              states[:, :2].max(axis=0))
-            lower = np.minimum(lower, scale * np.where(n_min >= 0, q_min, q_max) * n_min)
-            upper = np.maximum(upper, scale * np.where(n_max >= 0, q_max, q_min) * n_max)
+            lo, hi = states[:, :3].min(axis=0), states[:, :3].max(axis=0)
+            q_min, q_max = cable_length_range(robot, lo, hi)
+            # t = m q N/(6 a z): the extremes pair q and 1/z with N's sign.
+            low = np.where(n_min >= 0, q_min / hi[2], q_max / lo[2]) * n_min
+            high = np.where(n_max >= 0, q_max / lo[2], q_min / hi[2]) * n_max
+            lower = np.minimum(lower, per_newton * low)
+            upper = np.maximum(upper, per_newton * high)
     cable = int(np.argmin(lower))
     value = float(lower[cable])
     ok = value >= limits.minimum
