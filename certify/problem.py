@@ -23,7 +23,7 @@ from certify.shapes import TaskRegion, region_from_table
 #: Bound methods a problem may name, loosest first.  ``bounds`` implements them.
 METHODS: tuple[str, ...] = ("paper", "tight", "phase")
 #: The method used when a problem names none.
-DEFAULT_METHOD = "paper"
+DEFAULT_METHOD = "phase"
 #: Motions a problem may describe, with the number of set-point coordinates.
 MOTIONS: dict[str, int] = {"xy": 2}
 #: Axis names of the six controlled coordinates, in the paper's order.

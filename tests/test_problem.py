@@ -167,7 +167,7 @@ def test_optional_sections_and_keys_take_defaults(write_toml):
     assert problem.source == ""
     assert problem.robot.gravity == 9.81
     assert problem.disturbance == Disturbance((0.0, 0.0, 0.0))
-    assert problem.method == DEFAULT_METHOD == "paper"
+    assert problem.method == DEFAULT_METHOD == "phase"
     assert problem.requirements == Requirements()
     assert not problem.requirements.needs_region
 

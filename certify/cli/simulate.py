@@ -1,0 +1,123 @@
+"""``certify simulate PROBLEM``: adversarial closed-loop simulation, set against
+the certified region."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+import numpy as np
+
+from certify.bounds import QUADRANTS, hexagon_reach
+from certify.cli._common import ExitCode
+from certify.errors import CertifyError
+from certify.problem import METHODS, SWITCHING, Problem, Switching, load_problem
+from certify.region import certified_region
+from certify.simulate import simulate, simulated_safe_boundary
+
+
+def _search_box(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
+    """The box around the start that holds every certifiable set-point."""
+    start = problem.motion.start_set_point
+    lo, hi = start.copy(), start.copy()
+    for q in QUADRANTS:
+        far = start + np.asarray(q) * hexagon_reach(problem, q)
+        lo, hi = np.minimum(lo, far), np.maximum(hi, far)
+    return lo, hi
+
+
+def _set_points(args: argparse.Namespace, problem: Problem) -> np.ndarray:
+    lo, hi = _search_box(problem)
+    if args.grid:
+        try:
+            nx, ny = (int(v) for v in args.grid.split(","))
+        except ValueError:
+            raise CertifyError(f"--grid: expected NX,NY (two whole numbers), got {args.grid!r}"
+                               ) from None
+        if nx < 1 or ny < 1:
+            raise CertifyError(f"--grid: expected positive counts, got {args.grid!r}")
+        gx, gy = np.meshgrid(np.linspace(lo[0], hi[0], nx), np.linspace(lo[1], hi[1], ny))
+        return np.column_stack([gx.ravel(), gy.ravel()])
+    if args.points < 1:
+        raise CertifyError(f"--points: expected a positive count, got {args.points}")
+    rng = np.random.default_rng(args.seed)
+    return lo + (hi - lo) * rng.random((args.points, 2))
+
+
+def _switching(args: argparse.Namespace, problem: Problem) -> Switching:
+    if args.semantics is None:
+        return problem.switching
+    if args.semantics == "boundary_layer" and args.layer_width is None:
+        raise CertifyError("--semantics boundary_layer needs --layer-width")
+    if args.semantics == "sampled" and args.sample_time is None:
+        raise CertifyError("--semantics sampled needs --sample-time")
+    return Switching(args.semantics,
+                     args.layer_width if args.semantics == "boundary_layer" else None,
+                     args.sample_time if args.semantics == "sampled" else None)
+
+
+def cmd_simulate(args: argparse.Namespace) -> ExitCode:
+    problem = load_problem(args.problem)
+    if args.method:
+        problem = problem.with_method(args.method)
+    switching = _switching(args, problem)
+    problem = problem.with_switching(switching)
+    points = _set_points(args, problem)
+    kw: dict[str, Any] = {"semantics": switching.kind, "layer_width": switching.layer_width,
+                          "sample_time": switching.sample_time, "seed": args.seed,
+                          "threshold": problem.tension_limits.minimum}
+    region = certified_region(problem)
+    result = simulate(problem, points, **kw)
+    certified = region.contains_points(points)
+    failed = ~result.safe
+    if problem.tension_limits.maximum is not None:
+        failed |= result.max_tension > problem.tension_limits.maximum
+    unsound = certified & failed
+    boundary = simulated_safe_boundary(problem, n_rays=args.rays, **kw) if args.rays else None
+    out: dict[str, Any] = {
+        "problem": problem.name, "method": region.method.name,
+        "semantics": switching.kind, "layer_width": switching.layer_width,
+        "sample_time": switching.sample_time, "seed": args.seed,
+        "policies": list(result.policies), "horizon": result.horizon,
+        "simulated": len(points), "safe": int((~failed).sum()), "failed": int(failed.sum()),
+        "certified": int(certified.sum()), "certified_but_failed": int(unsound.sum()),
+        "certified_area": region.area,
+        "simulated_safe_area": None if boundary is None else boundary.area,
+        "simulated_safe_method": None if boundary is None else boundary.method,
+        "set_points": points.tolist(), "min_tension": result.min_tension.tolist(),
+        "cable": result.cable.tolist(), "time": result.time.tolist(),
+        "policy": list(result.policy), "is_certified": certified.tolist(),
+        "is_safe": (~failed).tolist(),
+    }
+    if args.json:
+        print(json.dumps(out, indent=2, allow_nan=False))
+    else:
+        print(f"{problem.name}: {len(points)} set-points simulated ({switching.describe()}, "
+              f"{len(result.policies)} disturbance policies, {result.horizon:g} s)")
+        print(f"  failed in simulation: {out['failed']}; certified by {region.method.name}: "
+              f"{out['certified']}; certified but failed: {out['certified_but_failed']}")
+        if boundary is not None and region.area is not None:
+            ratio = region.area / boundary.area if boundary.area else float("nan")
+            print(f"  simulated-safe area {boundary.area:.6g} m^2 ({args.rays} rays); "
+                  f"certified {region.area:.6g} m^2; ratio {ratio:.4f}")
+    return ExitCode.FAILED if unsound.any() else ExitCode.OK
+
+
+def add_parser(sub: Any) -> None:
+    s = sub.add_parser("simulate", help="adversarial closed-loop simulation vs the certificate")
+    s.add_argument("problem", help="a TOML problem file")
+    group = s.add_mutually_exclusive_group()
+    group.add_argument("--points", type=int, default=200,
+                       help="random set-points around the start (default 200)")
+    group.add_argument("--grid", help="NX,NY: a grid of set-points around the start")
+    s.add_argument("--seed", type=int, default=0, help="seed of points and random policies")
+    s.add_argument("--semantics", choices=SWITCHING,
+                   help="switching semantics (default: the file's [certify] switching)")
+    s.add_argument("--layer-width", type=float, help="phi for --semantics boundary_layer")
+    s.add_argument("--sample-time", type=float, help="T for --semantics sampled")
+    s.add_argument("--rays", type=int, default=0,
+                   help="estimate the simulated-safe boundary along this many rays")
+    s.add_argument("--method", choices=METHODS, help="bound method (default: the file's)")
+    s.add_argument("--json", action="store_true", help="one JSON object on stdout")
+    s.set_defaults(run=cmd_simulate)

@@ -1,0 +1,167 @@
+"""Soundness: no set-point a method certifies fails in adversarial simulation.
+
+The simulator (:mod:`certify.simulate`) integrates the closed loop exactly
+and tries corner, late-flip, random bang-bang and greedy disturbances; it is
+an independent check of every bound method.  Set-points are drawn where a
+bound can break: the certified vertices and edges (nudged 1e-7 m inward) and
+random interior points, on Table I and on problems drawn at random, under the
+switching semantics each method is asked to cover.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from certify.problem import (
+    Controller,
+    Disturbance,
+    Motion,
+    Problem,
+    Robot,
+    Switching,
+    TensionLimits,
+    load_problem,
+)
+from certify.region import CertifiedRegion, certified_region
+from certify.simulate import simulate
+
+METHODS = ("paper", "tight", "phase")
+
+
+def probe_points(region: CertifiedRegion, per_edge: int = 4, interior: int = 20,
+                 seed: int = 0) -> np.ndarray:
+    """Vertices and edge points of every piece nudged inward, plus random interior points."""
+    rng = np.random.default_rng(seed)
+    pts = []
+    for piece in region.nonempty_pieces:
+        V = piece.vertices
+        centre = V.mean(axis=0)
+        for i in range(len(V)):
+            a, b = V[i], V[(i + 1) % len(V)]
+            for t in np.linspace(0.0, 1.0, per_edge, endpoint=False):
+                q = (1 - t) * a + t * b
+                pts.append(q + 1e-7 * (centre - q) / max(np.linalg.norm(centre - q), 1e-12))
+        w = rng.dirichlet(np.ones(len(V)), size=interior // max(len(region.pieces), 1) + 1)
+        pts.extend(w @ V)
+    pts = np.array(pts)
+    assert region.contains_points(pts).all()
+    return pts
+
+
+def simulate_like(region: CertifiedRegion, pts: np.ndarray, **kw):
+    sw = region.problem.switching
+    return simulate(region.problem, pts, semantics=sw.kind, layer_width=sw.layer_width,
+                    sample_time=sw.sample_time, threshold=region.problem.tension_limits.minimum,
+                    **kw)
+
+
+def assert_sound(region: CertifiedRegion, pts: np.ndarray, **kw) -> None:
+    result = simulate_like(region, pts, **kw)
+    failed = ~result.safe
+    limits = region.problem.tension_limits
+    if limits.maximum is not None:
+        failed |= result.max_tension > limits.maximum
+    assert not failed.any(), (
+        f"{region.method.name} certified {int(failed.sum())} set-points that fail: "
+        f"{pts[failed][:3]} min tension {result.min_tension[failed][:3]}")
+
+
+def random_problem(rng: np.random.Generator, *, lam: float | None = None) -> Problem:
+    lam = float(rng.uniform(0.05, 1.0)) if lam is None else lam
+    a = float(rng.uniform(0.3, 0.8))
+    return Problem(
+        name="random", source="drawn at random by the soundness tests",
+        robot=Robot(float(rng.uniform(3.0, 30.0)), (0.5, 0.5, 1.0), a,
+                    float(rng.uniform(0.05, 0.4)) * a, float(rng.uniform(9.0, 10.0))),
+        controller=Controller((lam,) * 6, (float(rng.uniform(0.05, 0.6)),) * 6),
+        disturbance=Disturbance((float(rng.uniform(0.0, 4.0)), float(rng.uniform(0.0, 4.0)),
+                                 0.0)),
+        motion=Motion("xy", (float(rng.uniform(-0.05, 0.05)), float(rng.uniform(-0.05, 0.05)),
+                             float(rng.uniform(0.6, 1.6)))))
+
+
+@pytest.mark.parametrize("force", [0, 3])
+@pytest.mark.parametrize("method", METHODS)
+def test_table1_certified_set_points_survive_adversarial_simulation(force: int,
+                                                                     method: str) -> None:
+    region = certified_region(load_problem(f"problems/acc2004-table1-xy-F{force}.toml"), method)
+    assert_sound(region, probe_points(region))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_problems_certified_set_points_survive(seed: int) -> None:
+    problem = random_problem(np.random.default_rng(100 + seed))
+    for method in METHODS:
+        region = certified_region(problem, method)
+        if region.area:
+            assert_sound(region, probe_points(region, per_edge=3, interior=8, seed=seed))
+
+
+def test_different_slopes_per_axis_stay_sound() -> None:
+    """With λ_x ≠ λ_y the phase method drops its path coupling; still sound."""
+    base = load_problem("problems/acc2004-table1-xy-F3.toml")
+    problem = replace(base, controller=Controller((0.1, 0.25, 0.1, 0.1, 0.1, 0.1),
+                                                  base.controller.reaching_rate))
+    for method in METHODS:
+        region = certified_region(problem, method)
+        assert_sound(region, probe_points(region))
+
+
+@pytest.mark.parametrize(("kind", "value"), [("boundary_layer", 0.05), ("sampled", 0.05)])
+@pytest.mark.parametrize("method", ["tight", "phase"])
+def test_chattering_semantics_are_covered(kind: str, value: float, method: str) -> None:
+    """Under a boundary layer or sampled switching the methods widen their bounds;
+    simulated under the same semantics, nothing certified fails."""
+    rng = np.random.default_rng(7)
+    problem = random_problem(rng, lam=0.5)
+    switching = (Switching(kind, layer_width=value) if kind == "boundary_layer"
+                 else Switching(kind, sample_time=value))
+    region = certified_region(problem.with_switching(switching), method)
+    assert region.area and region.area > 0
+    assert_sound(region, probe_points(region, per_edge=3, interior=8))
+
+
+@pytest.mark.parametrize("method", ["tight", "phase"])
+def test_ideal_bounds_do_not_claim_chattering(method: str) -> None:
+    """The ideal-sliding region is larger than the sampled one: the widening is real."""
+    problem = load_problem("problems/acc2004-table1-xy-F3.toml")
+    ideal = certified_region(problem, method).area
+    sampled = certified_region(problem.with_switching(Switching("sampled", sample_time=0.01)),
+                               method).area
+    assert ideal is not None and sampled is not None
+    assert sampled < ideal
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_tension_limits_hold_in_simulation(method: str) -> None:
+    problem = replace(load_problem("problems/acc2004-table1-xy-F3.toml"),
+                      tension_limits=TensionLimits(5.0, 40.0))
+    region = certified_region(problem, method)
+    unlimited = certified_region(replace(problem, tension_limits=TensionLimits()), method)
+    assert region.area is not None and unlimited.area is not None
+    assert 0 < region.area < unlimited.area
+    assert_sound(region, probe_points(region))
+
+
+def test_phase_is_nearly_tight_at_table1_f3() -> None:
+    """Just outside the phase region, adversarial simulation finds failures along
+    most rays: the bound is close to the truth, not merely sound."""
+    region = certified_region(load_problem("problems/acc2004-table1-xy-F3.toml"), "phase")
+    angles = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    directions = np.column_stack([np.cos(angles), np.sin(angles)])
+    shape = region.shape
+    import shapely
+
+    boundary = []
+    for d in directions:
+        ray = shapely.LineString([(0, 0), tuple(d * 1.0)])
+        hit = shape.boundary.intersection(ray)
+        pts = np.array(getattr(hit, "geoms", [hit])[0].coords)[0]
+        boundary.append(pts)
+    outside = np.array(boundary) * 1.03
+    assert not region.contains_points(outside).any()
+    result = simulate(region.problem, outside)
+    assert (~result.safe).mean() >= 0.75
