@@ -174,7 +174,7 @@ def test_optional_sections_and_keys_take_defaults(write_toml):
 
 def test_empty_certify_table_takes_default_method(write_toml):
     problem = load_problem(write_toml(edit(table1(), "certify", {})))
-    assert problem.method == "paper"
+    assert problem.method == "phase"
 
 
 def test_description_is_allowed(write_toml):
@@ -776,3 +776,71 @@ def test_scalar_eta_is_broadcast_to_six_axes(eta):
     assert problem.controller.reaching_rate == (eta,) * 6
     assert problem.controller == problem_from_dict(
         edit(table1(), "controller.eta", [eta] * 6)).controller
+
+
+# --------------------------------------------------------------------------- [certify] limits and switching
+
+def test_tension_limits_are_read(write_toml):
+    doc = edit(table1(), "certify", {"min_tension": 2.0, "max_tension": 80.0})
+    problem = load_problem(write_toml(doc))
+    assert (problem.tension_limits.minimum, problem.tension_limits.maximum) == (2.0, 80.0)
+    assert problem.tension_limits.active
+
+
+@pytest.mark.parametrize(("values", "message"), [
+    ({"min_tension": -1.0}, "certify.min_tension must be >= 0, got -1.0"),
+    ({"max_tension": 0.0}, "certify.max_tension must be > 0, got 0.0"),
+    ({"min_tension": 5.0, "max_tension": 4.0},
+     "certify.max_tension must be > certify.min_tension (5), got 4.0"),
+    ({"switching": "chatter"},
+     "certify.switching must be one of 'ideal', 'boundary_layer', 'sampled', got 'chatter'"),
+    ({"switching": "sampled", "sample_time": -0.1},
+     "certify.sample_time must be > 0, got -0.1"),
+    ({"switching": "ideal", "layer_width": 0.1},
+     "certify.layer_width must be absent unless switching = 'boundary_layer', got 0.1"),
+])
+def test_bad_limits_and_switching_are_rejected(write_toml, values, message):
+    assert_rejected(write_toml, edit(table1(), "certify", values), message)
+
+
+@pytest.mark.parametrize(("kind", "key"), [("boundary_layer", "layer_width"),
+                                           ("sampled", "sample_time")])
+def test_switching_needs_its_parameter(write_toml, kind, key):
+    assert_rejected(write_toml, edit(table1(), "certify", {"switching": kind}),
+                    f"certify.{key} is missing; switching = {kind!r} needs it")
+
+
+def test_switching_is_read(write_toml):
+    doc = edit(table1(), "certify", {"method": "tight", "switching": "sampled",
+                                     "sample_time": 0.01})
+    problem = load_problem(write_toml(doc))
+    assert (problem.switching.kind, problem.switching.sample_time) == ("sampled", 0.01)
+    assert problem.switching.layer_width is None
+
+
+def test_paper_method_refuses_chattering_semantics(write_toml):
+    from certify.region import certified_region
+
+    doc = edit(table1(), "certify", {"method": "paper", "switching": "boundary_layer",
+                                     "layer_width": 0.01})
+    path = write_toml(doc)
+    problem = load_problem(path)
+    with pytest.raises(ProblemError, match=re.escape(
+            f"{path}: certify.method 'paper' assumes ideal sliding")):
+        certified_region(problem)
+
+
+def test_too_long_sample_time_is_refused(write_toml):
+    from certify.region import certified_region
+
+    doc = edit(table1(), "certify", {"method": "tight", "switching": "sampled",
+                                     "sample_time": 8.0})
+    path = write_toml(doc)
+    with pytest.raises(ProblemError, match=re.escape(
+            f"{path}: certify.sample_time must be short enough that eta exceeds")):
+        certified_region(load_problem(path))
+    doc["certify"]["sample_time"] = 12.0
+    path = write_toml(doc)
+    with pytest.raises(ProblemError, match=re.escape(
+            f"{path}: certify.sample_time must be < 1/lambda = 10 s for a sound bound, got 12")):
+        certified_region(load_problem(path))
