@@ -1,12 +1,16 @@
 """The design check: evaluate a problem's ``[requirements]`` against its
 certified region, each requirement with its required and certified values and
-the margin by which it passes or fails.
+the margin by which it passes or fails; optionally compare the headline
+metrics with a stored baseline (:mod:`certify.baseline`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
+from certify.baseline import Baseline, Comparison, compare
+from certify.metrics import Metric, design_metrics
 from certify.problem import Problem
 from certify.queries import contains, margin, max_disturbance, max_eta, region_summary
 from certify.region import CertifiedRegion, certified_region
@@ -44,6 +48,31 @@ class RequirementResult:
     def passed(self) -> bool:
         return self.status is Status.CERTIFIED
 
+    @property
+    def message(self) -> str:
+        """One line stating the required and the certified value, and the verdict."""
+        unit = f" {self.unit}" if self.unit else ""
+        if self.name == "region":
+            if self.margin is None:
+                return f"region {self.detail}: required to be certified, found: inconclusive"
+            how = ("clears the certified boundary by" if self.margin >= 0
+                   else "pokes out of the certified region by")
+            return (f"region {self.detail}: required to be certified, found {self.certified} "
+                    f"(it {how} {abs(self.margin):.6g} m)")
+        detail = f"; {self.detail}" if self.detail else ""
+        required = f"required >= {_num(self.required)}{unit}"
+        if self.status is Status.INCONCLUSIVE:
+            return (f"{self.name}: {required}, certified: inconclusive (a solver failed or was "
+                    f"inaccurate; nothing is claimed){detail}")
+        if self.margin is None:
+            return f"{self.name}: {required}, certified {self.certified}{detail}"
+        return (f"{self.name}: {required}, certified {_num(self.certified)}{unit} "
+                f"(margin {self.margin:+.6g}{unit}){detail}")
+
+
+def _num(value: float | str | None) -> str:
+    return f"{value:.6g}" if isinstance(value, float) else str(value)
+
 
 @dataclass(frozen=True)
 class ProblemCheck:
@@ -56,6 +85,22 @@ class ProblemCheck:
     @property
     def passed(self) -> bool:
         return all(r.passed for r in self.results)
+
+    @property
+    def status(self) -> Status:
+        """The verdict over every requirement (:func:`overall_status`)."""
+        return overall_status(r.status for r in self.results)
+
+
+def overall_status(statuses: Iterable[Status]) -> Status:
+    """NOT_CERTIFIED if anything fails, else INCONCLUSIVE if anything is not
+    certified, else CERTIFIED (also for no statuses at all)."""
+    seen = list(statuses)
+    if any(s is Status.NOT_CERTIFIED for s in seen):
+        return Status.NOT_CERTIFIED
+    if any(s is not Status.CERTIFIED for s in seen):
+        return Status.INCONCLUSIVE
+    return Status.CERTIFIED
 
 
 def _at_least(name: str, required: float, answer_status: Status, value: float | None,
@@ -103,3 +148,58 @@ def check_problem(problem: Problem, region: CertifiedRegion | None = None) -> Pr
         area = r.area if r.status is Status.CERTIFIED else None
         results.append(_at_least("area", req.area, r.status, area, "m^2", "certified area"))
     return ProblemCheck(problem, region.method.name, tuple(results))
+
+
+@dataclass(frozen=True)
+class DesignCheck:
+    """One problem's requirements, its headline metrics and, when a baseline was
+    given, their comparison with it.
+
+    Attributes
+    ----------
+    check : ProblemCheck
+    metrics : tuple of Metric
+    comparisons : tuple of Comparison, or None
+        None when no baseline was given or the baseline has no entry for the problem.
+    baseline_note : str
+        Why there are no comparisons when a baseline was given, else "".
+    """
+
+    check: ProblemCheck
+    metrics: tuple[Metric, ...]
+    comparisons: tuple[Comparison, ...] | None = None
+    baseline_note: str = ""
+
+    @property
+    def problem(self) -> Problem:
+        return self.check.problem
+
+    @property
+    def status(self) -> Status:
+        """Requirements and baseline comparisons together (:func:`overall_status`)."""
+        statuses = [r.status for r in self.check.results]
+        statuses += [c.status for c in self.comparisons or ()]
+        return overall_status(statuses)
+
+
+def design_check(problem: Problem, baseline: Baseline | None = None,
+                 tolerance: float = 0.0) -> DesignCheck:
+    """Requirements, metrics and (with ``baseline``) the comparison, for ``problem``.
+
+    Parameters
+    ----------
+    problem : Problem
+    baseline : Baseline, optional
+    tolerance : float
+        Relative drop of a metric allowed before it fails (>= 0).
+    """
+    region = certified_region(problem)
+    result = check_problem(problem, region)
+    metrics = design_metrics(region)
+    if baseline is None:
+        return DesignCheck(result, metrics)
+    entry = baseline.find(problem)
+    if entry is None:
+        return DesignCheck(result, metrics, None,
+                           f"no entry for this problem in {baseline.path}: not compared")
+    return DesignCheck(result, metrics, compare(entry, metrics, tolerance))

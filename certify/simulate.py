@@ -38,12 +38,25 @@ In the coordinates u = x − x_d and s every semantics has u̇ = −λu + s, and
   sample and the motion is an exact parabola.  It chatters about s = 0.
 
 Every disturbance is piecewise constant on the simulation grid, so each step is
-integrated *exactly* (closed forms; no step-size error).  Tensions between the
-grid points are found on a per-step evaluation grid of that exact solution
-(both one-sided limits at every discontinuity of a_cmd: step starts, ends and,
-in ideal sliding, the reaching instants), and the step holding each
-(set-point, policy) pair's minimum and maximum is then re-evaluated on a dense
-grid of ``refine`` points.
+integrated *exactly* (closed forms; no step-size error).  The grid is
+``n_steps`` equal steps (default 120, 0.5 s for Table I) plus every flip and
+decision instant of the policies; for ``"sampled"`` it is the sample instants.
+
+Tension extremes are searched on the exact solution, not on a fixed tiny step:
+
+1. every step is evaluated at its start, middle and end, and at its events, with
+   both one-sided limits wherever a_cmd jumps (reaching instants and
+   disturbance changes in ideal sliding, every sample instant when sampled);
+   after a disturbance change in the boundary layer, at 0.5 to 8 layer time
+   constants φ/k, where the transient ends;
+2. then, for each (set-point, policy) pair, the step holding its minimum (and,
+   separately, its maximum) and the step after it are re-evaluated at
+   ``refine`` uniform offsets plus geometric ones near the step start, and a
+   golden-section search refines the best bracket.
+
+The extremes reported are values actually attained by the exact solution; they
+can only miss a sharper extremum lying between evaluation points of a step that
+is not the one refined.
 
 Disturbance policies
 --------------------
@@ -70,14 +83,16 @@ SEMANTICS: tuple[str, ...] = ("ideal", "boundary_layer", "sampled")
 
 #: Accepted policy names (regular-expression forms), for messages and docs.
 POLICY_FORMS: tuple[str, ...] = (
-    "corner(±,±)            constant d = (±F_x, ±F_y)",
-    "late_flip(±,±;ρ)       that corner, flipped to the opposite corner at the first step "
-    "start where |p − p_d| ≤ ρ |p0 − p_d|",
-    "random(i)              bang-bang: each axis's sign redrawn uniformly at every decision "
-    "instant; realization i of the seeded Generator default_rng([seed, i]), the same signal "
-    "for every set-point",
-    "greedy                 at every step start, the corner whose exact one-step look-ahead "
-    "gives the smallest tension over the step",
+    "corner(±,±)        constant d = (±F_x, ±F_y)",
+    "late_flip(±,±;t=f) that corner, flipped to the opposite corner at the first step start "
+    "at or after f × horizon (0 <= f <= 1)",
+    "late_flip(±,±;r=ρ) that corner, flipped to the opposite corner at the first step start "
+    "where |p − p_d| <= ρ |p0 − p_d| (0 <= ρ <= 1)",
+    "random(i)          bang-bang: each axis's sign redrawn uniformly at every decision "
+    "instant; realization i of numpy.random.default_rng([seed, i]), the same signal for "
+    "every set-point",
+    "greedy             at every step start, the corner whose exact one-step look-ahead "
+    "gives the smallest tension over that step",
 )
 
 #: Modelling assumptions every result carries.
@@ -88,16 +103,19 @@ ASSUMPTIONS: tuple[str, ...] = (
     "cables deliver exactly the commanded wrench: e = a_cmd horizontally, G = g vertically, "
     "zero moment",
     "disturbance: horizontal force only, |d_j| <= F_j, piecewise constant on the simulation "
-    "grid",
+    "grid; a vertical bound F_z, if any, is not simulated (d_z = 0)",
     "k_j = F_j/m + eta_j (paper Eqs. 16, 20)",
+    "tensions are judged over [0, horizon] only (default horizon 6/min(lambda_x, lambda_y))",
     "a simulation can only exhibit failures: 'safe' means no failure found for the "
     "policies and horizon tried",
 )
 
 _CORNERS: tuple[tuple[float, float], ...] = ((1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0))
-_DEFAULT_STEPS = 240
+_DEFAULT_STEPS = 120
 _DEFAULT_DECISIONS = 120
 _DEFAULT_REFINE = 33
+#: Fractions of each estimated radius at which the star-shaped assumption is spot-checked.
+_STAR_CHECK = (0.2, 0.4, 0.6, 0.8, 0.95)
 
 
 def _sign_text(v: float) -> str:
@@ -109,17 +127,18 @@ def corner_name(signs: tuple[float, float]) -> str:
     return f"corner({_sign_text(signs[0])},{_sign_text(signs[1])})"
 
 
-def default_policies(n_random: int = 4,
-                     flip_fractions: Sequence[float] = (0.5, 0.1, 0.01)) -> tuple[str, ...]:
+def default_policies(n_random: int = 2, flip_times: Sequence[float] = (0.5, 0.9, 0.99),
+                     flip_distances: Sequence[float] = ()) -> tuple[str, ...]:
     """The standard adversarial policy set.
 
     Parameters
     ----------
     n_random : int
         Number of seeded random bang-bang realizations.
-    flip_fractions : sequence of float
-        ρ values of the late flips: each corner is flipped to its opposite when
-        the remaining distance falls to ρ times the initial distance.
+    flip_times : sequence of float
+        Fractions f of the horizon at which each corner is flipped to its opposite.
+    flip_distances : sequence of float
+        Fractions ρ of the initial distance at which each corner is flipped.
 
     Returns
     -------
@@ -127,8 +146,9 @@ def default_policies(n_random: int = 4,
         The four corners, the late flips, the random realizations and ``"greedy"``.
     """
     names = [corner_name(c) for c in _CORNERS]
-    names += [f"late_flip({_sign_text(c[0])},{_sign_text(c[1])};{rho:g})"
-              for rho in flip_fractions for c in _CORNERS]
+    for key, values in (("t", flip_times), ("r", flip_distances)):
+        names += [f"late_flip({_sign_text(c[0])},{_sign_text(c[1])};{key}={f:g})"
+                  for f in values for c in _CORNERS]
     names += [f"random({i})" for i in range(n_random)]
     names.append("greedy")
     return tuple(names)
@@ -164,11 +184,13 @@ class SimulationResult:
     policy_min_tension, policy_max_tension : ndarray (n, n_policies)
         The extremes per policy (N).
     semantics : str
-        ``"ideal"``, ``"boundary_layer"`` or ``"sampled"``.
+        ``"ideal"``, ``"boundary_layer"`` or ``"sampled"`` (with its parameter in
+        :attr:`semantics_description`).
     layer_width : float or None
-        φ of the boundary layer (units of s: m/s).
+        φ of the boundary layer (in the units of s, m/s); None unless
+        ``semantics == "boundary_layer"``.
     sample_time : float or None
-        T of the sampled semantics (s).
+        T of the sampled semantics (s); None unless ``semantics == "sampled"``.
     horizon : float
         Simulated duration (s).
     policies : tuple of str
@@ -182,7 +204,7 @@ class SimulationResult:
     decision_interval : float
         Interval between decision instants of the random policies (s).
     refine : int
-        Dense points per step in the refinement of each extreme.
+        Uniform offsets per step in the refinement of each extreme.
     assumptions : tuple of str
         Modelling assumptions of the simulation.
     """
@@ -293,9 +315,13 @@ class SafeBoundary:
         How the boundary was estimated.
     star_shaped_assumption : str
         The assumption the bisection rests on.
+    star_violations : ndarray (n_rays,) of bool
+        A set-point at 0.2, 0.4, 0.6, 0.8 or 0.95 of the ray's radius fails: the
+        assumption is violated there (the radius is then not meaningful).
     safe_side, fail_side : SimulationResult
-        Simulations of the bracket ends: p0 + (radius − ...) safe, p0 + (radius + ...)
-        failing (for ``never_fails`` rays the "fail" side is r_max and is safe).
+        Simulations of the final bracket ends on every ray: the safe end (the
+        vertices) and the failing end (for ``never_fails`` rays both are at r_max
+        and safe).
     """
 
     angles: np.ndarray
@@ -308,6 +334,7 @@ class SafeBoundary:
     tolerance: float
     method: str
     star_shaped_assumption: str
+    star_violations: np.ndarray
     safe_side: SimulationResult
     fail_side: SimulationResult
 
@@ -332,45 +359,69 @@ class _Model:
         self.F = np.array(problem.disturbance.force[:2], dtype=float)
         self.k = self.F / self.m + self.eta
         self.start = np.array(problem.motion.start[:2], dtype=float)
+        self.scale = self.m / (6.0 * self.a * self.z)
         off = cable_offsets(r)
         col = (6, 1, 1)  # cable axis first, broadcast over (n, P)
         self.ox = off[:, 0].reshape(col)
         self.oy = off[:, 1].reshape(col)
         self.oz2 = ((off[:, 2] - self.z) ** 2).reshape(col)
+        self.sox = self.scale * self.ox
+        self.soy = self.scale * self.oy
+        self.soz2 = self.scale**2 * self.oz2
         self.nx = NORMALS[:, 0].reshape(col)
         self.ny = NORMALS[:, 1].reshape(col)
         self.znx = self.z * self.nx
         self.zny = self.z * self.ny
-        self.scale = self.m / (6.0 * self.a * self.z)
         self.ag = self.a * self.g
 
-    def tensions(self, x: np.ndarray, y: np.ndarray,
-                 commands: Sequence[np.ndarray]) -> list[np.ndarray]:
-        """t_i = m q_i/(6 a z) N_i at (x, y, z_c), G = g, for each command e (..., 2).
-
-        Returns one array of shape (6, ...) per command, cable first (so that
-        reductions over the cables are fast).  The factor m q_i/(6 a z) and the
-        position part of N_i are computed once and shared by the commands.
-        """
-        dx = self.ox - x[None]
-        dy = self.oy - y[None]
+    def _factor(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """m q_i/(6 a z) at (x, y, z_c), shape (6, ...): the scale is folded into the offsets."""
+        dx = self.sox - (self.scale * x)[None]
+        dy = self.soy - (self.scale * y)[None]
         q = dx * dx
-        q += dy * dy
-        q += self.oz2
-        np.sqrt(q, out=q)
-        q *= self.scale
-        n0 = x[None] * self.nx
-        n0 += y[None] * self.ny
-        n0 *= self.g
-        n0 += self.ag
-        out = []
-        for e in commands:
-            N = e[None, ..., 0] * self.znx
-            N += e[None, ..., 1] * self.zny
-            N += n0
-            N *= q
-            out.append(N)
-        return out
+        dy *= dy
+        q += dy
+        q += self.soz2
+        return np.sqrt(q, out=q)
+
+    def _numerator(self, x: np.ndarray, y: np.ndarray, e: np.ndarray) -> np.ndarray:
+        """N_i = n_i · (z e + g (x, y)) + a g, shape (6, ...)."""
+        A = self.z * e[..., 0] + self.g * x
+        B = self.z * e[..., 1] + self.g * y
+        N = A[None] * self.nx
+        N += B[None] * self.ny
+        N += self.ag
+        return N
+
+    def tensions(self, x: np.ndarray, y: np.ndarray, e: np.ndarray) -> np.ndarray:
+        """t_i = m q_i/(6 a z) N_i at (x, y, z_c) with command e (..., 2) and G = g.
+
+        Returns shape (6, ...), cable first (reductions over cables are then fast).
+        """
+        t = self._factor(x, y)
+        t *= self._numerator(x, y, e)
+        return t
+
+    def extremes(self, x: np.ndarray, y: np.ndarray,
+                 commands: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        """Per-cable min and max of the tensions over several commands at one position.
+
+        Since m q_i/(6 a z) > 0, they are that factor times the min and max of N_i.
+        Returns two arrays (6, ...); the same array twice for a single command.
+        """
+        q = self._factor(x, y)
+        if len(commands) == 1:
+            q *= self._numerator(x, y, commands[0])
+            return q, q
+        low = self._numerator(x, y, commands[0])
+        high = low.copy()
+        for e in commands[1:]:
+            N = self._numerator(x, y, e)
+            np.minimum(low, N, out=low)
+            np.maximum(high, N, out=high)
+        low *= q
+        high *= q
+        return low, high
 
 
 # --------------------------------------------------------------------------- exact kernels
@@ -422,13 +473,25 @@ class _Kernel:
     step are evaluated.
     """
 
-    #: Whether a_cmd jumps when the disturbance changes (then the step start is
-    #: evaluated, from the right, in the columns whose disturbance changed).
-    jumps_with_disturbance = False
-
     def __init__(self, model: _Model) -> None:
         self.lam = model.lam
         self.k = model.k
+
+    #: Whether the refinement also searches the step after the one holding an extreme.
+    refine_after = True
+
+    def stored(self, state: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
+        """The part of a state kept for the refinement."""
+        return state
+
+    def restored(self, kept: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
+        """The state back from :meth:`stored`."""
+        return kept
+
+    def transient_points(self, h: float) -> list[float]:
+        """Offsets evaluated, in the columns whose disturbance changed at the step start,
+        to resolve the transient that the change starts."""
+        return []
 
     def initial(self, u: np.ndarray) -> tuple[np.ndarray, ...]:
         raise NotImplementedError
@@ -444,8 +507,8 @@ class _Kernel:
     def end(self, ctx: dict[str, Any], h: float) -> tuple[np.ndarray, ...]:
         raise NotImplementedError
 
-    def points(self, ctx: dict[str, Any], h: float,
-               first: bool) -> list[tuple[Any, tuple[str, ...], Any]]:
+    def points(self, ctx: dict[str, Any], h: float, first: bool,
+               last: bool = False) -> list[tuple[Any, tuple[str, ...], Any]]:
         raise NotImplementedError
 
     @staticmethod
@@ -505,7 +568,7 @@ class _Ideal(_Kernel):
             return u, s, ctx["slid"]
         return u, s, ctx["slid"] | (h >= ctx["te"])
 
-    def points(self, ctx, h, first):
+    def points(self, ctx, h, first, last=False):
         pts: list = [(0.5 * h, (RIGHT,), None), (h, (LEFT,), None)]
         if first:
             pts.append((0.0, (RIGHT,), None))
@@ -513,8 +576,9 @@ class _Ideal(_Kernel):
             return pts
         return pts + self._events(ctx["te"], h, (LEFT, RIGHT))
 
-    #: a_cmd jumps where the disturbance changes (equivalent control −λẋ − d/m).
-    jumps_with_disturbance = True
+    def transient_points(self, h):
+        # a_cmd = −λẋ − d/m jumps where the disturbance changes: its right limit
+        return [0.0]
 
 
 class _BoundaryLayer(_Kernel):
@@ -572,13 +636,18 @@ class _BoundaryLayer(_Kernel):
             return u, s, ctx["inside"]
         return u, s, ctx["inside"] | (h >= ctx["te"])
 
-    def points(self, ctx, h, first):
+    def points(self, ctx, h, first, last=False):
         pts: list = [(0.5 * h, (RIGHT,), None), (h, (LEFT,), None)]
         if first:
             pts.append((0.0, (RIGHT,), None))
         if ctx["te"] is None:
             return pts
         return pts + self._events(ctx["te"], h, (RIGHT,))
+
+    def transient_points(self, h):
+        # inside the layer s relaxes to its new level with the time constants φ/k_j
+        taus = {float(c / b) for c in (0.5, 1.0, 2.0, 3.0, 5.0, 8.0) for b in self.beta}
+        return sorted(t for t in taus if t < h)
 
 
 class _Sampled(_Kernel):
@@ -588,35 +657,55 @@ class _Sampled(_Kernel):
     and the right limit the next command, which depends on the state only.
     """
 
+    # Within a sample a_cmd is held and only the position moves (a parabola), and both
+    # one-sided limits at every sample instant are evaluated: the refinement searches
+    # the sample holding each extreme only.
+    refine_after = False
+
     def initial(self, u):
-        return u, np.zeros_like(u)
+        v = np.zeros_like(u)
+        return u, v, self.command(u, v)
+
+    def stored(self, state):
+        return state[:2]
+
+    def restored(self, kept):
+        u, v = kept
+        return u, v, self.command(u, v)
 
     def command(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         return -self.lam * v - self.k * np.sign(v + self.lam * u)
 
     def prepare(self, state, delta, h):
-        u, v = state
-        a = self.command(u, v)
+        u, v, a = state
         return {"u": u, "v": v, "a": a, "w": a + delta, "h": h}
 
     def evaluate(self, ctx, tau, sides=(RIGHT,)):
         v = ctx["v"] + ctx["w"] * tau
-        u = ctx["u"] + ctx["v"] * tau + 0.5 * ctx["w"] * tau * tau
-        held = np.broadcast_to(ctx["a"], u.shape)
+        u = ctx["u"] + ctx["v"] * tau
+        u += (0.5 * ctx["w"]) * (tau * tau)
+        held = ctx["a"]
         out = []
         for side in sides:
-            if side == RIGHT and np.any(tau >= ctx["h"]):
-                out.append(np.where(tau >= ctx["h"], self.command(u, v), held))
-            else:
+            if side == LEFT or np.all(tau < ctx["h"]):
                 out.append(held)
+            elif np.ndim(tau) == 0 and np.ndim(ctx["h"]) == 0:  # the step end
+                nxt = self.command(u, v)
+                ctx["end"] = (u, v, nxt)
+                out.append(nxt)
+            else:
+                out.append(np.where(tau >= ctx["h"], self.command(u, v), held))
         return u, v, v + self.lam * u, out
 
     def end(self, ctx, h):
+        if "end" in ctx:
+            return ctx["end"]
         u, v, _, _ = self.evaluate(ctx, h, ())
-        return u, v
+        return u, v, self.command(u, v)
 
-    def points(self, ctx, h, first):
-        pts: list = [(h, (LEFT, RIGHT), None)]
+    def points(self, ctx, h, first, last=False):
+        # at the horizon only the held command counts: the next one acts after it
+        pts: list = [(h, (LEFT,) if last else (LEFT, RIGHT), None)]
         if first:
             pts.append((0.0, (RIGHT,), None))
         return pts
@@ -626,11 +715,12 @@ class _Sampled(_Kernel):
 
 
 _CORNER_RE = re.compile(r"^corner\(([+-]),([+-])\)$")
-_FLIP_RE = re.compile(r"^late_flip\(([+-]),([+-]);([0-9.eE+-]+)\)$")
+_FLIP_RE = re.compile(r"^late_flip\(([+-]),([+-]);([tr])=([0-9.eE+-]+)\)$")
 _RANDOM_RE = re.compile(r"^random\((\d+)\)$")
 
 
 def _parse_policy(name: str) -> tuple[str, tuple[float, float], float]:
+    """(kind, signs, parameter); kind is corner, flip_time, flip_distance, random or greedy."""
     text = name.replace(" ", "")
     if text == "greedy":
         return "greedy", (0.0, 0.0), 0.0
@@ -638,12 +728,13 @@ def _parse_policy(name: str) -> tuple[str, tuple[float, float], float]:
         return "corner", (float(mt[1] + "1"), float(mt[2] + "1")), 0.0
     if mt := _FLIP_RE.match(text):
         try:
-            rho = float(mt[3])
+            value = float(mt[4])
         except ValueError:
-            rho = -1.0
-        if not 0.0 <= rho <= 1.0:
+            value = -1.0
+        if not 0.0 <= value <= 1.0:
             raise ValueError(f"policy {name!r}: the flip fraction must be in [0, 1]")
-        return "late_flip", (float(mt[1] + "1"), float(mt[2] + "1")), rho
+        kind = "flip_time" if mt[3] == "t" else "flip_distance"
+        return kind, (float(mt[1] + "1"), float(mt[2] + "1")), value
     if mt := _RANDOM_RE.match(text):
         return "random", (0.0, 0.0), float(int(mt[1]))
     forms = "; ".join(f.split()[0] for f in POLICY_FORMS)
@@ -654,16 +745,23 @@ class _Policies:
     """Signs of the disturbance of every (set-point, policy) column, per step."""
 
     def __init__(self, names: tuple[str, ...], model: _Model, u0: np.ndarray, seed: int,
-                 n_decisions: int) -> None:
+                 n_decisions: int, grid: np.ndarray) -> None:
         self.names = names
         parsed = [_parse_policy(nm) for nm in names]
         n = u0.shape[0]
         P = len(names)
         self.fm = model.F / model.m
         self.signs = np.array([p[1] for p in parsed], dtype=float).reshape(P, 2)
-        self.flip_cols = np.array([i for i, p in enumerate(parsed) if p[0] == "late_flip"], int)
-        rho = np.array([parsed[i][2] for i in self.flip_cols], dtype=float)
-        self.flip_radius = rho[None, :] * np.linalg.norm(u0, axis=-1)[:, None]
+        kinds = [p[0] for p in parsed]
+        self.flip_cols = np.array([i for i, kd in enumerate(kinds) if kd.startswith("flip")], int)
+        by_time = np.array([kinds[i] == "flip_time" for i in self.flip_cols], dtype=bool)
+        value = np.array([parsed[i][2] for i in self.flip_cols], dtype=float)
+        # flip_time: the step index of the flip; flip_distance: the squared trigger radius
+        self.flip_by_time = by_time
+        self.flip_step = np.where(by_time, np.searchsorted(grid, (value - 1e-9) * grid[-1]),
+                                  len(grid))
+        radius = np.where(by_time, -1.0, value)[None, :] * np.linalg.norm(u0, axis=-1)[:, None]
+        self.flip_radius2 = np.where(by_time[None, :], -1.0, radius**2)
         self.flipped = np.zeros((n, len(self.flip_cols)), dtype=bool)
         self.random_cols = np.array([i for i, p in enumerate(parsed) if p[0] == "random"], int)
         self.random_signs = np.empty((n_decisions, len(self.random_cols), 2))
@@ -676,41 +774,74 @@ class _Policies:
         self.greedy_col = greedy[0] if greedy else None
         self.current = np.broadcast_to(self.signs, (n, P, 2)).copy()
 
-    def signs_at(self, u: np.ndarray, decision: int | None,
-                 greedy: Callable[[], np.ndarray] | None) -> tuple[np.ndarray, np.ndarray]:
-        """Signs (n, P, 2) at a step start from the errors u (n, P, 2), and the columns
-        (indices into P) in which some set-point's signs changed."""
+    def signs_at(self, step: int, u: np.ndarray, decision: int,
+                 greedy: Callable[[], np.ndarray] | None,
+                 track: bool) -> tuple[np.ndarray, np.ndarray]:
+        """Signs (n, P, 2) at a step start from the errors u (n, P, 2), and (if ``track``)
+        the columns (indices into P) in which some set-point's signs changed."""
         cur = self.current
-        old = cur.copy()
-        if self.flip_cols.size:
-            dist = np.linalg.norm(u[:, self.flip_cols, :], axis=-1)
-            self.flipped |= dist <= self.flip_radius
-            base = self.signs[self.flip_cols]
-            cur[:, self.flip_cols, :] = np.where(self.flipped[..., None], -base, base)
-        if self.random_cols.size and decision is not None:
+        old = cur.copy() if track else cur
+        fc = self.flip_cols
+        if fc.size and not self.flipped.all():
+            self.flipped |= (step >= self.flip_step)[None, :]
+            if not self.flip_by_time.all():
+                uf = u[:, fc, :]
+                self.flipped |= uf[..., 0] ** 2 + uf[..., 1] ** 2 <= self.flip_radius2
+            base = self.signs[fc]
+            cur[:, fc, :] = np.where(self.flipped[..., None], -base, base)
+        if self.random_cols.size and decision >= 0:
             cur[:, self.random_cols, :] = self.random_signs[decision]
         if self.greedy_col is not None and greedy is not None:
             cur[:, self.greedy_col, :] = greedy()
-        return cur.copy(), np.flatnonzero(np.any(cur != old, axis=(0, 2)))
+        changed = np.flatnonzero(np.any(cur != old, axis=(0, 2))) if track else np.zeros(0, int)
+        return cur, changed
 
 
 # --------------------------------------------------------------------------- the core loop
 
 
-class _Extreme:
-    """Running minimum (sense +1) or maximum (sense −1) over cables and time, per column,
-    with the start of the step where it was found (for the refinement)."""
+class _StepStore:
+    """Step starts (state, disturbance, t0, h) kept per column, for the refinement."""
 
-    def __init__(self, shape: tuple[int, int], sense: int) -> None:
-        self.sense = sense
-        self.value = np.full(shape, np.inf)  # sense * tension
-        self.cable = np.zeros(shape, dtype=int)
-        self.time = np.zeros(shape)
-        self.hit = np.zeros(shape, dtype=bool)
+    def __init__(self, shape: tuple[int, int]) -> None:
+        self.shape = shape
         self.state: tuple[np.ndarray, ...] | None = None
         self.delta = np.zeros((*shape, 2))
         self.t0 = np.zeros(shape)
         self.h = np.zeros(shape)
+        self.valid = np.zeros(shape, dtype=bool)
+
+    def put(self, flat: np.ndarray, step: tuple[Any, ...]) -> None:
+        state, delta, t0, h = step
+        rows = self.shape[0] * self.shape[1]
+        if self.state is None:
+            self.state = tuple(np.zeros(x.shape, dtype=x.dtype) for x in state)
+        for store, new in zip((*self.state, self.delta), (*state, delta), strict=True):
+            store.reshape(rows, -1)[flat] = new.reshape(rows, -1)[flat]
+        self.t0.reshape(-1)[flat] = t0
+        self.h.reshape(-1)[flat] = h
+        self.valid.reshape(-1)[flat] = True
+
+
+class _Extreme:
+    """Running minimum (sense +1) or maximum (sense −1) over cables and time, per column.
+
+    For the refinement it keeps, per column, the start of the step in which the
+    extreme was last found (``found``) and of the step after it (``after``): an
+    extreme found at a step end may lie just inside the next step.
+    """
+
+    def __init__(self, shape: tuple[int, int], sense: int, keep_after: bool = True) -> None:
+        self.sense = sense
+        self.keep_after = keep_after
+        self.value = np.full(shape, np.inf)  # sense * tension
+        self.cable = np.zeros(shape, dtype=int)
+        self.time = np.zeros(shape)
+        self.hit = np.zeros(shape, dtype=bool)
+        self.found = _StepStore(shape)
+        self.after = _StepStore(shape)
+        self.prev: tuple[Any, ...] | None = None
+        self.prev_hit = self.hit
 
     def update(self, tension: np.ndarray, t: Any, mask: Any,
                cols: np.ndarray | None = None) -> None:
@@ -725,40 +856,69 @@ class _Extreme:
             better &= mask
         if not better.any():
             return
-        signed = val if self.sense > 0 else -val
-        cab = np.zeros(better.shape, dtype=int)
-        for i in range(tension.shape[0] - 1, -1, -1):
-            cab[tension[i] == signed] = i
         tt = np.asarray(t, dtype=float)
         if tt.ndim:
             tt = tt[..., 0]
         if cols is None:
-            self.value = np.where(better, val, self.value)
-            self.cable = np.where(better, cab, self.cable)
-            self.time = np.where(better, tt, self.time)
-            self.hit |= better
+            flat = np.flatnonzero(better)
+            sub = tension.reshape(tension.shape[0], -1)[:, flat]
+            self.value.reshape(-1)[flat] = val.reshape(-1)[flat]
+            self.cable.reshape(-1)[flat] = (sub.argmin(axis=0) if self.sense > 0
+                                            else sub.argmax(axis=0))
+            self.time.reshape(-1)[flat] = (np.broadcast_to(tt, better.shape).reshape(-1)[flat]
+                                           if tt.ndim else tt)
+            self.hit.reshape(-1)[flat] = True
         else:
+            cab = tension.argmin(axis=0) if self.sense > 0 else tension.argmax(axis=0)
             self.value[:, cols] = np.where(better, val, current)
             self.cable[:, cols] = np.where(better, cab, self.cable[:, cols])
             self.time[:, cols] = np.where(better, tt, self.time[:, cols])
             self.hit[:, cols] |= better
 
+    def update_flat(self, tension: np.ndarray, t: np.ndarray, flat: np.ndarray) -> None:
+        """Fold in tensions (6, m, 1) at times t (m, 1) of the flat columns ``flat``."""
+        tens = tension[:, :, 0]
+        val = tens.min(axis=0) if self.sense > 0 else -tens.max(axis=0)
+        value = self.value.reshape(-1)
+        better = val < value[flat]
+        if not better.any():
+            return
+        idx = flat[better]
+        value[idx] = val[better]
+        sub = tens[:, better]
+        target = val[better] if self.sense > 0 else -val[better]
+        cab = np.zeros(idx.size, dtype=int)
+        for i in range(sub.shape[0] - 1, -1, -1):
+            cab[sub[i] == target] = i
+        self.cable.reshape(-1)[idx] = cab
+        self.time.reshape(-1)[idx] = t[:, 0][better]
+
     def record(self, state: tuple[np.ndarray, ...], delta: np.ndarray, t0: float,
                h: float) -> None:
-        """Store the step start of the columns whose extreme moved during this step."""
-        hit = self.hit
-        if not hit.any():
-            return
-        h3 = hit[..., None]
-        if self.state is None:
-            self.state = tuple(np.array(x) for x in state)
-        else:
-            self.state = tuple(np.where(h3, new, old)
-                               for new, old in zip(state, self.state, strict=True))
-        self.delta = np.where(h3, delta, self.delta)
-        self.t0 = np.where(hit, t0, self.t0)
-        self.h = np.where(hit, h, self.h)
-        self.hit = np.zeros_like(hit)
+        """Note the start of this step for the columns whose extreme moved during it.
+
+        The step start is kept by reference; it is copied, with the next step's start,
+        only for the columns whose extreme then stops moving (few per step).
+        """
+        step = (state, delta, t0, h)
+        if self.prev is not None:
+            settle = self.prev_hit & ~self.hit
+            if settle.any():
+                flat = np.flatnonzero(settle)
+                self.found.put(flat, self.prev)
+                if self.keep_after:
+                    self.after.put(flat, step)
+        self.prev = step
+        self.prev_hit = self.hit
+        self.hit = np.zeros_like(self.hit)
+
+    def finish(self) -> None:
+        """Copy the last noted step start for the columns still pending (no step after)."""
+        if self.prev is not None and self.prev_hit.any():
+            flat = np.flatnonzero(self.prev_hit)
+            self.found.put(flat, self.prev)
+            self.after.valid.reshape(-1)[flat] = False
+        self.prev = None
 
     @property
     def tension(self) -> np.ndarray:
@@ -776,22 +936,49 @@ def _make_kernel(model: _Model, semantics: str, layer_width: float | None) -> _K
     return _Sampled(model)
 
 
-def _grid(semantics: str, horizon: float, sample_time: float | None,
-          n_steps: int | None) -> np.ndarray:
+@dataclass(frozen=True)
+class _Schedule:
+    """The integration grid and the random policies' decision index at each step start."""
+
+    grid: np.ndarray
+    decision: np.ndarray  # (K,) int: decision index of step k, -1 if no new draw
+    interval: float
+
+
+def _schedule(semantics: str, horizon: float, sample_time: float | None, n_steps: int | None,
+              decision_interval: float | None, names: tuple[str, ...]) -> _Schedule:
+    """Grid of exact steps.  ``"sampled"``: the sample instants.  Otherwise ``n_steps``
+    equal steps, with the time-triggered flips and the decision instants added as step
+    boundaries so that no policy depends on the step size."""
+    di = horizon / _DEFAULT_DECISIONS if decision_interval is None else float(decision_interval)
+    if not (di > 0 and math.isfinite(di)):
+        raise ValueError(f"decision_interval must be > 0, got {decision_interval!r}")
+    parsed = [_parse_policy(nm) for nm in names]
     if semantics == "sampled":
         T = float(sample_time)  # type: ignore[arg-type]
         count = max(1, math.ceil(horizon / T - 1e-9))
         grid = np.minimum(np.arange(count + 1) * T, horizon)
         grid[-1] = horizon
-        return grid
-    steps = _DEFAULT_STEPS if n_steps is None else int(n_steps)
-    if steps < 1:
-        raise ValueError(f"n_steps must be >= 1, got {n_steps}")
-    return np.linspace(0.0, horizon, steps + 1)
+    else:
+        steps = _DEFAULT_STEPS if n_steps is None else int(n_steps)
+        if steps < 1:
+            raise ValueError(f"n_steps must be >= 1, got {n_steps}")
+        extra = [p[2] * horizon for p in parsed if p[0] == "flip_time"]
+        if any(p[0] == "random" for p in parsed):
+            extra += list(np.arange(1, math.ceil(horizon / di)) * di)
+        pts = np.sort(np.concatenate([np.linspace(0.0, horizon, steps + 1), extra]))
+        keep = np.concatenate([[True], np.diff(pts) > 1e-9 * horizon])
+        grid = pts[keep]
+        grid[-1] = horizon
+        if grid.size > 2 and grid[-1] - grid[-2] <= 1e-9 * horizon:
+            grid = np.delete(grid, -2)
+    index = np.floor(grid[:-1] / di + 1e-9).astype(int)
+    new = np.concatenate([[True], index[1:] != index[:-1]])
+    return _Schedule(grid=grid, decision=np.where(new, index, -1), interval=di)
 
 
 def _run(model: _Model, kernel: _Kernel, set_points: np.ndarray, policies: _Policies,
-         grid: np.ndarray, every: int, refine: int,
+         schedule: _Schedule, refine: int,
          observer: Observer | None = None) -> tuple[_Extreme, _Extreme]:
     """Integrate every (set-point, policy) column over the grid; track the tension extremes."""
     n = set_points.shape[0]
@@ -800,66 +987,156 @@ def _run(model: _Model, kernel: _Kernel, set_points: np.ndarray, policies: _Poli
     y_d = set_points[:, None, 1]
     u = np.broadcast_to(model.start - set_points, (P, n, 2)).transpose(1, 0, 2).copy()
     state = kernel.initial(u)
-    lo = _Extreme((n, P), +1)
-    hi = _Extreme((n, P), -1)
+    lo = _Extreme((n, P), +1, kernel.refine_after)
+    hi = _Extreme((n, P), -1, kernel.refine_after)
     corners = np.array(_CORNERS)
     corner_delta = np.broadcast_to(corners * policies.fm, (n, 4, 2))
     g = policies.greedy_col
 
-    def tensions(ctx: dict[str, Any], tau: Any, sides: Sequence[str]) -> list[np.ndarray]:
+    def extremes(ctx: dict[str, Any], tau: Any,
+                 sides: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
         uu, _, _, commands = kernel.evaluate(ctx, tau, sides)
-        return model.tensions(x_d + uu[..., 0], y_d + uu[..., 1], commands)
+        return model.extremes(x_d + uu[..., 0], y_d + uu[..., 1], commands)
 
+    grid = schedule.grid
     for step in range(len(grid) - 1):
         t0 = float(grid[step])
         h = float(grid[step + 1] - grid[step])
+        transient = kernel.transient_points(h) if step > 0 else []
 
         def greedy_choice(state: tuple[np.ndarray, ...] = state, h: float = h) -> np.ndarray:
+            # exact one-step look-ahead of the four corners from the greedy column's state
             sub = tuple(np.broadcast_to(x[:, g:g + 1, :], (n, 4, 2)) for x in state)
             ctx = kernel.prepare(sub, corner_delta, h)
             worst = np.full((n, 4), np.inf)
-            for tau, sides, mask in kernel.points(ctx, h, True):
-                for tens in tensions(ctx, tau, sides):
-                    tmin = tens.min(axis=0)
-                    worst = np.minimum(worst, tmin if mask is None else
-                                       np.where(mask, tmin, np.inf))
+            look = kernel.points(ctx, h, False) + [(t, (RIGHT,), None)
+                                                   for t in kernel.transient_points(h)]
+            for tau, sides, mask in look:
+                tmin = extremes(ctx, tau, sides)[0].min(axis=0)
+                worst = np.minimum(worst, tmin if mask is None else np.where(mask, tmin, np.inf))
             return corners[worst.argmin(axis=1)]
 
-        decision = step // every if step % every == 0 else None
-        signs, changed = policies.signs_at(state[0], decision,
-                                           greedy_choice if g is not None else None)
+        decision = int(schedule.decision[step])
+        signs, changed = policies.signs_at(step, state[0], decision,
+                                           greedy_choice if g is not None else None,
+                                           bool(transient))
         delta = signs * policies.fm
         ctx = kernel.prepare(state, delta, h)
         if observer is not None:
-            observer(step, t0, h, ctx, delta)
-        for tau, sides, mask in kernel.points(ctx, h, step == 0):
+            observer(step, t0, h, ctx, signs)
+        for tau, sides, mask in kernel.points(ctx, h, step == 0, step == len(grid) - 2):
             tt = t0 + np.asarray(tau)
-            for tens in tensions(ctx, tau, sides):
-                lo.update(tens, tt, mask)
-                hi.update(tens, tt, mask)
-        if kernel.jumps_with_disturbance and step > 0 and changed.size:
-            # a_cmd jumped at the step start in these columns: evaluate them from the right
+            tmin, tmax = extremes(ctx, tau, sides)
+            lo.update(tmin, tt, mask)
+            hi.update(tmax, tt, mask)
+        if changed.size:
+            # the disturbance changed at the step start in these columns
             sub = {key: (val[:, changed] if isinstance(val, np.ndarray) and val.ndim == 3
                          else val) for key, val in ctx.items()}
-            (tens,) = tensions(sub, 0.0, (RIGHT,))
-            lo.update(tens, t0, None, changed)
-            hi.update(tens, t0, None, changed)
-        lo.record(state, delta, t0, h)
-        hi.record(state, delta, t0, h)
+            for tau in transient:
+                tmin, tmax = extremes(sub, tau, (RIGHT,))
+                lo.update(tmin, t0 + tau, None, changed)
+                hi.update(tmax, t0 + tau, None, changed)
+        kept = kernel.stored(state)
+        lo.record(kept, delta, t0, h)
+        hi.record(kept, delta, t0, h)
         state = kernel.end(ctx, h)
 
-    # Refinement: a dense evaluation of the step holding each column's extreme.
+    lo.finish()
+    hi.finish()
     if refine > 0:
         for ext in (lo, hi):
-            if ext.state is None:
-                continue
-            hh = ext.h[..., None]
-            ctx = kernel.prepare(ext.state, ext.delta, hh)
-            for frac in np.linspace(0.0, 1.0, refine + 2)[1:-1]:
-                tau = frac * hh
-                (tens,) = tensions(ctx, tau, (RIGHT,))
-                ext.update(tens, ext.t0[..., None] + tau, None)
+            _refine(ext, kernel, model, set_points, refine)
     return lo, hi
+
+
+_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+def _refine(ext: _Extreme, kernel: _Kernel, model: _Model, set_points: np.ndarray,
+            refine: int, iterations: int = 12) -> None:
+    """Refine each column's extreme near where it was found.
+
+    The step in which it was found and the step after it are evaluated at
+    ``refine`` uniform offsets plus geometric ones near the step start (where
+    transients begin); then a golden-section search runs on the bracket around the
+    best offset.  The extreme only ever moves to a value actually attained.  The
+    work is done on the flat list of the columns concerned.
+    """
+    n, P = ext.value.shape
+    rows = n * P
+    pick = 0 if ext.sense > 0 else 1
+    fracs = np.unique(np.concatenate([np.geomspace(1e-4, 0.5 / (refine + 1), 6),
+                                      np.linspace(0.0, 1.0, refine + 2)[1:-1]]))
+    edges = np.concatenate([[0.0], fracs, [1.0]])
+
+    def columns(store: _StepStore, flat: np.ndarray) -> tuple[Any, ...]:
+        state = tuple(x.reshape(rows, -1)[flat][:, None, :] for x in store.state)  # type: ignore[union-attr]
+        delta = store.delta.reshape(rows, 2)[flat][:, None, :]
+        return state, delta, store.t0.reshape(-1)[flat][:, None], store.h.reshape(-1)[flat][:, None]
+
+    def signed(ctx: dict[str, Any], tau: np.ndarray, xd: np.ndarray,
+               yd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        uu, _, _, (a,) = kernel.evaluate(ctx, tau[..., None], (RIGHT,))
+        tens = model.extremes(xd + uu[..., 0], yd + uu[..., 1], [a])[pick]
+        return tens, (tens.min(axis=0) if ext.sense > 0 else -tens.max(axis=0))
+
+    best_val = np.full(rows, np.inf)
+    best_idx = np.zeros(rows, dtype=int)
+    best_after = np.zeros(rows, dtype=bool)
+    for store, is_after in ((ext.found, False), (ext.after, True)):
+        if store.state is None or not store.valid.any():
+            continue
+        flat = np.flatnonzero(store.valid)
+        state, delta, t0, h = columns(store, flat)
+        xd = set_points[flat // P, 0][:, None]
+        yd = set_points[flat // P, 1][:, None]
+        ctx = kernel.prepare(kernel.restored(state), delta, h[..., None])
+        for i, frac in enumerate(fracs):
+            tau = frac * h
+            tens, val = signed(ctx, tau, xd, yd)
+            ext.update_flat(tens, t0 + tau, flat)
+            better = val[:, 0] < best_val[flat]
+            best_val[flat] = np.where(better, val[:, 0], best_val[flat])
+            best_idx[flat] = np.where(better, i + 1, best_idx[flat])
+            best_after[flat] = np.where(better, is_after, best_after[flat])
+    if iterations <= 0:
+        return
+    # golden-section search on [edges[i - 1], edges[i + 1]] of the chosen step
+    for store, is_after in ((ext.found, False), (ext.after, True)):
+        if store.state is None:
+            continue
+        flat = np.flatnonzero(np.isfinite(best_val) & (best_after == is_after)
+                              & store.valid.reshape(-1))
+        if not flat.size:
+            continue
+        state, delta, t0, h = columns(store, flat)
+        xd = set_points[flat // P, 0][:, None]
+        yd = set_points[flat // P, 1][:, None]
+        ctx = kernel.prepare(kernel.restored(state), delta, h[..., None])
+        idx = best_idx[flat][:, None]
+        a = edges[np.maximum(idx - 1, 0)]
+        b = edges[np.minimum(idx + 1, len(edges) - 1)]
+
+        def value(frac: np.ndarray, ctx: dict[str, Any] = ctx, h: np.ndarray = h,
+                  t0: np.ndarray = t0, xd: np.ndarray = xd, yd: np.ndarray = yd,
+                  flat: np.ndarray = flat) -> np.ndarray:
+            tens, val = signed(ctx, frac * h, xd, yd)
+            ext.update_flat(tens, t0 + frac * h, flat)
+            return val
+
+        c = b - _GOLDEN * (b - a)
+        d = a + _GOLDEN * (b - a)
+        fc, fd = value(c), value(d)
+        for _ in range(iterations):
+            left = fc < fd  # keep [a, d]
+            a = np.where(left, a, c)
+            b = np.where(left, d, b)
+            c_new = np.where(left, b - _GOLDEN * (b - a), d)
+            d_new = np.where(left, c, a + _GOLDEN * (b - a))
+            fp = value(np.where(left, c_new, d_new))
+            fc, fd = np.where(left, fp, fd), np.where(left, fc, fp)
+            c, d = c_new, d_new
 
 
 # --------------------------------------------------------------------------- public API
@@ -887,7 +1164,7 @@ def simulate(problem: Problem, set_points: Any, *, semantics: str = "ideal",
              policies: Sequence[str] | None = None, seed: int = 0,
              horizon: float | None = None, threshold: float = 0.0,
              n_steps: int | None = None, decision_interval: float | None = None,
-             refine: int = _DEFAULT_REFINE) -> SimulationResult:
+             refine: int = _DEFAULT_REFINE, chunk_size: int = 1024) -> SimulationResult:
     """Simulate the closed loop to each set-point under every policy; report the worst tensions.
 
     Parameters
@@ -917,7 +1194,11 @@ def simulate(problem: Problem, set_points: Any, *, semantics: str = "ideal",
         Interval between redraws of the random policies (s); default horizon/120,
         rounded to a whole number of steps.
     refine : int
-        Dense evaluation points per step in the refinement of each extreme.
+        Uniform evaluation points per step in the refinement of each extreme
+        (0: no refinement).
+    chunk_size : int
+        Set-points simulated together (memory and cache only: results do not depend
+        on it).
 
     Returns
     -------
@@ -936,33 +1217,37 @@ def simulate(problem: Problem, set_points: Any, *, semantics: str = "ideal",
     names = default_policies() if policies is None else tuple(policies)
     if not names:
         raise ValueError("at least one policy is needed")
-    grid = _grid(semantics, hz, sample_time, n_steps)
-    K = len(grid) - 1
-    h_nominal = float(grid[1] - grid[0])
-    di = hz / _DEFAULT_DECISIONS if decision_interval is None else float(decision_interval)
-    every = max(1, round(di / h_nominal))
+    sched = _schedule(semantics, hz, sample_time, n_steps, decision_interval, names)
+    K = len(sched.grid) - 1
     kernel = _make_kernel(model, semantics, layer_width)
-    pol = _Policies(names, model, model.start - pts, seed, K // every + 1)
-    lo, hi = _run(model, kernel, pts, pol, grid, every, int(refine))
-
-    P = len(names)
-    pmin = lo.tension
-    pmax = hi.tension
+    chunk = max(1, int(chunk_size))
+    parts = []
+    for first in range(0, pts.shape[0], chunk):
+        # set-points are independent (the random signals are shared): chunks only keep
+        # the working arrays small
+        block = pts[first:first + chunk]
+        pol = _Policies(names, model, model.start - block, seed,
+                        int(sched.decision.max()) + 1, sched.grid)
+        lo, hi = _run(model, kernel, block, pol, sched, int(refine))
+        parts.append((lo.tension, lo.cable, lo.time, hi.tension, hi.cable, hi.time))
+    pmin, cmin, tmin, pmax, cmax, tmax = (np.concatenate([p[i] for p in parts]) if parts
+                                          else np.zeros((0, len(names)))
+                                          for i in range(6))
     rows = np.arange(pts.shape[0])
-    jmin = pmin.argmin(axis=1) if P else np.zeros(0, int)
-    jmax = pmax.argmax(axis=1) if P else np.zeros(0, int)
+    jmin = pmin.argmin(axis=1).astype(int)
+    jmax = pmax.argmax(axis=1).astype(int)
     min_t = pmin[rows, jmin]
     return SimulationResult(
-        set_points=pts, min_tension=min_t, cable=lo.cable[rows, jmin] + 1,
-        time=lo.time[rows, jmin], policy=tuple(names[j] for j in jmin),
-        max_tension=pmax[rows, jmax], max_cable=hi.cable[rows, jmax] + 1,
-        max_time=hi.time[rows, jmax], max_policy=tuple(names[j] for j in jmax),
+        set_points=pts, min_tension=min_t, cable=cmin[rows, jmin].astype(int) + 1,
+        time=tmin[rows, jmin], policy=tuple(names[j] for j in jmin),
+        max_tension=pmax[rows, jmax], max_cable=cmax[rows, jmax].astype(int) + 1,
+        max_time=tmax[rows, jmax], max_policy=tuple(names[j] for j in jmax),
         safe=min_t >= threshold, policy_min_tension=pmin, policy_max_tension=pmax,
         semantics=semantics,
         layer_width=float(layer_width) if semantics == "boundary_layer" else None,
         sample_time=float(sample_time) if semantics == "sampled" else None,
         horizon=hz, policies=names, seed=int(seed), threshold=float(threshold), n_steps=K,
-        decision_interval=every * h_nominal, refine=int(refine))
+        decision_interval=sched.interval, refine=int(refine))
 
 
 def trajectory(problem: Problem, set_point: Any, policy: str = "corner(+,+)", *,
@@ -993,12 +1278,11 @@ def trajectory(problem: Problem, set_point: Any, policy: str = "corner(+,+)", *,
     ts = np.linspace(0.0, hz, 2001) if times is None else np.sort(np.asarray(times, float))
     if ts.size and (ts[0] < 0 or ts[-1] > hz * (1 + 1e-12)):
         raise ValueError("times must lie in [0, horizon]")
-    grid = _grid(semantics, hz, sample_time, n_steps)
-    h_nominal = float(grid[1] - grid[0])
-    di = hz / _DEFAULT_DECISIONS if decision_interval is None else float(decision_interval)
-    every = max(1, round(di / h_nominal))
+    sched = _schedule(semantics, hz, sample_time, n_steps, decision_interval, (policy,))
+    grid = sched.grid
     kernel = _make_kernel(model, semantics, layer_width)
-    pol = _Policies((policy,), model, model.start - pd, seed, (len(grid) - 1) // every + 1)
+    pol = _Policies((policy,), model, model.start - pd, seed, int(sched.decision.max()) + 1,
+                    grid)
     T = ts.size
     out = {key: np.full((T, 2), np.nan) for key in ("u", "v", "a", "d", "s")}
     reach = np.full(2, np.nan)
@@ -1006,15 +1290,17 @@ def trajectory(problem: Problem, set_point: Any, policy: str = "corner(+,+)", *,
     reach[s_init == 0.0] = 0.0
     last = len(grid) - 2
 
-    def observe(step: int, t0: float, h: float, ctx: dict[str, Any], delta: np.ndarray) -> None:
+    def observe(step: int, t0: float, h: float, ctx: dict[str, Any], signs: np.ndarray) -> None:
         stop = t0 + h
         sel = (ts >= t0) & ((ts < stop) | (step == last))
         for i in np.flatnonzero(sel):
             uu, vv, ss, (aa,) = kernel.evaluate(ctx, np.array(ts[i] - t0), (RIGHT,))
             for key, val in zip("uvas", (uu, vv, aa, ss), strict=True):
                 out[key][i] = val[0, 0]
-            out["d"][i] = delta[0, 0] * model.m
+            out["d"][i] = signs[0, 0] * model.F
         if isinstance(kernel, (_Ideal, _BoundaryLayer)):
+            if ctx["te"] is None:
+                return
             te = ctx["te"][0, 0]
             new = np.isnan(reach) & (te <= h)
             reach[new] = t0 + te[new]
@@ -1023,10 +1309,9 @@ def trajectory(problem: Problem, set_point: Any, policy: str = "corner(+,+)", *,
             new = np.isnan(reach) & (np.sign(s_now) != np.sign(s_init))
             reach[new] = t0
 
-    _run(model, kernel, pd, pol, grid, every, 0, observer=observe)
+    _run(model, kernel, pd, pol, sched, 0, observer=observe)
     pos = pd[0] + out["u"]
-    (tension,) = model.tensions(pos[:, 0], pos[:, 1], [out["a"]])
-    tension = tension.T
+    tension = model.tensions(pos[:, 0:1], pos[:, 1:2], out["a"][:, None, :])[:, :, 0].T
     return Trajectory(times=ts, position=pos, velocity=out["v"], command=out["a"],
                       disturbance=out["d"], surface=out["s"], tension=tension,
                       reaching_time=reach, policy=policy, semantics=semantics,
@@ -1085,43 +1370,46 @@ def simulated_safe_boundary(problem: Problem, *, n_rays: int = 64, semantics: st
                           "horizon": horizon, "threshold": threshold, "n_steps": n_steps,
                           "decision_interval": decision_interval, "refine": refine}
 
-    def run(r: np.ndarray) -> SimulationResult:
-        return simulate(problem, p0 + r[:, None] * direction, **kw)
+    def run(r: np.ndarray, rays: np.ndarray | None = None) -> SimulationResult:
+        d = direction if rays is None else direction[rays]
+        return simulate(problem, p0 + r[:, None] * d, **kw)
 
-    start = simulate(problem, p0[None, :], **kw)
-    start_fails = not bool(start.safe[0])
+    start_fails = not bool(simulate(problem, p0[None, :], **kw).safe[0])
     lo = np.zeros(n_rays)
-    hi = np.full(n_rays, cap)
-    at_cap = run(hi)
-    never = at_cap.safe.copy()
-    if start_fails:
-        hi = np.zeros(n_rays)
-        never[:] = False
-    active = ~never & ~start_fails
-    while np.any(active & (hi - lo > tolerance)):
-        mid = 0.5 * (lo + hi)
-        res = run(mid)
-        safe = res.safe
-        upd = active & (hi - lo > tolerance)
-        lo = np.where(upd & safe, mid, lo)
-        hi = np.where(upd & ~safe, mid, hi)
+    hi = np.zeros(n_rays) if start_fails else np.full(n_rays, cap)
+    never = np.zeros(n_rays, dtype=bool) if start_fails else run(hi).safe.copy()
+    while True:
+        open_ = np.flatnonzero(~never & (hi - lo > tolerance))
+        if not open_.size:
+            break
+        mid = 0.5 * (lo[open_] + hi[open_])
+        safe = run(mid, open_).safe
+        lo[open_] = np.where(safe, mid, lo[open_])
+        hi[open_] = np.where(safe, hi[open_], mid)
     radii = np.where(never, cap, lo)
     vertices = p0 + radii[:, None] * direction
     safe_side = run(radii)
     fail_side = run(np.where(never, cap, hi))
+    # spot check of the star-shaped assumption inside the estimated radius
+    inside = np.concatenate([f * radii for f in _STAR_CHECK])
+    checked = run(inside, np.tile(np.arange(n_rays), len(_STAR_CHECK)))
+    violations = (~checked.safe).reshape(len(_STAR_CHECK), n_rays).any(axis=0)
     names = safe_side.policies
     sem = safe_side.semantics_description
+    fractions = ", ".join(f"{f:g}" for f in _STAR_CHECK)
     method = (f"bisection of the failure distance on {n_rays} rays from the start, all rays at "
               f"once, to a bracket width <= {tolerance:g} m, radius capped at {cap:g} m; each "
               f"set-point simulated exactly ({sem}, horizon {safe_side.horizon:g} s, "
               f"{safe_side.n_steps} steps, threshold {threshold:g} N) under {len(names)} "
               f"disturbance policies ({', '.join(names)}; seed {seed}); radius = safe end of "
-              f"the bracket; area = shoelace area of the ray polygon")
+              f"the bracket; area = shoelace area of the ray polygon; star shape spot-checked "
+              f"at {fractions} of each radius ({int(violations.sum())} rays violate it)")
     return SafeBoundary(
         angles=theta, radii=radii, vertices=vertices, area=_shoelace(vertices),
         never_fails=never, start_fails=start_fails, r_max=cap, tolerance=float(tolerance),
         method=method,
         star_shaped_assumption=("the simulated-safe set is assumed star-shaped about the "
                                 "start: on each ray every set-point closer than the first "
-                                "failure is safe (not checked)"),
+                                "failure is safe (spot-checked only, see star_violations)"),
+        star_violations=violations,
         safe_side=safe_side, fail_side=fail_side)

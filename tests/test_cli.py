@@ -415,9 +415,9 @@ def test_check_shipped_problems(capsys):
     corners = np.array([[0, 0], [0, 0.05], [0.05, 0], [0.05, 0.05]])
     s = printed_max("scale", corners)
     row = by[("acc2004-table1-xy-F3.toml", "disturbance_scale")]
-    assert float(row[3]) == 1.0
+    assert float(row[3]) == 3.0
     assert float(row[4]) == pytest.approx(s, rel=1e-5)
-    assert float(row[5]) == pytest.approx(s - 1.0, rel=1e-5)
+    assert float(row[5]) == pytest.approx(s - 3.0, rel=1e-5)
     row = by[("acc2004-table1-xy-F3.toml", "min_tension")]
     sampled = paper_sampled_min_tension(((0, 0.05), (0, 0.05)), 3.0)
     assert 0.9 * sampled <= float(row[4]) <= sampled + 1e-5

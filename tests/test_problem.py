@@ -125,7 +125,7 @@ def test_shipped_problem_has_table1_values(path):
     np.testing.assert_array_equal(problem.motion.start_set_point, [0.0, 0.0])
     assert problem.method == "paper"
     assert problem.requirements == Requirements(
-        region=Box(((0.0, 0.05), (0.0, 0.05))), min_tension=0.0, disturbance_scale=1.0)
+        region=Box(((0.0, 0.05), (0.0, 0.05))), min_tension=0.0, disturbance_scale=3.0)
     assert problem.path == str(path)
     assert problem.sha256 == hashlib.sha256(path.read_bytes()).hexdigest()
     np.testing.assert_array_equal(problem.robot.mass_matrix_diagonal,
@@ -778,7 +778,7 @@ def test_scalar_eta_is_broadcast_to_six_axes(eta):
         edit(table1(), "controller.eta", [eta] * 6)).controller
 
 
-# --------------------------------------------------------------------------- [certify] limits and switching
+# ------------------------------------------------------------------- [certify] limits and switching
 
 def test_tension_limits_are_read(write_toml):
     doc = edit(table1(), "certify", {"min_tension": 2.0, "max_tension": 80.0})

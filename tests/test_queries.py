@@ -424,7 +424,7 @@ def test_an_empty_piece_has_zero_area():
                     (0.0618, -0.0694, 1.569))
     pr = problem_from_dict(doc)
     P = params(pr)
-    reg = certified_region(pr)
+    reg = certified_region(pr, "paper")
     assert clip(*oracle_rows(P, "paper", (1, 1)), P["p0"]).area == 0
     assert reg.pieces[0].is_empty and reg.status is Status.CERTIFIED
     assert reg.pieces[0].area == 0.0

@@ -10,7 +10,7 @@ from __future__ import annotations
 import sys
 from collections.abc import Sequence
 
-from certify.cli import baseline, check, query, report
+from certify.cli import baseline, check, query, report, simulate
 from certify.cli._common import ExitCode, Parser
 from certify.errors import CertifyError
 
@@ -22,7 +22,7 @@ def build_parser() -> Parser:
         "Certify the set-points a sliding-mode controlled cable-suspended robot reaches with "
         "every cable in tension."))
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
-    for module in (query, check, report, baseline):
+    for module in (query, check, report, baseline, simulate):
         module.add_parser(sub)
     return parser
 

@@ -1,13 +1,22 @@
-"""``certify check PROBLEM...``: enforce every file's requirements."""
+"""``certify check PROBLEM...``: enforce every file's requirements, optionally
+against a baseline, and write the verdict for CI systems.
+
+Exit status: 0 every requirement holds (and no metric regressed), 1 a
+requirement fails or a metric dropped by more than ``--tolerance``, 2 bad
+input (nothing is written), 3 inconclusive.
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
-from certify.check import ProblemCheck, check_problem
-from certify.cli._common import ExitCode
+from certify.check import DesignCheck, ProblemCheck, design_check, overall_status
+from certify.cli._common import ExitCode, exit_for
+from certify.errors import CertifyError
 from certify.problem import METHODS, load_problem
 from certify.status import Status
 
@@ -40,27 +49,119 @@ def format_check_table(checks: Sequence[ProblemCheck]) -> str:
     return "\n".join(lines)
 
 
+def format_baseline_lines(results: Sequence[DesignCheck], baseline: str,
+                          tolerance: float) -> str:
+    """The baseline comparison ``certify check --baseline`` prints after the table."""
+    lines = [f"baseline {baseline} (tolerance {tolerance:.6g} relative):"]
+    for d in results:
+        if d.comparisons is None:
+            lines.append(f"  {d.problem.path}: {d.baseline_note}")
+            continue
+        for c in d.comparisons:
+            word = {Status.CERTIFIED: "ok", Status.NOT_CERTIFIED: "FAIL"}.get(
+                c.status, c.status.value.upper())
+            lines.append(f"  {d.problem.path}: {word}: {c.message}")
+    return "\n".join(lines)
+
+
 def check_exit_code(checks: Sequence[ProblemCheck]) -> ExitCode:
-    statuses = [r.status for c in checks for r in c.results]
-    if any(s is Status.NOT_CERTIFIED for s in statuses):
-        return ExitCode.FAILED
-    if any(s is not Status.CERTIFIED for s in statuses):
-        return ExitCode.INCONCLUSIVE
-    return ExitCode.OK
+    return exit_for(overall_status(r.status for c in checks for r in c.results))
+
+
+def _tolerance(args: argparse.Namespace) -> float:
+    if args.tolerance is None:
+        return 0.0
+    if args.baseline is None:
+        raise CertifyError("--tolerance needs --baseline FILE")
+    try:
+        value = float(args.tolerance)
+    except ValueError:
+        raise CertifyError(f"--tolerance must be a number >= 0 (relative, e.g. 0.01 for 1%), "
+                           f"got {args.tolerance!r}") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise CertifyError(f"--tolerance must be a finite number >= 0, got {args.tolerance!r}")
+    return value
+
+
+def _outputs(args: argparse.Namespace) -> dict[str, Path]:
+    from certify.report.files import check_file_target
+
+    outputs = {opt: Path(value) for opt, value in
+               (("--json", args.json), ("--junit", args.junit), ("--summary", args.summary))
+               if value is not None}
+    seen: dict[str, str] = {}
+    for option, path in outputs.items():
+        check_file_target(option, path)
+        key = str(path.resolve())
+        if key in seen:
+            raise CertifyError(f"{seen[key]} and {option} name the same file {path}")
+        seen[key] = option
+    return outputs
 
 
 def cmd_check(args: argparse.Namespace) -> ExitCode:
-    # Read every file first: bad input means exit 2 and no partial output.
+    # Read every input and validate every option first: bad input means exit 2
+    # and no output file touched.
     problems = [load_problem(p) for p in args.problems]
     if args.method:
         problems = [p.with_method(args.method) for p in problems]
-    checks = [check_problem(p) for p in problems]
-    print(format_check_table(checks))
-    return check_exit_code(checks)
+    tolerance = _tolerance(args)
+    outputs = _outputs(args)
+    baseline = None
+    if args.baseline is not None:
+        from certify.baseline import load_baseline
+
+        baseline = load_baseline(args.baseline)
+    results = [design_check(p, baseline, tolerance) for p in problems]
+    print(format_check_table([r.check for r in results]))
+    if baseline is not None:
+        print(format_baseline_lines(results, baseline.path, tolerance))
+    code = exit_for(overall_status(r.status for r in results))
+    rendered = _render(results, outputs, code, baseline.path if baseline else None,
+                       tolerance if baseline else None)
+    from certify.report.files import atomic_write
+
+    for option, path in outputs.items():
+        atomic_write(path, rendered[option])
+    return code
+
+
+def _render(results: Sequence[DesignCheck], outputs: dict[str, Path], code: ExitCode,
+            baseline: str | None, tolerance: float | None) -> dict[str, bytes]:
+    from certify import __version__
+
+    out: dict[str, bytes] = {}
+    if "--json" in outputs:
+        from certify.report.certificate import dumps
+        from certify.report.check_json import check_document
+
+        out["--json"] = dumps(check_document(results, exit_code=int(code),
+                                             generator=f"certify {__version__}",
+                                             baseline=baseline, tolerance=tolerance))
+    if "--junit" in outputs:
+        from certify.report.junit import junit_xml
+
+        out["--junit"] = junit_xml(results)
+    if "--summary" in outputs:
+        from certify.report.summary import summary_markdown
+
+        out["--summary"] = summary_markdown(results, baseline=baseline,
+                                            tolerance=tolerance).encode()
+    return out
 
 
 def add_parser(sub: Any) -> None:
     c = sub.add_parser("check", help="enforce every file's [requirements]")
     c.add_argument("problems", nargs="+", metavar="PROBLEM")
     c.add_argument("--method", choices=METHODS, help="override every file's bound method")
+    c.add_argument("--json", metavar="FILE", help="write the verdict as JSON")
+    c.add_argument("--junit", metavar="FILE",
+                   help="write JUnit XML: one test case per requirement per problem")
+    c.add_argument("--summary", metavar="FILE",
+                   help="write a Markdown summary for a CI job page (e.g. $GITHUB_STEP_SUMMARY)")
+    c.add_argument("--baseline", metavar="FILE",
+                   help="fail when a metric drops below this certificate.json / baseline")
+    c.add_argument("--tolerance", metavar="REL",
+                   help="relative drop allowed against --baseline (default 0: none beyond "
+                        "numerical noise)")
     c.set_defaults(run=cmd_check)

@@ -1,10 +1,14 @@
 """How much reaching rate, or disturbance, a task region tolerates.
 
-Both are one-parameter searches over a property that is monotone for every
-bound method: a larger η or a larger disturbance bound widens every state
-interval the method uses (k = F/m + η grows with both), so the certified
-region can only shrink.  The search brackets the largest certified value by
-doubling, then bisects; the value reported is the largest one *verified*
+Both are one-parameter searches.  A larger disturbance bound widens every
+state interval every method uses (k = F/m + η grows with it), so certification
+is monotone in the disturbance scale: doubling brackets the largest certified
+value, bisection refines it.  In η it is monotone for ``paper`` and ``tight``
+(η only enters k), but not for ``phase``, whose reaching-time bound
+T̄ = λD̄/η grows as η shrinks: there the certified η form an interval, so the
+search first scans a logarithmic grid of η for the largest certified value,
+then bisects between it and the next grid value.  The value reported is the
+largest one *verified*
 certified (:func:`certify.queries.membership.violation` ≤ the feasibility
 tolerance, 1e-9 m), so it is at most the supremum of the values certified to
 that tolerance, and within the bisection's resolution of it.
@@ -18,6 +22,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from certify.errors import ProblemError
 from certify.polytope import FEASIBILITY_TOL
 from certify.problem import Problem
 from certify.queries._answer import Answer
@@ -41,6 +46,10 @@ class Search:
     iterations: int
 
 
+#: The logarithmic grid of η scanned before bisecting (8 values a decade).
+ETA_GRID = np.logspace(-4, 3, 57)
+
+
 def largest_certified(certifies: Callable[[float], bool], smallest: float) -> Search:
     """The largest x ≥ ``smallest`` with ``certifies(x)``, assuming monotonicity."""
     if not certifies(smallest):
@@ -50,6 +59,24 @@ def largest_certified(certifies: Callable[[float], bool], smallest: float) -> Se
         lo, hi, n = hi, 2 * hi, n + 1
         if hi > CEILING:
             return Search(Status.UNBOUNDED, None, n)
+    return _bisect(certifies, lo, hi, n)
+
+
+def largest_on_grid(certifies: Callable[[float], bool], grid: np.ndarray) -> Search:
+    """The largest x certified, for a property certified on an interval of x:
+    the largest certified grid value, then bisection up to the next one."""
+    ok = [bool(certifies(float(x))) for x in grid]
+    n = len(grid)
+    if not any(ok):
+        return Search(Status.NOT_CERTIFIED, None, n)
+    last = max(i for i, good in enumerate(ok) if good)
+    if last == len(grid) - 1:
+        return Search(Status.UNBOUNDED, None, n)
+    return _bisect(certifies, float(grid[last]), float(grid[last + 1]), n)
+
+
+def _bisect(certifies: Callable[[float], bool], lo: float, hi: float, n: int) -> Search:
+    """Shrink [lo, hi], lo certified and hi not, to the resolution; report lo."""
     while hi - lo > RELATIVE_RESOLUTION * hi:
         mid = 0.5 * (lo + hi)
         n += 1
@@ -122,13 +149,22 @@ def max_eta(region: CertifiedRegion | Problem, task: TaskRegion) -> MaxEtaAnswer
     """The largest η, one value on every axis, for which ``task`` stays certified."""
     region = _as_region(region)
     problem, method = region.problem, region.method.name
-    search = largest_certified(
-        lambda eta: violation(problem.with_reaching_rate(eta), task, method) <= FEASIBILITY_TOL,
-        smallest=1e-9)
+    search = largest_on_grid(
+        lambda eta: _certifies(problem.with_reaching_rate(eta), task, method), ETA_GRID)
     return MaxEtaAnswer(
         status=search.status, region=region, task=task, eta=search.value,
-        how=f"doubling then bisection on η over exact containment tests "
+        how=f"η scanned on a logarithmic grid from {ETA_GRID[0]:g} to {ETA_GRID[-1]:g}, then "
+            f"bisection above the largest certified grid value, over exact containment tests "
             f"({search.iterations} tests, relative resolution {RELATIVE_RESOLUTION:g})")
+
+
+def _certifies(problem: Problem, task: TaskRegion, method: str) -> bool:
+    """Containment, where a parameter the method cannot bound soundly (a sample time
+    too long for that η or disturbance) counts as not certified."""
+    try:
+        return violation(problem, task, method) <= FEASIBILITY_TOL
+    except ProblemError:
+        return False
 
 
 def disturbance_direction(problem: Problem) -> tuple[float, float, float]:
@@ -146,8 +182,7 @@ def max_disturbance(region: CertifiedRegion | Problem, task: TaskRegion) -> MaxD
     direction = disturbance_direction(problem)
     fhat = np.asarray(direction)
     search = largest_certified(
-        lambda s: violation(problem.with_force(tuple(s * fhat)), task, method) <= FEASIBILITY_TOL,
-        smallest=0.0)
+        lambda s: _certifies(problem.with_force(tuple(s * fhat)), task, method), smallest=0.0)
     return MaxDisturbanceAnswer(
         status=search.status, region=region, task=task, scale=search.value, direction=direction,
         how=f"doubling then bisection on the disturbance scale over exact containment tests "

@@ -1,5 +1,15 @@
-"""Certification reports: one folder per problem."""
+"""Outputs made for people and for CI systems.
 
-from certify.report.markdown import write_reports
+- reports (``certify report``): :mod:`~certify.report.writer` builds, per
+  problem, ``index.md`` and ``index.html`` from one template
+  (:mod:`~certify.report.template`, :mod:`~certify.report.dialects`,
+  :mod:`~certify.report.render`), ``certificate.json``
+  (:mod:`~certify.report.certificate`) and plots (:mod:`~certify.report.plots`),
+  from facts computed once (:mod:`~certify.report.facts`, with
+  :mod:`~certify.report.validation` by simulation);
+- design-check outputs (``certify check``): JSON (:mod:`~certify.report.check_json`),
+  JUnit XML (:mod:`~certify.report.junit`) and a Markdown job summary
+  (:mod:`~certify.report.summary`).
 
-__all__ = ["write_reports"]
+Nothing here is imported eagerly: matplotlib and Jinja2 load only when used.
+"""

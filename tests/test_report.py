@@ -1,0 +1,722 @@
+"""Tests of ``certify report``: the files it writes, their values, determinism,
+atomicity, escaping, errors, and the committed reports under ``reports/``.
+
+Values in the written files are compared with values recomputed here through
+the region and query API, from the problem file by hand (shoelace areas of the
+listed vertices), and from the README's printed example; the HTML and Markdown
+are parsed, never string-compared with the code's own output.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+import json
+import re
+import sys
+from html.parser import HTMLParser
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from certify.check import check_problem
+from certify.cli import main
+from certify.errors import ProblemError
+from certify.problem import METHODS, load_problem
+from certify.queries import chebyshev, largest_box, margin, max_disturbance, max_eta
+from certify.region import certified_region
+from certify.report import facts as facts_module
+from certify.report.progress import StatusLine
+from certify.report.provenance import report_date, versions
+from certify.report.validation import sample_points, unavailable, validate
+
+ROOT = Path(__file__).resolve().parents[1]
+SHIPPED = ("problems/acc2004-table1-xy-F0.toml", "problems/acc2004-table1-xy-F3.toml")
+FIGURES = ("region", "methods", "disturbance", "validation")
+FILES = {"index.md", "index.html", "certificate.json",
+         *(f"{n}.{ext}" for n in FIGURES for ext in ("png", "svg"))}
+EPOCH = "1700000000"          # 2023-11-14T22:13:20Z
+EPOCH_DATE = "2023-11-14T22:13:20Z"
+
+
+def shoelace(v: np.ndarray) -> float:
+    x, y = v[:, 0], v[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+
+
+def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    code = main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.fixture(scope="module")
+def fresh(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The shipped reports regenerated (from the repository root, as documented)."""
+    out = tmp_path_factory.mktemp("reports")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.chdir(ROOT)
+        mp.setenv("SOURCE_DATE_EPOCH", EPOCH)
+        assert main(["report", *SHIPPED, "-o", str(out), "--quiet"]) == 0
+    return out
+
+
+def folder(base: Path, problem: str) -> Path:
+    return base / Path(problem).stem
+
+
+# --------------------------------------------------------------------------- HTML parsing
+
+
+class Page(HTMLParser):
+    """Collects the tables (rows of cell texts), images, headings and tags of a page."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.tags: list[str] = []
+        self.images: list[dict[str, str | None]] = []
+        self.tables: list[list[list[str]]] = []
+        self.headings: list[str] = []
+        self.text: list[str] = []
+        self._cell: list[str] | None = None
+        self._heading: list[str] | None = None
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        self.tags.append(tag)
+        if tag == "img":
+            self.images.append(dict(attrs))
+        elif tag == "table":
+            self.tables.append([])
+        elif tag == "tr":
+            self.tables[-1].append([])
+        elif tag in ("td", "th"):
+            self._cell = []
+        elif tag in ("h1", "h2", "h3"):
+            self._heading = []
+
+    def handle_endtag(self, tag: str) -> None:
+        if tag in ("td", "th") and self._cell is not None:
+            self.tables[-1][-1].append("".join(self._cell).strip())
+            self._cell = None
+        elif tag in ("h1", "h2", "h3") and self._heading is not None:
+            self.headings.append("".join(self._heading).strip())
+            self._heading = None
+
+    def handle_data(self, data: str) -> None:
+        self.text.append(data)
+        if self._cell is not None:
+            self._cell.append(data)
+        if self._heading is not None:
+            self._heading.append(data)
+
+    def table_with(self, first_header: str) -> list[list[str]]:
+        return next(t for t in self.tables if t and t[0] and t[0][0] == first_header)
+
+
+def parse_html(path: Path) -> Page:
+    page = Page()
+    page.feed(path.read_text(encoding="utf-8"))
+    return page
+
+
+def md_tables(text: str) -> list[list[list[str]]]:
+    """GitHub-style tables of a Markdown text, cells unescaped."""
+    tables, current = [], None
+    for line in text.splitlines():
+        if line.startswith("|"):
+            cells = re.split(r"(?<!\\)\|", line.strip())[1:-1]
+            cells = [re.sub(r"\\(.)", r"\1", c.strip()) for c in cells]
+            if current is None:
+                current = []
+                tables.append(current)
+            if not all(re.fullmatch(r"-+:?", c) for c in cells):
+                current.append(cells)
+        else:
+            current = None
+    return tables
+
+
+# --------------------------------------------------------------------------- the files
+
+
+def test_every_file_is_written(fresh: Path) -> None:
+    for problem in SHIPPED:
+        assert {p.name for p in folder(fresh, problem).iterdir()} == FILES
+    assert not [p for p in fresh.iterdir() if p.name.startswith(".")]
+
+
+@pytest.mark.parametrize("problem", SHIPPED)
+def test_certificate_values_match_the_query_api(fresh: Path, problem: str) -> None:
+    doc = json.loads((folder(fresh, problem) / "certificate.json").read_text())
+    p = load_problem(ROOT / problem)
+    region = certified_region(p)
+    task = p.requirements.region
+    assert doc["schema_version"] == 1
+    assert doc["kind"] == "certify-certificate"
+    assert doc["problem"]["sha256"] == p.sha256
+    assert doc["problem"]["file"] == problem
+    assert doc["method"] == p.method
+    assert doc["date"] == EPOCH_DATE
+    assert doc["region"]["area"] == pytest.approx(region.area, rel=1e-12)
+    # By hand: the pieces' listed vertices give the area.
+    by_hand = sum(shoelace(np.array(piece["vertices"])) for piece in doc["region"]["pieces"])
+    assert by_hand == pytest.approx(doc["region"]["area"], rel=1e-9)
+    q = doc["queries"]
+    assert q["chebyshev"]["radius"] == pytest.approx(chebyshev(region).radius, rel=1e-9)
+    assert q["box"]["area"] == pytest.approx(largest_box(region).area, rel=1e-9)
+    assert q["max-eta"]["eta"] == pytest.approx(max_eta(region, task).eta, rel=1e-9)
+    assert q["max-disturbance"]["scale"] == pytest.approx(
+        max_disturbance(region, task).scale, rel=1e-9)
+    assert q["margin"]["min_tension"] == pytest.approx(margin(region, task).min_tension,
+                                                       rel=1e-9)
+    m = doc["metrics"]
+    assert m["area"]["value"] == pytest.approx(region.area, rel=1e-12)
+    assert m["tension_margin"]["value"] == pytest.approx(q["margin"]["min_tension"])
+    expected = check_problem(p)
+    assert [r["name"] for r in doc["requirements"]] == [r.name for r in expected.results]
+    assert [r["result"] for r in doc["requirements"]] == ["pass"] * len(expected.results)
+    assert doc["result"] == "pass"
+    by_method = {d["method"]: d for d in doc["methods"]}
+    assert set(by_method) == set(METHODS)
+    for method in METHODS:
+        assert by_method[method]["area"] == pytest.approx(
+            certified_region(p, method).area, rel=1e-12)
+
+
+def test_readme_example_area_and_vertices(fresh: Path) -> None:
+    """The README prints the F3 paper region's vertices; their area is the certificate's."""
+    doc = json.loads((folder(fresh, SHIPPED[1]) / "certificate.json").read_text())
+    first = np.array([[0, 0], [0.133, 0], [0.04774, 0.1477], [0, 0.1477]])
+    assert 4 * shoelace(first) == pytest.approx(doc["region"]["area"], rel=2e-3)
+    assert doc["region"]["area"] == pytest.approx(0.053376, abs=5e-7)
+
+
+def test_disturbance_levels_match_the_region_api(fresh: Path) -> None:
+    doc = json.loads((folder(fresh, SHIPPED[1]) / "certificate.json").read_text())
+    p = load_problem(ROOT / SHIPPED[1])
+    levels = doc["disturbance_levels"]
+    assert [lv["force"][:2] for lv in levels] == [[0, 0], [1.5, 1.5], [3, 3], [4.5, 4.5]]
+    assert [lv["file_level"] for lv in levels] == [False, False, True, False]
+    for lv in levels:
+        area = certified_region(p.with_force(tuple(lv["force"]))).area
+        assert lv["area"] == pytest.approx(area, rel=1e-12)
+    # More disturbance, less certified area.
+    areas = [lv["area"] for lv in levels]
+    assert areas == sorted(areas, reverse=True)
+
+
+@pytest.mark.parametrize("problem", SHIPPED)
+def test_html_tables_hold_the_recomputed_values(fresh: Path, problem: str) -> None:
+    page = parse_html(folder(fresh, problem) / "index.html")
+    p = load_problem(ROOT / problem)
+    assert page.headings[0] == f"Certification report: {p.name}"
+    for section in ("Provenance", "Problem parameters", "Certified region", "Query answers",
+                    "Requirements", "Bound methods compared", "Disturbance levels",
+                    "Validation by simulation"):
+        assert section in page.headings
+    prov = dict(row for row in page.table_with("item")[1:])
+    assert prov["SHA-256"] == p.sha256
+    assert prov["problem file"] == problem
+    assert prov["date"] == EPOCH_DATE
+    for name, version in versions():
+        assert prov[f"{name} version"] == version
+    reqs = page.table_with("requirement")
+    header, rows = reqs[0], reqs[1:]
+    expected = check_problem(p).results
+    assert [r[0] for r in rows] == [r.name for r in expected]
+    col = header.index("certified")
+    for row, r in zip(rows, expected, strict=True):
+        assert row[header.index("result")] == "PASS"
+        if isinstance(r.certified, float):
+            assert float(row[col]) == pytest.approx(r.certified, rel=1e-5)
+    methods = page.table_with("method")
+    mh = methods[0]
+    for row in methods[1:]:
+        name = row[0].split()[0]
+        area = certified_region(p, name).area
+        assert float(row[mh.index("area (m²)")]) == pytest.approx(area, rel=1e-5)
+
+
+@pytest.mark.parametrize("problem", SHIPPED)
+def test_markdown_tables_hold_the_recomputed_values(fresh: Path, problem: str) -> None:
+    text = (folder(fresh, problem) / "index.md").read_text(encoding="utf-8")
+    p = load_problem(ROOT / problem)
+    assert text.startswith(f"# Certification report: {p.name}\n")
+    tables = md_tables(text)
+    pieces = next(t for t in tables if t[0][0] == "quadrant")
+    region = certified_region(p)
+    assert len(pieces) - 1 == len(region.pieces)
+    total = sum(float(row[2]) for row in pieces[1:])
+    assert total == pytest.approx(region.area, rel=1e-5)
+    methods = next(t for t in tables if t[0][0] == "method" and "area (m²)" in t[0])
+    for row in methods[1:]:
+        name = row[0].split()[0]
+        assert float(row[1]) == pytest.approx(certified_region(p, name).area, rel=1e-5)
+    # Every figure is linked, and exists beside the file.
+    for name in FIGURES:
+        assert f"]({name}.png)" in text and f"]({name}.svg)" in text
+
+
+@pytest.mark.parametrize("problem", SHIPPED)
+def test_images_are_embedded_and_valid(fresh: Path, problem: str) -> None:
+    base = folder(fresh, problem)
+    page = parse_html(base / "index.html")
+    assert len(page.images) == len(FIGURES)
+    for img, name in zip(page.images, FIGURES, strict=True):
+        src = img["src"] or ""
+        assert src.startswith("data:image/png;base64,")
+        data = base64.b64decode(src.split(",", 1)[1])
+        assert data == (base / f"{name}.png").read_bytes()
+        with Image.open(io.BytesIO(data)) as im:
+            assert im.size == (640, 560)
+        svg = (base / f"{name}.svg").read_text()
+        assert "<svg" in svg and "<dc:date>" not in svg
+    # Self-contained: nothing fetched from a network.
+    html = (base / "index.html").read_text()
+    assert not re.search(r"""(src|href)=["']https?:""", html)
+    assert "<script" not in html
+
+
+def test_validation_finds_no_certified_failure(fresh: Path) -> None:
+    from certify.simulate import simulate
+
+    for problem in SHIPPED:
+        doc = json.loads((folder(fresh, problem) / "certificate.json").read_text())
+        v = doc["validation"]
+        assert v["available"] is True
+        assert v["failed_points"] == 0 and v["failed_set_points"] == []
+        p = load_problem(ROOT / problem)
+        for entry in v["per_method"]:
+            assert entry["simulated_points"] > 0
+            region = certified_region(p, entry["method"])
+            at = np.array([entry["lowest_at"]])
+            assert region.contains_points(at)[0]
+            again = simulate(p, at)
+            assert again.min_tension[0] == pytest.approx(entry["lowest_tension_N"], rel=1e-9)
+        boundary = np.array(v["simulated_safe_boundary"]["vertices"])
+        assert shoelace(boundary) == pytest.approx(v["simulated_safe_boundary"]["area"],
+                                                   rel=1e-9)
+
+
+# --------------------------------------------------------------------------- determinism
+
+
+def differing_lines(a: bytes, b: bytes) -> list[tuple[str, str]]:
+    la, lb = a.decode().splitlines(), b.decode().splitlines()
+    assert len(la) == len(lb)
+    return [(x, y) for x, y in zip(la, lb, strict=True) if x != y]
+
+
+def test_identical_inputs_differ_only_in_the_date_line(fresh: Path, tmp_path: Path,
+                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(ROOT)
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1800000000")
+    assert main(["report", SHIPPED[0], "-o", str(tmp_path), "-q"]) == 0
+    a, b = folder(fresh, SHIPPED[0]), folder(tmp_path, SHIPPED[0])
+    for name in sorted(FILES):
+        old, new = (a / name).read_bytes(), (b / name).read_bytes()
+        if name.endswith((".png", ".svg")):
+            assert old == new, name
+            continue
+        diff = differing_lines(old, new)
+        assert len(diff) == 1, (name, diff)
+        assert EPOCH_DATE in diff[0][0] and "2027-01-15T08:00:00Z" in diff[0][1]
+
+
+def _recorded_versions(base: Path) -> dict[str, str]:
+    doc = json.loads((base / "certificate.json").read_text())
+    return doc["versions"]
+
+
+def test_committed_reports_are_up_to_date(fresh: Path) -> None:
+    """Regenerating the committed reports changes nothing but the date line.
+
+    Regenerate with ``certify report problems/*.toml -o reports`` from the
+    repository root.
+    """
+    committed = ROOT / "reports"
+    for problem in SHIPPED:
+        assert (folder(committed, problem) / "certificate.json").exists(), \
+            "reports/ is missing; run: certify report problems/*.toml -o reports"
+    if _recorded_versions(folder(committed, SHIPPED[0])) != dict(versions()):
+        pytest.skip("the committed reports were generated with other dependency versions; "
+                    "byte comparison needs the same ones (see test_committed_numbers_agree)")
+    for problem in SHIPPED:
+        a, b = folder(committed, problem), folder(fresh, problem)
+        assert {p.name for p in a.iterdir()} == FILES
+        for name in sorted(FILES):
+            old, new = (a / name).read_bytes(), (b / name).read_bytes()
+            if old == new:
+                continue
+            assert not name.endswith((".png", ".svg")), \
+                f"reports/{a.name}/{name} is stale: run certify report problems/*.toml -o reports"
+            diff = differing_lines(old, new)
+            assert len(diff) == 1 and EPOCH_DATE in diff[0][1], \
+                f"reports/{a.name}/{name} is stale: run certify report problems/*.toml -o reports"
+
+
+def test_committed_numbers_agree(fresh: Path) -> None:
+    """Whatever the dependency versions, the committed certificates' numbers hold."""
+    for problem in SHIPPED:
+        old = json.loads((folder(ROOT / "reports", problem) / "certificate.json").read_text())
+        new = json.loads((folder(fresh, problem) / "certificate.json").read_text())
+        assert old["problem"]["sha256"] == new["problem"]["sha256"]
+        for key, metric in new["metrics"].items():
+            assert old["metrics"][key]["status"] == metric["status"]
+            if metric["value"] is not None:
+                assert old["metrics"][key]["value"] == pytest.approx(metric["value"], rel=1e-6)
+        assert old["validation"]["failed_points"] == 0
+
+
+# --------------------------------------------------------------------------- escaping
+
+
+HOSTILE_NAME = '<script>alert("x")</script> & <b>bold</b> | *star* _u_'
+HOSTILE_SOURCE = "<img src=x onerror=alert(1)> [link](http://example.invalid) `tick`"
+
+
+@pytest.fixture
+def quick(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Skip the (slow) simulation: it is tested on the shipped reports."""
+    monkeypatch.setattr(facts_module, "validate",
+                        lambda problem, regions: unavailable("skipped by the test"))
+
+
+def hostile_problem(write_toml: Any) -> Path:
+    text = (ROOT / SHIPPED[1]).read_text(encoding="utf-8")
+    text = re.sub(r'^name = .*$', f"name = {json.dumps(HOSTILE_NAME)}", text, flags=re.M)
+    text = re.sub(r'^source = .*$', f"source = {json.dumps(HOSTILE_SOURCE)}", text, flags=re.M)
+    return write_toml(text, "hostile.toml")
+
+
+def test_problem_text_is_escaped_in_html(write_toml: Any, tmp_path: Path, quick: None,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    path = hostile_problem(write_toml)
+    code, _, _ = run(["report", str(path), "-o", str(tmp_path / "out")], capsys)
+    assert code == 0
+    html_path = tmp_path / "out" / "hostile" / "index.html"
+    page = parse_html(html_path)
+    assert "script" not in page.tags and "b" not in page.tags
+    assert len(page.images) == 3                     # the figures only, no injected <img>
+    assert page.headings[0] == f"Certification report: {HOSTILE_NAME}"
+    params = dict((r[0], r[1]) for r in page.table_with("parameter")[1:])
+    assert params["name"] == HOSTILE_NAME and params["source"] == HOSTILE_SOURCE
+    assert "validation: not available (skipped by the test)" in "".join(page.text)
+
+
+def test_problem_text_is_escaped_in_markdown(write_toml: Any, tmp_path: Path, quick: None,
+                                             capsys: pytest.CaptureFixture[str]) -> None:
+    path = hostile_problem(write_toml)
+    assert run(["report", str(path), "-o", str(tmp_path / "out")], capsys)[0] == 0
+    text = (tmp_path / "out" / "hostile" / "index.md").read_text(encoding="utf-8")
+    # No unescaped markup or link syntax survives.
+    assert not re.search(r"(?<!\\)[<>]", text)
+    assert not re.search(r"(?<!\\)\]\(http", text)
+    params = next(t for t in md_tables(text) if t[0][0] == "parameter")
+    assert all(len(row) == 3 for row in params)      # the | in the name did not split a cell
+    values = {row[0]: row[1] for row in params}
+    assert values["name"] == HOSTILE_NAME and values["source"] == HOSTILE_SOURCE
+    doc = json.loads((tmp_path / "out" / "hostile" / "certificate.json").read_text())
+    assert doc["problem"]["name"] == HOSTILE_NAME
+    assert doc["validation"] == {"available": False, "reason": "skipped by the test"}
+    assert not (tmp_path / "out" / "hostile" / "validation.png").exists()
+
+
+# --------------------------------------------------------------------------- atomicity
+
+
+def test_failed_build_leaves_previous_reports_intact(write_toml: Any, tmp_path: Path,
+                                                     quick: None,
+                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    first = write_toml((ROOT / SHIPPED[1]).read_text(), "one.toml")
+    second = write_toml((ROOT / SHIPPED[0]).read_text(), "two.toml")
+    out = tmp_path / "out"
+    (out / "one").mkdir(parents=True)
+    (out / "one" / "index.md").write_text("previous report\n")
+    calls = []
+    real = facts_module.gather
+
+    def failing(problem: Any, progress: Any = None) -> Any:
+        calls.append(problem.path)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real(problem, progress)
+
+    monkeypatch.setattr("certify.report.writer.gather", failing)
+    with pytest.raises(KeyboardInterrupt):
+        main(["report", str(first), str(second), "-o", str(out)])
+    assert [p.name for p in out.iterdir()] == ["one"]
+    assert [p.name for p in (out / "one").iterdir()] == ["index.md"]
+    assert (out / "one" / "index.md").read_text() == "previous report\n"
+
+
+def test_interrupted_write_leaves_previous_folder_intact(write_toml: Any, tmp_path: Path,
+                                                         quick: None,
+                                                         monkeypatch: pytest.MonkeyPatch
+                                                         ) -> None:
+    path = write_toml((ROOT / SHIPPED[1]).read_text(), "one.toml")
+    out = tmp_path / "out"
+    (out / "one").mkdir(parents=True)
+    (out / "one" / "index.md").write_text("previous report\n")
+    written = []
+    real = Path.write_bytes
+
+    def flaky(self: Path, data: bytes) -> int:
+        written.append(self.name)
+        if len(written) == 3:
+            raise OSError(28, "No space left on device")
+        return real(self, data)
+
+    monkeypatch.setattr(Path, "write_bytes", flaky)
+    with pytest.raises(OSError):
+        main(["report", str(path), "-o", str(out)])
+    assert [p.name for p in out.iterdir()] == ["one"]
+    assert (out / "one" / "index.md").read_text() == "previous report\n"
+
+
+def test_replaced_folder_holds_only_the_new_files(write_toml: Any, tmp_path: Path,
+                                                  quick: None,
+                                                  capsys: pytest.CaptureFixture[str]) -> None:
+    path = write_toml((ROOT / SHIPPED[1]).read_text(), "one.toml")
+    out = tmp_path / "out"
+    (out / "one").mkdir(parents=True)
+    (out / "one" / "stale.txt").write_text("old")
+    code, stdout, _ = run(["report", str(path), "-o", str(out)], capsys)
+    assert code == 0
+    assert stdout.splitlines() == [str(out / "one" / "index.html")]
+    assert {p.name for p in (out / "one").iterdir()} == FILES - {"validation.png",
+                                                                 "validation.svg"}
+    assert [p.name for p in out.iterdir()] == ["one"]
+
+
+# --------------------------------------------------------------------------- errors
+
+
+def test_bad_problem_file_exits_2_and_writes_nothing(write_toml: Any, tmp_path: Path,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    good = write_toml((ROOT / SHIPPED[1]).read_text(), "good.toml")
+    bad = write_toml((ROOT / SHIPPED[1]).read_text().replace("mass = 11.68", "mass = -1"),
+                     "bad.toml")
+    code, out, err = run(["report", str(good), str(bad), "-o", str(tmp_path / "out")], capsys)
+    assert code == 2 and out == ""
+    assert err == f"error: {bad}: robot.mass must be > 0, got -1\n"
+    assert not (tmp_path / "out").exists()
+
+
+def test_missing_problem_file_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run(["report", str(tmp_path / "nope.toml"), "-o", str(tmp_path)], capsys)
+    assert (code, out) == (2, "")
+    assert err == f"error: {tmp_path / 'nope.toml'}: no such file\n"
+
+
+def test_output_that_is_a_file_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    target = tmp_path / "file"
+    target.write_text("keep")
+    code, out, err = run(["report", str(ROOT / SHIPPED[1]), "-o", str(target)], capsys)
+    assert (code, out) == (2, "")
+    assert err == f"error: -o {target}: {target} is a file, expected a folder\n"
+    assert target.read_text() == "keep"
+
+
+def test_two_problems_with_one_folder_exit_2(tmp_path: Path, write_toml: Any,
+                                             capsys: pytest.CaptureFixture[str]) -> None:
+    a = tmp_path / "a"
+    b = tmp_path / "b"
+    a.mkdir()
+    b.mkdir()
+    (a / "x.toml").write_text((ROOT / SHIPPED[1]).read_text())
+    (b / "x.toml").write_text((ROOT / SHIPPED[0]).read_text())
+    out = tmp_path / "out"
+    code, stdout, err = run(["report", str(a / "x.toml"), str(b / "x.toml"), "-o", str(out)],
+                            capsys)
+    assert (code, stdout) == (2, "")
+    assert err == (f"error: {a / 'x.toml'} and {b / 'x.toml'} would both write {out / 'x'}; "
+                   "rename one of them\n")
+    assert not out.exists()
+
+
+def test_bad_source_date_epoch_exits_2(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                       capsys: pytest.CaptureFixture[str]) -> None:
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "yesterday")
+    code, out, err = run(["report", str(ROOT / SHIPPED[1]), "-o", str(tmp_path / "o")], capsys)
+    assert (code, out) == (2, "")
+    assert err == ("error: SOURCE_DATE_EPOCH must be a whole number of seconds since 1970, "
+                   "got 'yesterday'\n")
+    assert not (tmp_path / "o").exists()
+
+
+def test_report_date_format() -> None:
+    assert report_date({"SOURCE_DATE_EPOCH": "0"}) == "1970-01-01T00:00:00Z"
+    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", report_date({}))
+
+
+# --------------------------------------------------------------------------- status line
+
+
+class FakeTTY(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_status_line_only_on_a_terminal_and_not_quiet() -> None:
+    tty, pipe, quiet = FakeTTY(), io.StringIO(), FakeTTY()
+    for stream, q in ((tty, False), (pipe, False), (quiet, True)):
+        line = StatusLine(stream, quiet=q)
+        line.update("working")
+        line.clear()
+    assert tty.getvalue() == "\r\033[Kworking\r\033[K"
+    assert pipe.getvalue() == "" and quiet.getvalue() == ""
+
+
+def test_report_is_silent_on_stderr_when_not_a_terminal(tmp_path: Path, quick: None,
+                                                        capsys: pytest.CaptureFixture[str]
+                                                        ) -> None:
+    code, out, err = run(["report", str(ROOT / SHIPPED[1]), "-o", str(tmp_path)], capsys)
+    assert code == 0 and err == ""
+    assert out.splitlines() == [str(tmp_path / "acc2004-table1-xy-F3" / "index.html")]
+
+
+# --------------------------------------------------------------------------- validation
+
+
+def test_validation_is_unavailable_without_the_simulator(monkeypatch: pytest.MonkeyPatch
+                                                         ) -> None:
+    monkeypatch.setitem(sys.modules, "certify.simulate", None)
+    p = load_problem(ROOT / SHIPPED[1])
+    v = validate(p, [certified_region(p)])
+    assert not v.available and v.reason.startswith("certify.simulate cannot be imported")
+
+
+def test_validation_is_unavailable_when_the_interface_differs(monkeypatch: pytest.MonkeyPatch
+                                                              ) -> None:
+    def simulate(problem: Any, set_points: Any) -> None:  # no semantics keyword
+        raise AssertionError("not reached")
+
+    monkeypatch.setitem(sys.modules, "certify.simulate", SimpleNamespace(simulate=simulate))
+    p = load_problem(ROOT / SHIPPED[1])
+    v = validate(p, [certified_region(p)])
+    assert not v.available
+    assert v.reason.startswith("certify.simulate does not offer the interface this report "
+                               "uses (TypeError:")
+
+
+def test_sample_points_lie_inside_and_reach_the_boundary() -> None:
+    p = load_problem(ROOT / SHIPPED[1])
+    region = certified_region(p)
+    pts = sample_points(region)
+    assert len(pts) > 100
+    assert region.contains_points(pts).all()
+    # Some samples are within 1e-5 m of the boundary (by hand: row slack of each piece).
+    slack = np.array([min(float(np.min(piece.polytope.b - piece.polytope.A @ q))
+                          if piece.polytope.contains(q[None])[0] else np.inf
+                          for piece in region.nonempty_pieces) for q in pts])
+    assert np.sum(slack < 1e-5) >= 20
+
+
+def test_import_loads_no_plotting() -> None:
+    """matplotlib is loaded only when a figure is drawn (no import-time backend choice)."""
+    import subprocess
+
+    code = ("import sys, certify.report, certify.report.writer, certify.report.plots, "
+            "certify.cli; sys.exit(1 if 'matplotlib' in sys.modules else 0)")
+    assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0
+
+
+def test_failing_requirement_is_reported_as_fail(write_toml: Any, tmp_path: Path, quick: None,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    text = (ROOT / SHIPPED[1]).read_text().replace("min_tension = 0.0", "min_tension = 100.0")
+    path = write_toml(text, "strict.toml")
+    code, _, _ = run(["report", str(path), "-o", str(tmp_path)], capsys)
+    assert code == 0                                  # a report is not a check
+    doc = json.loads((tmp_path / "strict" / "certificate.json").read_text())
+    assert doc["result"] == "fail"
+    p = load_problem(path)
+    certified = margin(certified_region(p), p.requirements.region).min_tension
+    req = {r["name"]: r for r in doc["requirements"]}["min_tension"]
+    assert (req["result"], req["required"]) == ("fail", 100.0)
+    assert req["margin"] == pytest.approx(certified - 100.0)
+    page = parse_html(tmp_path / "strict" / "index.html")
+    rows = {r[0]: r for r in page.table_with("requirement")[1:]}
+    assert rows["min_tension"][5] == "FAIL"
+    assert "Verdict: FAIL" in " ".join("".join(page.text).split())
+
+
+def test_empty_region_still_gives_a_report(write_toml: Any, tmp_path: Path, quick: None,
+                                           capsys: pytest.CaptureFixture[str]) -> None:
+    text = (ROOT / SHIPPED[1]).read_text().replace("force = [3.0, 3.0, 0.0]",
+                                                   "force = [60.0, 60.0, 0.0]")
+    path = write_toml(text, "empty.toml")
+    assert run(["report", str(path), "-o", str(tmp_path)], capsys)[0] == 0
+    doc = json.loads((tmp_path / "empty" / "certificate.json").read_text())
+    assert certified_region(load_problem(path)).area == 0.0
+    assert doc["region"]["status"] == "empty" and doc["region"]["area"] == 0.0
+    assert doc["queries"]["chebyshev"]["radius"] is None
+    assert doc["result"] == "fail"
+
+
+def test_validation_uses_the_problem_semantics_and_tension_limits(
+        write_toml: Any, monkeypatch: pytest.MonkeyPatch) -> None:
+    text = (ROOT / SHIPPED[1]).read_text().replace(
+        '[certify]\nmethod = "paper"',
+        '[certify]\nmethod = "tight"\nswitching = "sampled"\nsample_time = 0.01\n'
+        "min_tension = 1.0\nmax_tension = 150.0")
+    p = load_problem(write_toml(text, "sampled.toml"))
+    assert p.switching.kind == "sampled" and p.tension_limits.maximum == 150.0
+    seen: list[dict[str, Any]] = []
+
+    def simulate(problem: Any, set_points: Any, **kw: Any) -> SimpleNamespace:
+        seen.append(kw)
+        pts = np.asarray(set_points)
+        high = np.where(pts[:, 0] > 0.05, 200.0, 100.0)      # too taut right of x = 0.05
+        return SimpleNamespace(min_tension=np.full(len(pts), 5.0),
+                               safe=np.ones(len(pts), bool), max_tension=high,
+                               policies=("corner(+,+)",), horizon=1.0)
+
+    def simulated_safe_boundary(problem: Any, **kw: Any) -> SimpleNamespace:
+        seen.append(kw)
+        square = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])
+        empty = SimpleNamespace(set_points=np.zeros((0, 2)), safe=np.zeros(0, bool))
+        return SimpleNamespace(vertices=square, area=2.0, method="fake", fail_side=empty,
+                               safe_side=empty, star_shaped_assumption="")
+
+    monkeypatch.setitem(sys.modules, "certify.simulate",
+                        SimpleNamespace(simulate=simulate,
+                                        simulated_safe_boundary=simulated_safe_boundary))
+    regions = [certified_region(p, m) for m in ("tight", "phase")]
+    v = validate(p, regions)
+    assert v.available and v.semantics == "sampled"
+    assert seen[0] == {"semantics": "sampled", "threshold": 1.0, "sample_time": 0.01}
+    assert seen[1]["semantics"] == "sampled" and seen[1]["n_rays"] == 48
+    for region, m in zip(regions, v.per_method, strict=True):
+        pts = sample_points(region)
+        assert m.n_failed == int(np.count_nonzero(pts[:, 0] > 0.05))
+    assert v.n_failed > 0 and np.all(v.failed[:, 0] > 0.05)
+
+
+def test_inapplicable_method_is_listed_not_fatal(write_toml: Any, tmp_path: Path, quick: None,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    text = (ROOT / SHIPPED[1]).read_text().replace(
+        '[certify]\nmethod = "paper"',
+        '[certify]\nmethod = "tight"\nswitching = "boundary_layer"\nlayer_width = 0.001')
+    path = write_toml(text, "layer.toml")
+    assert run(["report", str(path), "-o", str(tmp_path)], capsys)[0] == 0
+    p = load_problem(path)
+    with pytest.raises(ProblemError, match="assumes ideal sliding") as info:
+        certified_region(p, "paper")
+    doc = json.loads((tmp_path / "layer" / "certificate.json").read_text())
+    assert [m["method"] for m in doc["methods"]] == list(METHODS)
+    paper = doc["methods"][0]
+    assert paper["applicable"] is False
+    assert paper["reason"] == str(info.value).removeprefix(f"{path}: ")
+    for m in doc["methods"][1:]:
+        assert m["area"] == pytest.approx(certified_region(p, m["method"]).area)
+    assert doc["parameters"]["certify"]["switching"] == "boundary_layer"
+    page = parse_html(tmp_path / "layer" / "index.html")
+    rows = page.table_with("method")[1:]
+    assert rows[0][0] == "paper" and rows[0][1].startswith("not applicable: ")
+    params = {r[0]: r[1] for r in page.table_with("parameter")[1:]}
+    assert params["certify.switching"] == p.switching.describe()

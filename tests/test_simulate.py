@@ -1,0 +1,563 @@
+"""Tests of certify.simulate against independent references.
+
+References used: scipy.integrate.solve_ivp of the same closed loop (with event
+detection for ideal sliding), the paper's closed forms (Eqs. 24 and 26), the
+6x6 statics ``robot.tensions_numeric`` (independent of the closed-form tensions
+the simulator uses) and shapely's polygon area.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.integrate import solve_ivp
+from shapely.geometry import Polygon
+
+from certify.problem import load_problem
+from certify.robot import tensions_numeric
+from certify.simulate import (
+    ASSUMPTIONS,
+    SEMANTICS,
+    default_policies,
+    simulate,
+    simulated_safe_boundary,
+    trajectory,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+F0 = load_problem(ROOT / "problems" / "acc2004-table1-xy-F0.toml")
+F3 = load_problem(ROOT / "problems" / "acc2004-table1-xy-F3.toml")
+#: λ_x ≠ λ_y bends the sliding path, so tension minima fall inside the horizon.
+BENT = replace(F3, controller=replace(F3.controller,
+                                      surface_slope=(0.1, 1.0, 0.1, 0.1, 0.1, 0.1),
+                                      reaching_rate=(0.5,) * 6))
+
+CORNERS = ("corner(+,+)", "corner(+,-)", "corner(-,+)", "corner(-,-)")
+
+
+# ----------------------------------------------------------------- independent reference
+
+
+def _signs(policy: str) -> np.ndarray:
+    inner = policy[policy.index("(") + 1:policy.index(")")].split(";")[0]
+    return np.array([1.0 if c == "+" else -1.0 for c in inner.split(",")])
+
+
+class Reference:
+    """solve_ivp of the closed loop, axis by axis (the law decouples the axes).
+
+    ``switches``: times at which the disturbance (d_x, d_y) changes; ``values``: the
+    disturbance on each of the len(switches) + 1 intervals (N).
+    """
+
+    def __init__(self, problem, set_point, semantics, switches=(), values=None, *,
+                 phi=None, T=None, horizon=None):
+        self.p = problem
+        r = problem.robot
+        self.m, self.g, self.z = r.mass, r.gravity, problem.motion.depth
+        self.lam = np.array(problem.controller.surface_slope[:2])
+        F = np.array(problem.disturbance.force[:2])
+        self.k = F / self.m + np.array(problem.controller.reaching_rate[:2])
+        self.pd = np.asarray(set_point, float)
+        self.x0 = np.array(problem.motion.start[:2])
+        self.H = 6.0 / self.lam.min() if horizon is None else horizon
+        self.switches = np.asarray(switches, float)
+        self.values = np.asarray(values, float).reshape(-1, 2)
+        self.sem, self.phi, self.T = semantics, phi, T
+        self.pieces = [self._axis(j) for j in range(2)]
+
+    def d(self, t, j):
+        return self.values[np.searchsorted(self.switches, t, side="right"), j]
+
+    def _axis(self, j):
+        lam, k, m, xd = self.lam[j], self.k[j], self.m, self.pd[j]
+        edges = np.concatenate([[0.0], self.switches, [self.H]])
+        pieces = []  # (t0, t1, dense solution, kind, held command or sign)
+        y = np.array([self.x0[j], 0.0])
+        opts = {"rtol": 1e-12, "atol": 1e-14, "dense_output": True}
+        if self.sem == "sampled":
+            n = round(self.H / self.T)
+            for i in range(n):
+                t0, t1 = i * self.T, (i + 1) * self.T
+                s = y[1] + lam * (y[0] - xd)
+                a = -lam * y[1] - k * np.sign(s)
+                d = self.d(t0, j)
+                sol = solve_ivp(lambda t, w, a=a, d=d: [w[1], a + d / m], (t0, t1), y, **opts)
+                pieces.append((t0, t1, sol.sol, "held", a))
+                y = sol.y[:, -1]
+            return pieces
+        sliding = False
+        for t0, t1 in itertools.pairwise(edges):
+            d = self.d(0.5 * (t0 + t1), j)
+            while t0 < t1:
+                if self.sem == "boundary_layer":
+                    def rhs(t, w, d=d):
+                        s = w[1] + lam * (w[0] - xd)
+                        return [w[1], -lam * w[1] - k * np.clip(s / self.phi, -1, 1) + d / m]
+                    sol = solve_ivp(rhs, (t0, t1), y, method="DOP853", max_step=0.01, **opts)
+                    pieces.append((t0, t1, sol.sol, "layer", 0.0))
+                    y, t0 = sol.y[:, -1], t1
+                elif sliding:  # equivalent control: a = -λẋ - d/m, so ẍ = -λẋ
+                    sol = solve_ivp(lambda t, w: [w[1], -lam * w[1]], (t0, t1), y, **opts)
+                    pieces.append((t0, t1, sol.sol, "slide", d))
+                    y, t0 = sol.y[:, -1], t1
+                else:
+                    sg = np.sign(y[1] + lam * (y[0] - xd))
+                    if sg == 0:
+                        sliding = True
+                        continue
+
+                    def event(t, w):
+                        return w[1] + lam * (w[0] - xd)
+                    event.terminal = True
+                    sol = solve_ivp(lambda t, w, sg=sg, d=d: [w[1], -lam * w[1] - k * sg + d / m],
+                                    (t0, t1), y, events=event, **opts)
+                    end = sol.t_events[0][0] if sol.t_events[0].size else t1
+                    pieces.append((t0, end, sol.sol, "reach", sg))
+                    y, t0 = sol.sol(end), end
+                    if sol.t_events[0].size:
+                        sliding = True
+                        y[1] = -lam * (y[0] - xd)  # exactly on s = 0
+        return pieces
+
+    def reaching_time(self, j):
+        for t0, _, _, kind, _ in self.pieces[j]:
+            if kind == "slide":
+                return t0
+        return math.nan
+
+    def state(self, t, j, side="right"):
+        """x, ẋ, a_cmd of axis j at t (the limit from ``side`` at a discontinuity)."""
+        pieces = self.pieces[j]
+        i = 0
+        for i, piece in enumerate(pieces):  # noqa: B007 - i is used after the loop
+            if (t < piece[1]) if side == "right" else (t <= piece[1]):
+                break
+        t0, t1, sol, kind, par = pieces[i]
+        x, v = sol(min(max(t, t0), t1))
+        lam, k = self.lam[j], self.k[j]
+        if kind == "held":
+            a = par
+        elif kind == "slide":
+            a = -lam * v - self.d(t if side == "right" else t - 1e-12, j) / self.m
+        elif kind == "reach":
+            a = -lam * v - k * par
+        else:
+            s = v + lam * (x - self.pd[j])
+            a = -lam * v - k * np.clip(s / self.phi, -1, 1)
+        return x, v, a
+
+    def tensions(self, t, side="right"):
+        sx, sy = self.state(t, 0, side), self.state(t, 1, side)
+        return tensions_numeric(self.p.robot, np.array([sx[0], sy[0], self.z]),
+                                self.m * np.array([sx[2], sy[2], -self.g]))
+
+    def min_tension(self, times):
+        """Min over cables and ``times`` (both one-sided limits); (value, cable, time)."""
+        best = (math.inf, 0, 0.0)
+        for t in times:
+            for side in ("left", "right"):
+                tens = self.tensions(t, side)
+                i = int(tens.argmin())
+                if tens[i] < best[0]:
+                    best = (float(tens[i]), i + 1, float(t))
+        return best
+
+    def breakpoints(self):
+        pts = {0.0, self.H, *self.switches.tolist()}
+        for j in range(2):
+            pts.update(p[0] for p in self.pieces[j])
+        return np.array(sorted(pts))
+
+
+def _min_of_reference(ref, dt=0.02, zoom=0.05, fine=2e-4):
+    """Reference minimum: every breakpoint, a grid, then a fine grid near the best."""
+    times = np.union1d(np.arange(0.0, ref.H, dt), ref.breakpoints())
+    coarse = ref.min_tension(times)
+    t = coarse[2]
+    near = np.arange(max(0.0, t - zoom), min(ref.H, t + zoom), fine)
+    return min(coarse, ref.min_tension(np.union1d(near, [t])))
+
+
+# ----------------------------------------------------------------- against solve_ivp
+
+
+@pytest.mark.parametrize("point, policy", [
+    ((0.1, 0.05), "corner(+,+)"),
+    ((0.2, -0.1), "corner(-,+)"),
+    ((-0.15, 0.1), "corner(+,-)"),
+    ((0.05, 0.0), "corner(-,-)"),  # y already at its set-point: slides from the start
+])
+def test_ideal_matches_solve_ivp_table1(point, policy):
+    ref = Reference(F3, point, "ideal", values=_signs(policy) * 3.0)
+    res = simulate(F3, [point], policies=[policy])
+    val, cable, t = _min_of_reference(ref)
+    assert res.min_tension[0] == pytest.approx(val, abs=1e-8)
+    assert res.cable[0] == cable
+    assert res.time[0] == pytest.approx(t, abs=1e-6)
+    # the states along the way agree too
+    times = np.array([0.0, 0.005, 0.5, 3.0, 17.0, 59.0])
+    tr = trajectory(F3, point, policy, times=times)
+    for j in range(2):
+        want = np.array([ref.state(tt, j)[:2] for tt in times])
+        np.testing.assert_allclose(tr.position[:, j], want[:, 0], atol=1e-10)
+        np.testing.assert_allclose(tr.velocity[:, j], want[:, 1], atol=1e-10)
+
+
+@pytest.mark.parametrize("point, policy", [
+    ((0.022, 0.218), "corner(+,-)"),
+    ((0.115, -0.162), "corner(+,+)"),
+    ((-0.082, -0.175), "corner(-,+)"),
+])
+def test_ideal_interior_minimum_matches_solve_ivp(point, policy):
+    """λ_x ≠ λ_y: the minimum is inside the horizon and must be found between grid points."""
+    ref = Reference(BENT, point, "ideal", values=_signs(policy) * 3.0)
+    res = simulate(BENT, [point], policies=[policy])
+    val, cable, t = _min_of_reference(ref)
+    assert 0.5 < t < res.horizon - 0.5
+    assert res.min_tension[0] == pytest.approx(val, abs=1e-7)
+    assert res.min_tension[0] <= val + 1e-9
+    assert res.cable[0] == cable
+    assert res.time[0] == pytest.approx(t, abs=2e-2)
+
+
+@pytest.mark.parametrize("phi, point, policy", [
+    (0.01, (0.1, 0.05), "corner(+,+)"),
+    (0.01, (-0.12, 0.15), "late_flip(+,-;t=0.9)"),
+    (0.002, (0.15, 0.1), "late_flip(-,-;t=0.99)"),
+    (0.05, (0.022, 0.218), "late_flip(-,+;t=0.5)"),
+])
+def test_boundary_layer_matches_solve_ivp(phi, point, policy):
+    problem = BENT if point == (0.022, 0.218) else F3
+    H = 6.0 / min(problem.controller.surface_slope[:2])
+    signs = _signs(policy)
+    if policy.startswith("late_flip"):
+        f = float(policy.split("t=")[1].rstrip(")"))
+        ref = Reference(problem, point, "boundary_layer", [f * H], [signs * 3, -signs * 3],
+                        phi=phi)
+    else:
+        ref = Reference(problem, point, "boundary_layer", values=signs * 3.0, phi=phi)
+    res = simulate(problem, [point], semantics="boundary_layer", layer_width=phi,
+                   policies=[policy])
+    val, cable, _ = _min_of_reference(ref, zoom=0.2, fine=5e-4)
+    assert res.min_tension[0] == pytest.approx(val, abs=1e-6)
+    assert res.cable[0] == cable
+    assert res.semantics == "boundary_layer" and res.layer_width == phi
+    times = np.array([0.0, 0.3, 2.0, 29.9, 30.4, 54.5, 59.5, 60.0])
+    tr = trajectory(problem, point, policy, semantics="boundary_layer", layer_width=phi,
+                    times=times)
+    for j in range(2):
+        want = np.array([ref.state(tt, j) for tt in times])
+        np.testing.assert_allclose(tr.position[:, j], want[:, 0], atol=1e-9)
+        np.testing.assert_allclose(tr.command[:, j], want[:, 2], atol=1e-7)
+
+
+@pytest.mark.parametrize("T, point, policy", [
+    (0.05, (0.1, 0.05), "corner(+,+)"),
+    (0.05, (0.2, -0.1), "corner(-,+)"),
+    (0.02, (-0.1, 0.12), "late_flip(+,+;t=0.5)"),
+])
+def test_sampled_matches_solve_ivp(T, point, policy):
+    H = 8.0
+    signs = _signs(policy)
+    if policy.startswith("late_flip"):
+        ref = Reference(F3, point, "sampled", [0.5 * H], [signs * 3, -signs * 3], T=T, horizon=H)
+    else:
+        ref = Reference(F3, point, "sampled", values=signs * 3.0, T=T, horizon=H)
+    res = simulate(F3, [point], semantics="sampled", sample_time=T, horizon=H,
+                   policies=[policy])
+    n = round(H / T)
+    instants = np.arange(n + 1) * T
+    val, cable, _ = ref.min_tension(instants)
+    # within a sample a_cmd is held and only the position moves: the sample
+    # instants carry the minimum up to a tiny refinement
+    assert res.min_tension[0] == pytest.approx(val, abs=1e-6)
+    assert res.min_tension[0] <= val + 1e-9
+    assert res.cable[0] == cable
+    assert res.sample_time == T and res.semantics == "sampled"
+    tr = trajectory(F3, point, policy, semantics="sampled", sample_time=T, horizon=H,
+                    times=instants[:-1] + 0.5 * T)
+    for j in range(2):
+        want = np.array([ref.state(tt, j) for tt in instants[:-1] + 0.5 * T])
+        np.testing.assert_allclose(tr.position[:, j], want[:, 0], atol=1e-10)
+        np.testing.assert_allclose(tr.command[:, j], want[:, 2], atol=1e-12)
+
+
+def test_random_policy_matches_solve_ivp_with_the_same_signal():
+    """random(i) is the seeded signal default_rng([seed, i]) redrawn every decision interval."""
+    point, seed, di = (0.12, -0.08), 7, 0.5
+    res = simulate(F3, [point], policies=["random(1)"], seed=seed, decision_interval=di)
+    H = res.horizon
+    n_dec = round(H / di)
+    signs = np.random.default_rng([seed, 1]).choice([-1.0, 1.0], size=(n_dec + 1, 2))
+    ref = Reference(F3, point, "ideal", np.arange(1, n_dec) * di, signs[:n_dec] * 3.0)
+    val, cable, _ = _min_of_reference(ref)
+    assert res.min_tension[0] == pytest.approx(val, abs=1e-8)
+    assert res.cable[0] == cable
+    tr = trajectory(F3, point, "random(1)", seed=seed, decision_interval=di,
+                    times=np.arange(n_dec) * di + 0.25)
+    np.testing.assert_array_equal(tr.disturbance, signs[:n_dec] * 3.0)
+
+
+# ----------------------------------------------------------------- the paper's closed forms
+
+
+@pytest.mark.parametrize("policy", CORNERS)
+def test_ideal_reaching_and_sliding_follow_eqs_24_and_26(policy):
+    point = np.array([0.13, -0.07])
+    tr = trajectory(F3, point, policy, times=np.linspace(0.0, 60.0, 601))
+    m, lam = F3.robot.mass, 0.1
+    k = 3.0 / m + 0.1
+    for j in range(2):
+        d = _signs(policy)[j] * 3.0
+        s0 = lam * (0.0 - point[j])
+        sg = np.sign(s0)
+        eta = k - sg * d / m  # |ds/dt| while reaching (Eq. 16, 21): here ṡ = -sg * eta
+        ts = -s0 / (-sg * eta)  # the reaching time t_s = -s0/ṡ
+        assert tr.reaching_time[j] == pytest.approx(ts, rel=1e-12)
+        # Eq. 24 with the signed rate -sg·eta; then Eq. 26 from x_s
+        rate = -sg * eta
+        xs = rate / lam * ts - rate / lam**2 * (1 - math.exp(-lam * ts))
+        t = tr.times
+        before = t < ts
+        want = np.where(before, rate / lam * t - rate / lam**2 * (1 - np.exp(-lam * t)),
+                        point[j] + (xs - point[j]) * np.exp(-lam * (t - ts)))
+        np.testing.assert_allclose(tr.position[:, j], want, atol=1e-12)
+        # no overshoot: x moves monotonically from x0 towards x_d and never passes it
+        err = (tr.position[:, j] - point[j]) * np.sign(point[j])
+        assert np.all(err <= 1e-15)
+        assert np.all(np.diff(tr.position[:, j]) * np.sign(point[j]) >= -1e-15)
+
+
+@settings(max_examples=25, deadline=None, derandomize=True)
+@given(x=st.floats(-0.3, 0.3), y=st.floats(-0.3, 0.3),
+       policy=st.sampled_from([*CORNERS, "late_flip(+,-;t=0.5)", "random(0)", "greedy"]))
+def test_ideal_never_overshoots(x, y, policy):
+    tr = trajectory(F3, (x, y), policy, n_steps=60, times=np.linspace(0.0, 60.0, 241))
+    for j, xd in enumerate((x, y)):
+        e = tr.position[:, j] - xd
+        assert np.all(e * np.sign(0.0 - xd) >= -1e-13)  # same side as the start, or on x_d
+        assert np.all(np.abs(e) <= abs(xd) + 1e-13)
+
+
+# ----------------------------------------------------------------- tensions and verdicts
+
+
+def test_tensions_match_the_6x6_statics():
+    tr = trajectory(BENT, (0.1, 0.15), "late_flip(+,-;t=0.5)", times=np.linspace(0, 60, 31))
+    for i in range(len(tr.times)):
+        p = np.array([*tr.position[i], BENT.motion.depth])
+        force = BENT.robot.mass * np.array([*tr.command[i], -BENT.robot.gravity])
+        np.testing.assert_allclose(tr.tension[i], tensions_numeric(BENT.robot, p, force),
+                                   rtol=1e-10, atol=1e-9)
+
+
+def test_result_extreme_is_a_real_tension_of_the_trajectory():
+    res = simulate(BENT, [(0.022, 0.218), (0.1, 0.05)], policies=["corner(+,-)"])
+    for i, point in enumerate(res.set_points):
+        tr = trajectory(BENT, point, "corner(+,-)", times=[res.time[i]])
+        p = np.array([*tr.position[0], BENT.motion.depth])
+        force = BENT.robot.mass * np.array([*tr.command[0], -BENT.robot.gravity])
+        t = tensions_numeric(BENT.robot, p, force)
+        assert t[res.cable[i] - 1] == pytest.approx(res.min_tension[i], abs=1e-9)
+        assert t.min() == pytest.approx(res.min_tension[i], abs=1e-9)
+
+
+def test_f0_inside_is_safe_and_far_outside_fails():
+    res = simulate(F0, [(0.01, 0.01), (0.4, 0.4)])
+    assert res.safe.tolist() == [True, False]
+    assert res.min_tension[0] > 0 > res.min_tension[1]
+    # the failing verdict against an independent solve_ivp trajectory
+    ref = Reference(F0, (0.4, 0.4), "ideal", values=[0.0, 0.0])
+    val, cable, t = _min_of_reference(ref)
+    assert res.cable[1] == cable
+    assert res.time[1] == pytest.approx(t, abs=1e-6)
+    assert res.min_tension[1] == pytest.approx(val, abs=1e-8)
+    direct = ref.tensions(res.time[1], "left")
+    assert direct[res.cable[1] - 1] == pytest.approx(res.min_tension[1], abs=1e-8)
+    assert direct[res.cable[1] - 1] < 0
+    # the first time the reference goes below 0 is inside the horizon
+    grid = np.linspace(0.0, ref.H, 601)
+    first = next(tt for tt in grid if ref.tensions(tt).min() < 0)
+    assert 0 < first <= res.time[1]
+    # inside, every cable stays in tension along the reference too
+    inside = Reference(F0, (0.01, 0.01), "ideal", values=[0.0, 0.0])
+    assert inside.min_tension(np.linspace(0.0, 60.0, 121))[0] > 0
+
+
+def test_threshold_and_max_tension():
+    res = simulate(F3, [(0.05, 0.05)], policies=CORNERS, threshold=0.0)
+    hi = simulate(F3, [(0.05, 0.05)], policies=CORNERS, threshold=res.min_tension[0] + 1e-6)
+    assert res.safe[0] and not hi.safe[0]
+    assert res.max_tension[0] > res.min_tension[0]
+    ref = Reference(F3, (0.05, 0.05), "ideal",
+                    values=_signs(res.max_policy[0]) * 3.0)
+    times = np.union1d(np.linspace(0, 60, 601), ref.breakpoints())
+    best = max(max(ref.tensions(t, s).max() for s in ("left", "right")) for t in times)
+    assert res.max_tension[0] == pytest.approx(best, abs=1e-8)
+
+
+def test_greedy_no_larger_than_every_constant_corner_in_ideal_sliding():
+    rng = np.random.default_rng(3)
+    points = rng.uniform(-0.25, 0.25, (40, 2))
+    res = simulate(F3, points, policies=[*CORNERS, "greedy"])
+    corners = res.policy_min_tension[:, :4]
+    greedy = res.policy_min_tension[:, 4]
+    # in ideal sliding d enters e = -λẋ - d/m directly, so the one-step look-ahead picks
+    # the pointwise worst corner; only the short reaching phase can make it lag (< 1 µN)
+    assert np.all(greedy <= corners.min(axis=1) + 1e-6)
+    assert np.mean(greedy <= corners.min(axis=1) + 1e-12) > 0.5
+    bent = simulate(BENT, points, policies=[*CORNERS, "greedy"])
+    assert np.all(bent.policy_min_tension[:, 4] <= bent.policy_min_tension[:, :4].min(1) + 1e-6)
+
+
+# ----------------------------------------------------------------- sampled chattering
+
+
+def test_sampled_chatters_about_the_sliding_surface():
+    T = 0.01
+    times = np.arange(1000, 1200) * T + 0.5 * T  # mid-sample, seconds 10-12
+    tr = trajectory(F3, (0.1, 0.05), "corner(+,-)", semantics="sampled", sample_time=T,
+                    horizon=12.0, times=times)
+    lam = 0.1
+    for j in range(2):
+        switching = tr.command[:, j] + lam * tr.velocity[:, j]  # -k sgn(s_k) ± O(T)
+        signs = np.sign(switching)
+        assert np.count_nonzero(np.diff(signs)) > 20
+        assert np.all(np.abs(np.abs(switching) - (3 / F3.robot.mass + 0.1)) < 0.01)
+        assert np.max(np.abs(tr.surface[:, j])) < 0.02  # it stays near s = 0
+
+
+def test_sampled_converges_to_ideal_as_the_sample_time_shrinks():
+    H = 10.0
+    times = np.linspace(0.0, H, 201)
+    ideal = trajectory(F3, (0.1, 0.05), "corner(+,+)", horizon=H, times=times)
+    steps = np.array([0.04, 0.01, 0.0025])
+    errors = []
+    for T in steps:
+        tr = trajectory(F3, (0.1, 0.05), "corner(+,+)", semantics="sampled", sample_time=T,
+                        horizon=H, times=times)
+        errors.append(np.abs(tr.position - ideal.position).max())
+    # first order in T: the chattering band |s| ~ kT shifts x by about kT/(2λ)
+    ratio = np.array(errors) / steps
+    assert np.all((ratio > 1.0) & (ratio < 2.0))
+    assert np.ptp(ratio) < 0.1 * ratio.mean()
+
+
+def test_boundary_layer_converges_to_ideal_as_phi_shrinks():
+    points = [(0.1, 0.05), (-0.1, 0.15)]
+    ideal = simulate(F3, points, policies=CORNERS)
+    gaps = [np.abs(simulate(F3, points, semantics="boundary_layer", layer_width=phi,
+                            policies=CORNERS).min_tension - ideal.min_tension).max()
+            for phi in (1e-3, 1e-4, 1e-5)]
+    # first order in φ: inside the layer s settles at φd/(mk), which offsets x by φd/(mkλ)
+    assert gaps[1] < 0.15 * gaps[0] and gaps[2] < 0.15 * gaps[1]
+    assert gaps[2] < 0.01
+
+
+# ----------------------------------------------------------------- API and bookkeeping
+
+
+def test_result_records_semantics_policies_and_assumptions():
+    res = simulate(F3, np.zeros((3, 2)) + 0.05, semantics="sampled", sample_time=0.1,
+                   horizon=5.0, seed=4)
+    names = default_policies()
+    assert res.policies == names and len(res.policy) == 3
+    assert set(res.policy) <= set(names) and set(res.max_policy) <= set(names)
+    assert res.policy_min_tension.shape == (3, len(names))
+    assert res.set_points.shape == (3, 2) and res.cable.dtype.kind == "i"
+    assert res.semantics == "sampled" and res.sample_time == 0.1 and res.layer_width is None
+    assert res.horizon == 5.0 and res.seed == 4
+    assert res.assumptions == ASSUMPTIONS
+    assert any("zero" in a and "orientation" in a for a in res.assumptions)
+    assert any("rest" in a for a in res.assumptions)
+    assert any("commanded" in a for a in res.assumptions)
+    assert "T = 0.1" in res.semantics_description
+    assert simulate(F3, [(0.1, 0.1)]).horizon == pytest.approx(60.0)
+    with pytest.raises(AttributeError):
+        res.semantics = "ideal"  # frozen
+
+
+def test_exact_integration_does_not_depend_on_the_step_or_the_batch():
+    """Exact steps: the grid only affects where tensions are looked at, not the motion."""
+    pts = np.random.default_rng(8).uniform(-0.25, 0.25, (30, 2))
+    pol = [*CORNERS, "late_flip(+,-;t=0.9)", "random(0)"]
+    a = simulate(BENT, pts, policies=pol, n_steps=40)
+    b = simulate(BENT, pts, policies=pol, n_steps=400, chunk_size=7)
+    np.testing.assert_allclose(a.policy_min_tension, b.policy_min_tension, atol=1e-7)
+    np.testing.assert_allclose(a.policy_max_tension, b.policy_max_tension, atol=1e-7)
+    t = np.linspace(0.0, 60.0, 13)
+    ta = trajectory(BENT, pts[0], "random(0)", n_steps=7, times=t)
+    tb = trajectory(BENT, pts[0], "random(0)", n_steps=700, times=t)
+    np.testing.assert_allclose(ta.position, tb.position, atol=1e-12)
+
+
+def test_seed_reproducibility():
+    pts = [(0.1, 0.1), (0.2, -0.05)]
+    a = simulate(F3, pts, semantics="boundary_layer", layer_width=0.001,
+                 policies=["random(0)", "random(1)"], seed=11)
+    b = simulate(F3, pts, semantics="boundary_layer", layer_width=0.001,
+                 policies=["random(0)", "random(1)"], seed=11)
+    c = simulate(F3, pts, semantics="boundary_layer", layer_width=0.001,
+                 policies=["random(0)", "random(1)"], seed=12)
+    np.testing.assert_array_equal(a.policy_min_tension, b.policy_min_tension)
+    assert not np.array_equal(a.policy_min_tension, c.policy_min_tension)
+    # a set-point's result does not depend on the rest of the batch
+    alone = simulate(F3, pts[1:], semantics="boundary_layer", layer_width=0.001,
+                     policies=["random(0)", "random(1)"], seed=11)
+    np.testing.assert_allclose(alone.policy_min_tension[0], a.policy_min_tension[1], atol=1e-12)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"semantics": "nope"}, "semantics"),
+    ({"semantics": "boundary_layer"}, "layer_width"),
+    ({"semantics": "boundary_layer", "layer_width": 0.0}, "layer_width"),
+    ({"semantics": "sampled"}, "sample_time"),
+    ({"semantics": "sampled", "sample_time": -1.0}, "sample_time"),
+    ({"policies": ["corner(+,0)"]}, "unknown disturbance policy"),
+    ({"policies": ["late_flip(+,+;t=2)"]}, "flip fraction"),
+    ({"policies": []}, "at least one"),
+    ({"horizon": 0.0}, "horizon"),
+])
+def test_bad_arguments(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        simulate(F3, [(0.1, 0.1)], **kwargs)
+
+
+def test_semantics_names():
+    assert SEMANTICS == ("ideal", "boundary_layer", "sampled")
+
+
+# ----------------------------------------------------------------- simulated-safe boundary
+
+
+def test_safe_boundary_brackets_and_area():
+    b = simulated_safe_boundary(F3, n_rays=8, tolerance=1e-3, policies=CORNERS)
+    assert b.safe_side.safe.all() and not b.fail_side.safe.any()
+    assert not b.never_fails.any() and not b.start_fails
+    np.testing.assert_allclose(b.safe_side.set_points, b.vertices, atol=1e-15)
+    assert np.all(np.linalg.norm(b.fail_side.set_points - b.vertices, axis=1) <= 1e-3)
+    assert b.area == pytest.approx(Polygon(b.vertices).area, rel=1e-12)
+    assert "star-shaped" in b.star_shaped_assumption and not b.star_violations.any()
+    for word in ("8 rays", "ideal", "0.001", "corner(+,+)"):
+        assert word in b.method
+    # an independent sweep along the first ray (θ = 0) finds the same first failure
+    r = np.arange(0.0, 0.4, 0.002)
+    sweep = simulate(F3, np.c_[r, np.zeros_like(r)], policies=CORNERS)
+    first = r[np.argmax(~sweep.safe)]
+    assert first - 0.002 - 1e-3 <= b.radii[0] <= first + 1e-12
+
+
+def test_safe_boundary_reports_rays_that_never_fail():
+    b = simulated_safe_boundary(F0, n_rays=6, tolerance=1e-3, policies=CORNERS[:1], r_max=0.05)
+    assert b.never_fails.all()
+    np.testing.assert_allclose(b.radii, 0.05)
+    # a regular hexagon of circumradius r_max
+    assert b.area == pytest.approx(1.5 * math.sqrt(3) * 0.05**2, rel=1e-12)
