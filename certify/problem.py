@@ -24,8 +24,11 @@ from certify.shapes import TaskRegion, region_from_table
 METHODS: tuple[str, ...] = ("paper", "tight", "phase")
 #: The method used when a problem names none.
 DEFAULT_METHOD = "phase"
-#: Motions a problem may describe, with the number of set-point coordinates.
-MOTIONS: dict[str, int] = {"xy": 2}
+#: Motions a problem may describe, with the axes (0, 1, 2 = x, y, z) that move.
+MOTIONS: dict[str, tuple[int, ...]] = {
+    "x": (0,), "y": (1,), "z": (2,), "xy": (0, 1), "xyz": (0, 1, 2)}
+#: The shallowest depth a vertical motion may be sent to (m): z > 0 below the base.
+MIN_DEPTH = 1e-3
 #: Axis names of the six controlled coordinates, in the paper's order.
 AXES = ("x", "y", "z", "psi", "theta", "phi")
 
@@ -95,26 +98,38 @@ class Motion:
     Attributes
     ----------
     kind : str
-        ``"xy"``: set-points (x_d, y_d) at the start depth z_c = z_0.
+        ``"xy"``: set-points (x_d, y_d) at the start depth z_c = z_0;
+        ``"x"``, ``"y"``: motion along one horizontal axis (the paper's Figs. 4
+        and 3), the other axes held; ``"z"``: vertical motion (Sec. IV.A);
+        ``"xyz"``: set-points (x_d, y_d, z_d) (Fig. 5).
     start : tuple of 3 floats
         (x_0, y_0, z_0), the rest position the motion starts from (m).
+    depth_range : tuple of 2 floats
+        Set-points of a motion with z are asked about for z_d within this
+        (m); default (MIN_DEPTH, inf).
     """
 
     kind: str
     start: tuple[float, float, float]
+    depth_range: tuple[float, float] = (MIN_DEPTH, float("inf"))
+
+    @property
+    def axes(self) -> tuple[int, ...]:
+        """The axes that move (0, 1, 2 = x, y, z), in set-point order."""
+        return MOTIONS[self.kind]
 
     @property
     def dimension(self) -> int:
-        return MOTIONS[self.kind]
+        return len(self.axes)
 
     @property
     def start_set_point(self) -> np.ndarray:
         """The start as a set-point of this motion: (x_0, y_0) for ``"xy"``."""
-        return np.array(self.start[: self.dimension])
+        return np.array([self.start[j] for j in self.axes])
 
     @property
     def depth(self) -> float:
-        """z_c: the fixed depth of an ``"xy"`` motion (m)."""
+        """z_0: the start depth, held by motions without z (m)."""
         return self.start[2]
 
 
@@ -241,6 +256,29 @@ class Problem:
         return replace(self, disturbance=Disturbance(bound))  # type: ignore[arg-type]
 
 
+def read_depth_range(where: str, mo: dict[str, Any], kind: str,
+                     z0: float) -> tuple[float, float]:
+    """``[motion] depth_range = [zmin, zmax]``: only for motions with z."""
+    if "depth_range" not in mo:
+        return (MIN_DEPTH, float("inf"))
+    if 2 not in MOTIONS[kind]:
+        raise fail(where, "motion.depth_range", "absent for a motion without z",
+                   mo["depth_range"])
+    value = mo["depth_range"]
+    if not isinstance(value, list) or len(value) != 2:
+        raise fail(where, "motion.depth_range", "a [zmin, zmax] pair", value)
+    lo = number(where, "motion.depth_range[0]", value[0], positive=True)
+    hi = value[1]
+    if isinstance(hi, float) and hi == float("inf"):
+        hi_value = hi
+    else:
+        hi_value = number(where, "motion.depth_range[1]", hi, positive=True)
+    if not lo <= z0 <= hi_value:
+        raise fail(where, "motion.depth_range", f"an interval holding the start depth {z0:g}",
+                   value)
+    return (lo, hi_value)
+
+
 def read_switching(where: str, ce: dict[str, Any]) -> Switching:
     """``[certify] switching``, with the width or sample time it needs."""
     kind = text(where, "certify.switching", ce.get("switching", "ideal"), choices=SWITCHING)
@@ -302,13 +340,13 @@ def problem_from_dict(data: dict[str, Any], where: str = "<memory>", sha256: str
     disturbance = Disturbance(
         vector(where, "disturbance.force", d["force"], 3, nonnegative=True))  # type: ignore[arg-type]
 
-    mo = table(where, "motion", data["motion"], allowed=("kind", "start"),
+    mo = table(where, "motion", data["motion"], allowed=("kind", "start", "depth_range"),
                required=("kind", "start"))
     kind = text(where, "motion.kind", mo["kind"], choices=tuple(MOTIONS))
     start = vector(where, "motion.start", mo["start"], 3)
     if not start[2] > 0:
         raise fail(where, "motion.start[2]", "> 0 (the start depth z0; z points down)", start[2])
-    motion = Motion(kind, start)  # type: ignore[arg-type]
+    motion = Motion(kind, start, read_depth_range(where, mo, kind, start[2]))  # type: ignore[arg-type]
 
     ce = table(where, "certify", data.get("certify", {}),
                allowed=("method", "min_tension", "max_tension", "switching", "layer_width",

@@ -45,7 +45,7 @@ ALLOWED = {
     "robot": "mass, inertia, base_half_edge, platform_half_edge, gravity",
     "controller": "lambda, eta",
     "disturbance": "force",
-    "motion": "kind, start",
+    "motion": "kind, start, depth_range",
     "certify": "method, min_tension, max_tension, switching, layer_width, sample_time",
     "requirements": "region, min_tension, disturbance_scale, reaching_rate, area",
     "requirements.region": "box, polygon",
@@ -428,10 +428,11 @@ def test_long_lists_are_shortened_in_messages(write_toml):
     assert len(message) < len(str(path)) + 120
 
 
-@pytest.mark.parametrize("value", ["xyz", "XY", "z", ""])
-def test_motion_kind_must_be_xy(write_toml, value):
+@pytest.mark.parametrize("value", ["XY", "yz", "", "planar"])
+def test_motion_kind_must_be_known(write_toml, value):
     assert_rejected(write_toml, edit(table1(), "motion.kind", value),
-                    f"motion.kind must be one of 'xy', got {value!r}")
+                    "motion.kind must be one of 'x', 'y', 'z', 'xy', 'xyz', "
+                    f"got {value!r}")
 
 
 @pytest.mark.parametrize("value", ["fast", "Paper", "exact", ""])
