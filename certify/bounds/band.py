@@ -1,0 +1,97 @@
+"""Bands: how far the switching semantics lets one axis stray from ideal sliding."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from certify.bounds._core import AXIS_NAMES, axis_terms
+from certify.errors import ProblemError
+from certify.problem import Problem
+
+
+@dataclass(frozen=True)
+class Band:
+    """How far one axis strays from ideal sliding under the switching semantics.
+
+    With D = σ(x_d − x_0), r = σ(x_d − x) the distance left and σ the direction of
+    motion, every method's ideal-sliding facts widen to
+
+    - positions: σ(x − x_0) ∈ [−undershoot, D + overshoot];
+    - speed: σẋ ≤ λ D + speed;
+    - force per unit mass: σe ∈ [−λ²D − F/m − e_low, k + e_high];
+    - once every axis is near its surface (the late window): σe = −λ² r + β with
+      β ∈ [beta_low, beta_high], and r = ρ D e^{−λt} + ε with ε ∈ [eps_low, eps_high];
+    - the surface (or the layer) is reached at a rate of at least ``rate``.
+
+    Derivations, per semantics (f = F/m, k = f + η):
+
+    *ideal*: all zero, β ∈ [−f, f], rate η.
+
+    *boundary layer* φ: outside the layer (s < −φ) σṡ = k + σd/m ≥ η; inside,
+    ṡ = −(k/φ)s + d/m keeps s ∈ [−φ, s̄], s̄ = φ f/k.  Then ṙ = −λ r − s gives
+    −s̄/λ ≤ r ≤ D, and e = −λ² r − (λ + k/φ)s, so σe ∈ [−λ²D − λs̄ − f,
+    k + λ(φ + s̄)], β ∈ [−λs̄ − f, λφ + k], ε ∈ [−s̄/λ, s̄/λ + φ²/k] (the
+    transient in the layer decays at rate k/φ).
+
+    *sampled* T: over one sample, λ|ẋ(t) − ẋ(t_k)| ≤ ε_T = λT(λV + k + f) with
+    V ≥ |ẋ|, so σṡ ≥ η − ε_T before the first crossing of s = 0 and afterwards
+    |s| ≤ s_T = (k + f + ε_T) T.  Solving with V = λD̄ + s_T,
+    s_T = [(k + f)T(1 + λT) + λ³T²D̄] / (1 − λ²T²).  Then |r| overshoots by at most
+    s_T/λ either way, e = −λẋ(t_k) − k sgn s(t_k) gives
+    σe ∈ [−λ²D − 2λs_T − k, k + 2λs_T], β ∈ ±(λs_T + k + λ²VT) and
+    ε ∈ [−s_T/λ − 2 s_T T̄, 2 s_T/λ].
+    """
+
+    overshoot: float = 0.0
+    undershoot: float = 0.0
+    speed: float = 0.0
+    e_low: float = 0.0
+    e_high: float = 0.0
+    beta_low: float = 0.0
+    beta_high: float = 0.0
+    eps_low: float = 0.0
+    eps_high: float = 0.0
+    rate: float = 0.0
+
+
+def axis_band(problem: Problem, axis: int, reach: float, t_bar: float | None = None) -> Band:
+    """The :class:`Band` of one axis (0, 1, 2 = x, y, z) for the problem's switching
+    semantics.
+
+    ``reach`` bounds D on this axis (0 for a held axis); ``t_bar`` (the late
+    window's start) is only needed for the sampled semantics' ε.
+    """
+    lam, eta, f, k = axis_terms(problem, axis)
+    sw = problem.switching
+    if sw.kind == "ideal":
+        return Band(beta_low=-f, beta_high=f, rate=eta)
+    if sw.kind == "boundary_layer":
+        phi = float(sw.layer_width)  # type: ignore[arg-type]
+        s_bar = phi * f / k
+        return Band(overshoot=s_bar / lam, speed=s_bar, e_low=lam * s_bar,
+                    e_high=lam * (phi + s_bar), beta_low=-lam * s_bar - f,
+                    beta_high=lam * phi + k, eps_low=-s_bar / lam,
+                    eps_high=s_bar / lam + phi**2 / k, rate=eta)
+    T = float(sw.sample_time)  # type: ignore[arg-type]
+    if not np.isfinite(reach):
+        raise ProblemError(f"{problem.path}: motion.depth_range must bound the depth from "
+                           "below and above for sampled switching (the chattering bound "
+                           "needs the largest travel)")
+    if not lam * T < 1:
+        raise ProblemError(f"{problem.path}: certify.sample_time must be < 1/lambda = "
+                           f"{1 / lam:g} s for a sound bound, got {T:g}")
+    s_T = ((k + f) * T * (1 + lam * T) + lam**3 * T**2 * reach) / (1 - lam**2 * T**2)
+    V = lam * reach + s_T
+    eps_rate = lam * T * (lam * V + k + f)
+    if not eta > eps_rate:
+        raise ProblemError(
+            f"{problem.path}: certify.sample_time must be short enough that eta exceeds the "
+            f"sampling error {eps_rate:.3g} on axis {AXIS_NAMES[axis]} (got T = {T:g} s)")
+    tb = 0.0 if t_bar is None else t_bar
+    beta = lam * s_T + k + lam**2 * V * T
+    return Band(overshoot=s_T / lam, undershoot=s_T / lam, speed=2 * s_T,
+                e_low=2 * lam * s_T + eta, e_high=2 * lam * s_T, beta_low=-beta,
+                beta_high=beta, eps_low=-s_T / lam - 2 * s_T * tb, eps_high=2 * s_T / lam,
+                rate=eta - eps_rate)

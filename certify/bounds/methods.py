@@ -1,0 +1,251 @@
+"""The bound methods, each a function (problem, orthant) → QuadrantBounds.
+
+Per axis j with D = σ(x_{d,j} − x_{0,j}), f = F_j/m and k = f + η_j:
+
+``paper``
+    Section III.B: x ∈ [x_0, x_d], ẍ ∈ [λ²(x_0 − x_d), 2f + η] (Eq. 28) and
+    d ∈ [−F, F], substituted independently at their worst.  Since N_i depends
+    on ẍ and d only through e = ẍ − d/m, the worst case over the pair is the
+    worst case of e over [ẍ_lo − f, ẍ_hi + f]; for the first quadrant of x-y
+    motion this reproduces Eqs. 36–41, and for downward z motion Eq. 33.
+    Other orthants mirror the derivation (σ_j = −1).
+``tight``
+    Bounds e itself: while reaching e = σk − λẋ, in ideal sliding
+    e = −λẋ − d/m, with 0 ≤ σẋ ≤ λD; hence σe ∈ [−λ²D − f, k] instead of the
+    paper's [−λ²D − f, 3f + η], widened by the switching semantics' band.
+``phase``
+    Splits the motion at T̄, a bound on every horizontal axis's reaching time.
+    Before T̄ the end-effector has barely left the start; after it every
+    horizontal axis slides, so its acceleration is tied to the distance left
+    and the axes progress together.
+
+Axes that do not move start on their sliding surface (s = 0): in ideal
+sliding they stay at rest and the cables carry e = −d/m there.  A vertical
+axis enters the numerators as G = g − e_z.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from certify.bounds._core import (
+    Affine,
+    AxisFrame,
+    Interval,
+    Orthant,
+    Phase,
+    QuadrantBounds,
+    axis_reach,
+    axis_terms,
+    box_factor,
+    frames,
+    product_phase,
+    reach_rows,
+    state_box,
+)
+from certify.bounds.band import Band, axis_band
+from certify.errors import ProblemError
+from certify.problem import Problem
+
+#: State component indices (see STATE).
+_POS, _E, _Z, _G = (0, 1), (3, 4), 2, 5
+
+
+def _held(problem: Problem, frame: AxisFrame) -> tuple[Interval, Interval, Band]:
+    """A held axis: at its start with e = −d/m (ideal), or wobbling within its band."""
+    _, eta, f, k = axis_terms(problem, frame.axis)
+    x0 = frame.constant(frame.start)
+    # Undisturbed, a held axis stays exactly at rest under every semantics:
+    # s = 0 and ẋ = 0 give sgn(0) = sat(0) = 0 and a zero command.
+    if problem.switching.kind == "ideal" or f == 0:
+        return (x0, x0), (frame.constant(-f), frame.constant(f)), Band(rate=eta)
+    band = axis_band(problem, frame.axis, 0.0)
+    wobble = max(band.overshoot, band.undershoot)
+    spread = max(k + band.e_high, f + band.e_low)
+    return ((x0.shifted(-wobble), x0.shifted(wobble)),
+            (frame.constant(-spread), frame.constant(spread)), band)
+
+
+def _moving_position(frame: AxisFrame, u_lo: Affine, u_hi: Affine) -> Interval:
+    """x = x_0 + σu for u ∈ [u_lo, u_hi]."""
+    lo, hi = frame.oriented(u_lo, u_hi)
+    return lo.shifted(frame.start), hi.shifted(frame.start)
+
+
+def _tight_axis(problem: Problem, frame: AxisFrame, band: Band) -> tuple[Interval, Interval]:
+    lam, _, f, k = axis_terms(problem, frame.axis)
+    D = frame.distance
+    position = _moving_position(frame, frame.constant(-band.undershoot),
+                                D.shifted(band.overshoot))
+    force = frame.oriented(D.scaled(-lam**2).shifted(-f - band.e_low),
+                           frame.constant(k + band.e_high))
+    return position, force
+
+
+def _box_limits(frame: AxisFrame, band: Band, reach: float) -> tuple[float, float]:
+    """The positions an axis can visit for any allowed set-point."""
+    if not frame.moving:
+        wobble = max(band.overshoot, band.undershoot)
+        return frame.start - wobble, frame.start + wobble
+    near = frame.start - frame.sigma * band.undershoot
+    far = frame.start + frame.sigma * (reach + band.overshoot)
+    return min(near, far), max(near, far)
+
+
+def _assemble(problem: Problem, quadrant: Orthant, phases: tuple[Phase, ...],
+              limits: list[tuple[float, float]]) -> QuadrantBounds:
+    A, b = reach_rows(problem, quadrant)
+    return QuadrantBounds(quadrant, phases, A, b, np.array([lo for lo, _ in limits]),
+                          np.array([hi for _, hi in limits]))
+
+
+def paper_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
+    """The paper's state ranges (Eq. 28) with the disturbance folded into e:
+    σe ∈ [−λ²D − f, (2f + η) + f], positions between start and set-point."""
+    if problem.switching.kind != "ideal":
+        raise ProblemError(
+            f"{problem.path}: certify.method 'paper' assumes ideal sliding (the seed's "
+            f"Section III.B); use 'tight' or 'phase' with switching = "
+            f"{problem.switching.kind!r}")
+    position, force, limits = [], [], []
+    for frame in frames(problem, quadrant):
+        if not frame.moving:
+            pos, frc, band = _held(problem, frame)
+        else:
+            lam, eta, f, _ = axis_terms(problem, frame.axis)
+            D = frame.distance
+            pos = _moving_position(frame, frame.constant(0.0), D)
+            eta_max = 2 * f + eta                                  # η_M of Eq. 21
+            frc = frame.oriented(D.scaled(-lam**2).shifted(-f), frame.constant(eta_max + f))
+            band = Band(rate=eta)
+        position.append(pos)
+        force.append(frc)
+        limits.append(_box_limits(frame, band, axis_reach(problem, frame)
+                                  if frame.moving else 0.0))
+    phase = state_box(problem, "whole motion", position, force)
+    return _assemble(problem, quadrant, (phase,), limits)
+
+
+def tight_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
+    """Bounds on what the cables carry, e = −λẋ − k sgn(s) (reaching) or
+    −λẋ − d/m (ideal sliding): σe ∈ [−λ²D − f, k], widened by the switching
+    semantics' :class:`Band`; positions σ(x − x_0) ∈ [−undershoot, D + overshoot]."""
+    position, force, limits = [], [], []
+    for frame in frames(problem, quadrant):
+        if frame.moving:
+            reach = axis_reach(problem, frame)
+            band = axis_band(problem, frame.axis, reach)
+            pos, frc = _tight_axis(problem, frame, band)
+        else:
+            pos, frc, band = _held(problem, frame)
+            reach = 0.0
+        position.append(pos)
+        force.append(frc)
+        limits.append(_box_limits(frame, band, reach))
+    phase = state_box(problem, "whole motion", position, force)
+    return _assemble(problem, quadrant, (phase,), limits)
+
+
+def phase_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
+    """Reaching and sliding bounded apart, each soundly.
+
+    Per moving horizontal axis j, D_j ≤ D̄_j (the hexagon reach, a row),
+    u_j = σ_j (x_j − x_{0,j}) is the progress and r_j = D_j − u_j the distance
+    left.  While reaching σṡ ≥ rate (η in ideal sliding) from s_0 = −λ D_j, so
+    every such axis is on its surface (or in its layer) by
+    T̄ = max_j λ_j D̄_j / rate_j, and throughout σẋ ≤ λ_j D_j (+ the band's speed).
+
+    *Early* (t ≤ T̄): u_j ∈ [−undershoot, (λ_j D_j + speed) T̄] and σ e_j in
+    the interval of :func:`tight_bounds`.
+
+    *Late* (t ≥ T̄, every horizontal axis near its surface): σ e_j = −λ_j² r_j + β_j
+    and r_j(t) = ρ_j D_j e^{−λ_j t} + ε_j with ρ_j ∈ [1 − λ_j T̄, e^{λ_j T̄}] (the
+    reaching phase moved the axis at most λ_j T̄ D_j, at a time ≤ T̄), β and ε
+    from the :class:`Band` (ideal sliding: β = −σ d/m, ε = 0).  With two
+    moving horizontal axes and one λ the fractions φ_j = ρ_j e^{−λt} share the
+    factor e^{−λt} and lie in the wedge {φ ∈ [0, 1]² : φ_y ≤ κ φ_x, φ_x ≤ κ φ_y},
+    κ = ρ_hi/ρ_lo, with vertices (0, 0), (1, 1/κ), (1/κ, 1), (1, 1); otherwise
+    in [0, 1] per axis.  The late states are the vertices of that set times the
+    corners of the β and ε boxes: the position term is evaluated along the path
+    from start to set-point, not at the corners of the box of positions.
+
+    A moving vertical axis and the held axes keep :func:`tight_bounds`'s
+    intervals in both windows (valid at all times).
+    """
+    fr = frames(problem, quadrant)
+    horizontal = [f for f in fr if f.moving and f.axis < 2]
+    if not horizontal:
+        return tight_bounds(problem, quadrant)
+    reach = {f.axis: axis_reach(problem, f) for f in fr if f.moving}
+    first = {f.axis: axis_band(problem, f.axis, reach[f.axis]) for f in horizontal}
+    lam = {f.axis: axis_terms(problem, f.axis)[0] for f in horizontal}
+    t_bar = max(lam[j] * reach[j] / first[j].rate for j in lam)
+    bands = {f.axis: axis_band(problem, f.axis, reach[f.axis], t_bar) for f in horizontal}
+
+    # Components that keep whole-motion intervals: held axes, a moving z axis.
+    steady: list[tuple[int, Interval]] = []
+    limits: list[tuple[float, float]] = []
+    for frame in fr:
+        if frame.moving and frame.axis < 2:
+            limits.append(_box_limits(frame, bands[frame.axis], reach[frame.axis]))
+            continue
+        if frame.moving:
+            band = axis_band(problem, frame.axis, reach[frame.axis])
+            pos, frc = _tight_axis(problem, frame, band)
+            limits.append(_box_limits(frame, band, reach[frame.axis]))
+        else:
+            pos, frc, band = _held(problem, frame)
+            limits.append(_box_limits(frame, band, 0.0))
+        if frame.axis < 2:
+            steady += [(_POS[frame.axis], pos), (_E[frame.axis], frc)]
+        else:
+            g = problem.robot.gravity
+            steady += [(_Z, pos), (_G, ((-frc[1]).shifted(g), (-frc[0]).shifted(g)))]
+    steady_factor = box_factor(steady)
+    d = problem.motion.dimension
+
+    early_parts: list[tuple[int, Interval]] = []
+    for frame in horizontal:
+        j, band = frame.axis, bands[frame.axis]
+        D = frame.distance
+        pos = _moving_position(frame, frame.constant(-band.undershoot),
+                               D.scaled(lam[j] * t_bar).shifted(band.speed * t_bar))
+        _, frc = _tight_axis(problem, frame, band)
+        early_parts += [(_POS[j], pos), (_E[j], frc)]
+    early = product_phase("early: t <= T", [box_factor(early_parts), steady_factor], d)
+
+    late = product_phase("late: t >= T, horizontal axes near their surfaces",
+                         [_late_factor(problem, horizontal, bands, lam, t_bar), steady_factor],
+                         d)
+    return _assemble(problem, quadrant, (early, late), limits)
+
+
+def _late_factor(problem: Problem, horizontal: list[AxisFrame], bands: dict[int, Band],
+                 lam: dict[int, float], t_bar: float) -> list[dict[int, Affine]]:
+    """Vertices of (x_j, e_j) for the moving horizontal axes in the late window."""
+    axes = [f.axis for f in horizontal]
+    rho_lo = {j: 1.0 - lam[j] * t_bar for j in axes}
+    if (len(axes) == 2 and np.isclose(lam[axes[0]], lam[axes[1]], rtol=1e-12)
+            and all(r > 0 for r in rho_lo.values())):
+        kappa = max(np.exp(lam[j] * t_bar) / rho_lo[j] for j in axes)
+        fractions = [(0.0, 0.0), (1.0, 1.0 / kappa), (1.0 / kappa, 1.0), (1.0, 1.0)]
+    else:
+        fractions = list(itertools.product((0.0, 1.0), repeat=len(axes)))
+    offsets = [sorted({bands[j].eps_low, bands[j].eps_high}) for j in axes]
+    betas = [sorted({bands[j].beta_low, bands[j].beta_high}) for j in axes]
+    factor = []
+    for phi in fractions:
+        for eps in itertools.product(*offsets):
+            for beta in itertools.product(*betas):
+                part: dict[int, Affine] = {}
+                for n, frame in enumerate(horizontal):
+                    j, sigma = frame.axis, frame.sigma
+                    # r = φ D + ε;  x = x_d − σ r;  e = σ(−λ² r + β)
+                    r = frame.distance.scaled(phi[n]).shifted(eps[n])
+                    part[_POS[j]] = Affine(frame.target.row - sigma * r.row,
+                                           frame.target.const - sigma * r.const)
+                    part[_E[j]] = r.scaled(-sigma * lam[j] ** 2).shifted(sigma * beta[n])
+                factor.append(part)
+    return factor
