@@ -21,15 +21,14 @@ For the paper's box this is the substitution "each state at its minimum or
 maximum value" that yields Eqs. 36–41.
 
 Tension limits t_min ≤ t_i ≤ t_max (``[certify]``) tighten this.  With
-t_i = m q_i/(6 a z_c) N_i and q_i between its extremes q_i^- and q_i^+ over the
-box of positions the motion can visit (:meth:`QuadrantBounds.position_box`;
-q_i is convex in p, so its maximum is at a corner and its minimum at the
-nearest point of the box), sufficient conditions linear in p are
+t_i = m (q_i/z) N_i/(6 a) and q_i/z between its extremes ρ_i^- and ρ_i^+ over
+the box of positions the motion can visit (:func:`length_over_depth`),
+sufficient conditions linear in p are
 
 .. math::
 
-    N_i ≥ τ_i^- = \\frac{6 a z_c\\, t_{min}}{m q_i^-}, \\qquad
-    N_i ≤ τ_i^+ = \\frac{6 a z_c\\, t_{max}}{m q_i^+}
+    N_i ≥ τ_i^- = \\frac{6 a\\, t_{min}}{m ρ_i^-}, \\qquad
+    N_i ≤ τ_i^+ = \\frac{6 a\\, t_{max}}{m ρ_i^+}
 
 at every vertex.
 """
@@ -94,35 +93,40 @@ def numerator_lower_bound(problem: Problem, bounds: QuadrantBounds,
     return worst
 
 
-def cable_length_range(robot: Robot, lo: np.ndarray,
-                       hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Smallest and largest length of each cable over the box [lo, hi] in (x, y, z).
+def length_over_depth(robot: Robot, lo: np.ndarray,
+                      hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Smallest and largest q_i/z of each cable over the box [lo, hi] in (x, y, z).
 
-    q_i(p) = |A_i − B_i − p| is convex: smallest at the point of the box nearest
-    A_i − B_i, largest at a corner.
+    The anchors lie in the plane z = 0, so q_i = sqrt(h_i² + z²) with h_i the
+    horizontal distance from A_i − B_i to (x, y), and q_i/z = sqrt(1 + (h_i/z)²)
+    grows with h_i and falls with z: its extremes pair the nearest (farthest)
+    point of the x-y box with the deepest (shallowest) z.  An unbounded depth
+    gives a smallest ratio of 1.
     """
-    offsets = cable_offsets(robot)
-    near = np.clip(offsets, lo, hi)
-    q_min = np.linalg.norm(offsets - near, axis=1)
-    corners = np.array(list(itertools.product(*zip(lo, hi, strict=True))))
-    q_max = np.max(np.linalg.norm(offsets[:, None, :] - corners[None], axis=2), axis=1)
-    return q_min, q_max
+    offsets = cable_offsets(robot)[:, :2]
+    near = np.clip(offsets, lo[:2], hi[:2])
+    h_min = np.linalg.norm(offsets - near, axis=1)
+    corners = np.array(list(itertools.product(*zip(lo[:2], hi[:2], strict=True))))
+    h_max = np.max(np.linalg.norm(offsets[:, None, :] - corners[None], axis=2), axis=1)
+    with np.errstate(divide="ignore"):
+        low = np.sqrt(1.0 + (h_min / hi[2]) ** 2)
+        high = np.sqrt(1.0 + (h_max / lo[2]) ** 2)
+    return low, high
 
 
 def numerator_limits(problem: Problem, bounds: QuadrantBounds) -> tuple[np.ndarray, np.ndarray]:
     """(τ^-, τ^+) per cable: the bounds N_i must respect for the tension limits.
 
-    t_i = m q_i N_i/(6 a z), so N_i ≥ 6 a z_max t_min/(m q_min) and
-    N_i ≤ 6 a z_min t_max/(m q_max) suffice over the box of visited positions.
+    t_i = m (q_i/z) N_i/(6 a), so N_i ≥ 6 a t_min/(m min q_i/z) and
+    N_i ≤ 6 a t_max/(m max q_i/z) suffice over the box of visited positions.
     """
     limits = problem.tension_limits
     robot = problem.robot
-    lo, hi = bounds.position_box(np.asarray(problem.motion.start, dtype=float))
-    q_min, q_max = cable_length_range(robot, lo, hi)
+    ratio_lo, ratio_hi = length_over_depth(robot, *bounds.position_box())
     per_newton = 6 * robot.base_half_edge / robot.mass
-    lower = per_newton * hi[2] * limits.minimum / q_min
+    lower = per_newton * limits.minimum / ratio_lo
     upper = (np.full(6, np.inf) if limits.maximum is None
-             else per_newton * lo[2] * limits.maximum / q_max)
+             else per_newton * limits.maximum / ratio_hi)
     return lower, upper
 
 

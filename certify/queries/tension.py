@@ -28,7 +28,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from certify.conditions import cable_length_range, numerator_at
+from certify.conditions import length_over_depth, numerator_at
 from certify.problem import Problem
 from certify.queries._answer import Answer
 from certify.region import CertifiedRegion, certified_region
@@ -109,11 +109,11 @@ def margin(region: CertifiedRegion | Problem, task: TaskRegion) -> MarginAnswer:
             states = phase.vertices_at(vertices).reshape(-1, 6)
             n = numerator_at(problem, states)
             n_min, n_max = n.min(axis=0), n.max(axis=0)
-            lo, hi = states[:, :3].min(axis=0), states[:, :3].max(axis=0)
-            q_min, q_max = cable_length_range(robot, lo, hi)
-            # t = m q N/(6 a z): the extremes pair q and 1/z with N's sign.
-            low = np.where(n_min >= 0, q_min / hi[2], q_max / lo[2]) * n_min
-            high = np.where(n_max >= 0, q_max / lo[2], q_min / hi[2]) * n_max
+            ratio_lo, ratio_hi = length_over_depth(robot, states[:, :3].min(axis=0),
+                                                   states[:, :3].max(axis=0))
+            # t = m (q/z) N/(6 a): the extremes pair q/z with N's sign.
+            low = np.where(n_min >= 0, ratio_lo, ratio_hi) * n_min
+            high = np.where(n_max >= 0, ratio_hi, ratio_lo) * n_max
             lower = np.minimum(lower, per_newton * low)
             upper = np.maximum(upper, per_newton * high)
     cable = int(np.argmin(lower))
