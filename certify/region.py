@@ -25,6 +25,7 @@ from certify.conditions import quadrant_rows, tension_rows
 from certify.polytope import Polytope, shoelace
 from certify.problem import Problem
 from certify.shapes import TaskRegion
+from certify.split import split_by_orthant
 from certify.status import Status
 
 #: Relative area defect below which a union of pieces counts as convex.
@@ -155,28 +156,8 @@ class CertifiedRegion:
 
 
 def split_by_quadrant(task: TaskRegion, start: np.ndarray) -> list[tuple[Quadrant, np.ndarray]]:
-    """Clip ``task`` to each closed quadrant about ``start``; keep parts with area > 0.
-
-    A part may be non-convex (a non-convex polygon); only its vertices are
-    returned, which is all a convex piece needs to contain it.
-    """
-    shape = task.to_shapely()
-    xmin, ymin, xmax, ymax = shape.bounds
-    x0, y0 = start
-    parts = []
-    for q in QUADRANTS:
-        rect = (x0 if q[0] > 0 else min(xmin, x0), y0 if q[1] > 0 else min(ymin, y0),
-                max(xmax, x0) if q[0] > 0 else x0, max(ymax, y0) if q[1] > 0 else y0)
-        if not (rect[0] < rect[2] and rect[1] < rect[3]):
-            continue
-        part = shapely.clip_by_rect(shape, *rect)
-        if part.is_empty or not part.area > 0:
-            continue
-        geoms = getattr(part, "geoms", [part])
-        coords = [np.asarray(g.exterior.coords)[:-1] for g in geoms
-                  if isinstance(g, ShapelyPolygon) and g.area > 0]
-        parts.append((q, np.vstack(coords)))
-    return parts
+    """:func:`certify.split.split_by_orthant` (kept under its x-y name)."""
+    return split_by_orthant(task, start)
 
 
 def _hull_rows(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -39,7 +39,8 @@ class Box:
         return np.array([hi for _, hi in self.bounds])
 
     def to_shapely(self) -> ShapelyPolygon:
-        (x0, x1), (y0, y1) = self.bounds
+        """The box as a polygon (2-D boxes; the x-y face of a 3-D one)."""
+        (x0, x1), (y0, y1) = self.bounds[:2]
         return shapely.box(x0, y0, x1, y1)
 
     def describe(self) -> str:
@@ -70,7 +71,35 @@ class Polygon:
         return {"polygon": [list(v) for v in self.vertices]}
 
 
-TaskRegion = Box | Polygon
+@dataclass(frozen=True)
+class Prism:
+    """A polygon of (x_d, y_d) swept over an interval of depths z_d."""
+
+    base: Polygon
+    depth: tuple[float, float]
+
+    @property
+    def dimension(self) -> int:
+        return 3
+
+    @property
+    def lower(self) -> np.ndarray:
+        x0, y0, _, _ = self.base.to_shapely().bounds
+        return np.array([x0, y0, self.depth[0]])
+
+    @property
+    def upper(self) -> np.ndarray:
+        _, _, x1, y1 = self.base.to_shapely().bounds
+        return np.array([x1, y1, self.depth[1]])
+
+    def describe(self) -> str:
+        return f"prism: {self.base.describe()} x depth [{self.depth[0]:g}, {self.depth[1]:g}]"
+
+    def as_dict(self) -> dict[str, Any]:
+        return {**self.base.as_dict(), "depth": list(self.depth)}
+
+
+TaskRegion = Box | Polygon | Prism
 
 
 def make_box(where: str, field: str, intervals: Any, dimension: int) -> Box:
@@ -120,15 +149,28 @@ def _collinear(vertices: list[tuple[float, float]]) -> bool:
 
 def region_from_table(where: str, field: str, value: Any, dimension: int = 2) -> TaskRegion:
     """Read ``{ box = ... }`` or ``{ polygon = ... }`` from a problem file."""
-    entry = table(where, field, value, allowed=("box", "polygon"))
-    if len(entry) != 1:
+    entry = table(where, field, value, allowed=("box", "polygon", "depth"))
+    shapes = [k for k in ("box", "polygon") if k in entry]
+    if len(shapes) != 1:
         raise fail(where, field, "a table with exactly one of 'box' or 'polygon'", value)
     if "box" in entry:
+        if "depth" in entry:
+            raise fail(where, f"{field}.depth", "absent with a box (give the depths as its "
+                       "third interval)", entry["depth"])
         return make_box(where, f"{field}.box", entry["box"], dimension)
-    if dimension != 2:
-        raise fail(where, f"{field}.polygon", f"absent for a {dimension}-D motion (use box)",
+    if dimension == 1:
+        raise fail(where, f"{field}.polygon", "absent for a 1-D motion (use box)",
                    entry["polygon"])
-    return make_polygon(where, f"{field}.polygon", entry["polygon"])
+    base = make_polygon(where, f"{field}.polygon", entry["polygon"])
+    if dimension == 2:
+        if "depth" in entry:
+            raise fail(where, f"{field}.depth", "absent for a motion without z", entry["depth"])
+        return base
+    if "depth" not in entry:
+        raise ProblemError(f"{where}: {field}.depth is missing; a polygon region of an x-y-z "
+                           "motion needs depth = [zmin, zmax]")
+    depth = make_box(where, f"{field}.depth", [entry["depth"]], 1).bounds[0]
+    return Prism(base, depth)
 
 
 def _floats(option: str, text: str) -> list[float]:
@@ -163,10 +205,21 @@ def parse_region(text: str, dimension: int = 2, option: str = "--region") -> Tas
                     f"(lower,upper per axis), got {len(values)} in {text!r}")
             pairs = [[values[2 * i], values[2 * i + 1]] for i in range(dimension)]
             return make_box(option, "box", pairs, dimension)
-        if dimension != 2:
-            raise RegionSyntaxError(f"{option}: polygons need a 2-D motion, got {text!r}")
-        points = [_floats(option, p) for p in rest.split(";") if p.strip()]
-        return make_polygon(option, "polygon", points)
+        if dimension == 1:
+            raise RegionSyntaxError(f"{option}: polygons need a 2-D or 3-D motion, got {text!r}")
+        outline, _, depth_text = rest.partition(":")
+        points = [_floats(option, p) for p in outline.split(";") if p.strip()]
+        base = make_polygon(option, "polygon", points)
+        if dimension == 2:
+            if depth_text:
+                raise RegionSyntaxError(
+                    f"{option}: a depth interval needs an x-y-z motion, got {text!r}")
+            return base
+        depth = _floats(option, depth_text) if depth_text else []
+        if len(depth) != 2:
+            raise RegionSyntaxError(f"{option}: an x-y-z polygon needs its depths, "
+                                    f"'polygon:x1,y1;...:zmin,zmax', got {text!r}")
+        return Prism(base, make_box(option, "depth", [depth], 1).bounds[0])
     except ProblemError as exc:
         raise RegionSyntaxError(str(exc)) from None
 

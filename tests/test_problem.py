@@ -48,7 +48,7 @@ ALLOWED = {
     "motion": "kind, start, depth_range",
     "certify": "method, min_tension, max_tension, switching, layer_width, sample_time",
     "requirements": "region, min_tension, disturbance_scale, reaching_rate, area",
-    "requirements.region": "box, polygon",
+    "requirements.region": "box, polygon, depth",
 }
 
 

@@ -79,7 +79,7 @@ def test_region_from_table_box_of_three_dimensions():
 
 @pytest.mark.parametrize(("value", "dimension", "message"), [
     ([[0, 1], [0, 1]], 2, "w.toml: r must be a table, got [[0, 1], [0, 1]]"),
-    ({"circle": [0, 0, 1]}, 2, "w.toml: unknown key 'r.circle'; expected one of: box, polygon"),
+    ({"circle": [0, 0, 1]}, 2, "w.toml: unknown key 'r.circle'; expected one of: box, polygon, depth"),
     ({}, 2, "w.toml: r must be a table with exactly one of 'box' or 'polygon', "
             "got a table with keys []"),
     ({"box": [[0, 1], [0, 1]], "polygon": [[0, 0], [1, 0], [0, 1]]}, 2,
@@ -87,10 +87,18 @@ def test_region_from_table_box_of_three_dimensions():
      "got a table with keys ['box', 'polygon']"),
     ({"box": [[0, 1], [0, 1]]}, 3,
      "w.toml: r.box must be a list of 3 [lower, upper] pairs, got [[0, 1], [0, 1]]"),
-    ({"polygon": [[0, 0], [1, 0], [0, 1]]}, 3,
-     "w.toml: r.polygon must be absent for a 3-D motion (use box), "
+    ({"polygon": [[0, 0], [1, 0], [0, 1]]}, 1,
+     "w.toml: r.polygon must be absent for a 1-D motion (use box), "
      "got [[0, 0], [1, 0], [0, 1]]"),
-], ids=["list", "unknown-key", "neither", "both", "box-dimension", "polygon-3d"])
+    ({"polygon": [[0, 0], [1, 0], [0, 1]]}, 3,
+     "w.toml: r.depth is missing; a polygon region of an x-y-z motion needs "
+     "depth = [zmin, zmax]"),
+    ({"polygon": [[0, 0], [1, 0], [0, 1]], "depth": [1, 2]}, 2,
+     "w.toml: r.depth must be absent for a motion without z, got [1, 2]"),
+    ({"polygon": [[0, 0], [1, 0], [0, 1]], "depth": [2, 1]}, 3,
+     "w.toml: r.depth[0] must be an interval with lower < upper, got [2, 1]"),
+], ids=["list", "unknown-key", "neither", "both", "box-dimension", "polygon-1d",
+        "prism-no-depth", "depth-2d", "prism-bad-depth"])
 def test_region_from_table_errors(value, dimension, message):
     with pytest.raises(ProblemError, match=exactly(message)):
         region_from_table("w.toml", "r", value, dimension)
@@ -223,8 +231,21 @@ def test_parse_region_rejects_self_intersecting_polygon():
 
 def test_parse_region_polygon_needs_two_dimensions():
     with pytest.raises(RegionSyntaxError, match=exactly(
-            "--region: polygons need a 2-D motion, got 'polygon:0,0;1,0;0,1'")):
+            "--region: polygons need a 2-D or 3-D motion, got 'polygon:0,0;1,0;0,1'")):
+        parse_region("polygon:0,0;1,0;0,1", dimension=1)
+    with pytest.raises(RegionSyntaxError, match=exactly(
+            "--region: an x-y-z polygon needs its depths, 'polygon:x1,y1;...:zmin,zmax', "
+            "got 'polygon:0,0;1,0;0,1'")):
         parse_region("polygon:0,0;1,0;0,1", dimension=3)
+
+
+def test_parse_region_prism():
+    from certify.shapes import Prism
+
+    prism = parse_region("polygon:0,0;1,0;0,1:0.5,1.5", dimension=3)
+    assert isinstance(prism, Prism)
+    assert prism.depth == (0.5, 1.5)
+    assert prism.base.vertices == ((0.0, 0.0), (1.0, 0.0), (0.0, 1.0))
 
 
 def test_parse_region_box_count_follows_dimension():
