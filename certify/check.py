@@ -13,8 +13,9 @@ from certify.baseline import Baseline, Comparison, compare
 from certify.metrics import Metric, design_metrics
 from certify.problem import Problem
 from certify.queries import contains, margin, max_disturbance, max_eta, region_summary
-from certify.region import CertifiedRegion, certified_region
+from certify.region import CertifiedRegion
 from certify.status import Status
+from certify.workspace import certified_set
 
 
 @dataclass(frozen=True)
@@ -120,7 +121,7 @@ def _at_least(name: str, required: float, answer_status: Status, value: float | 
 
 def check_problem(problem: Problem, region: CertifiedRegion | None = None) -> ProblemCheck:
     """Evaluate every requirement of ``problem`` with its own bound method."""
-    region = region or certified_region(problem)
+    region = region or certified_set(problem)
     req = problem.requirements
     results: list[RequirementResult] = []
     task = req.region
@@ -193,7 +194,7 @@ def design_check(problem: Problem, baseline: Baseline | None = None,
     tolerance : float
         Relative drop of a metric allowed before it fails (>= 0).
     """
-    region = certified_region(problem)
+    region = certified_set(problem)
     result = check_problem(problem, region)
     metrics = design_metrics(region)
     if baseline is None:

@@ -72,8 +72,12 @@ class Metric:
 def design_metrics(region: CertifiedRegion) -> tuple[Metric, ...]:
     """The headline numbers of ``region``, in :data:`METRIC_NAMES` order."""
     summary = region_summary(region)
-    area = Metric("area", summary.area, summary.status.value) \
-        if summary.status is not Status.UNBOUNDED else Metric("area", None, "unbounded")
+    if summary.status is Status.UNBOUNDED:
+        area = Metric("area", None, "unbounded")
+    elif summary.area is None:
+        area = Metric("area", None, NOT_APPLICABLE)   # x-y-z: slices have areas, not the set
+    else:
+        area = Metric("area", summary.area, summary.status.value)
     task = region.problem.requirements.region
     if task is None:
         rest = tuple(Metric(name, None, NOT_APPLICABLE) for name in METRIC_NAMES[1:])

@@ -23,8 +23,9 @@ def normalise_rows(A: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray
     norms = np.linalg.norm(A, axis=1)
     trivial = norms <= 1e-14
     if np.any(trivial & (b < -FEASIBILITY_TOL)):
-        # 0 ≤ b < 0: the whole polytope is empty; keep one contradictory row.
-        return np.array([[1.0, 0.0], [-1.0, 0.0]]), np.array([-1.0, -1.0])
+        # 0 ≤ b < 0: the whole polytope is empty; keep one contradictory pair.
+        unit = np.eye(A.shape[1])[0]
+        return np.array([unit, -unit]), np.array([-1.0, -1.0])
     keep = ~trivial
     return A[keep] / norms[keep, None], b[keep] / norms[keep]
 

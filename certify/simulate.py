@@ -616,8 +616,7 @@ class _Model:
         if self.const2 is not None:
             q += self.const2
         np.sqrt(q, out=q)
-        q *= self.ms
-        q /= z
+        q *= self.ms / z
         return q
 
     def _numerator(self, p: np.ndarray, e: np.ndarray) -> np.ndarray:
@@ -633,18 +632,23 @@ class _Model:
                     N += term
             N += self.constN  # type: ignore[operator]
             return N  # type: ignore[return-value]
-        G = (self.g - e[..., self.iz])[None]
-        z = p[..., self.iz][None]
-        H = self.constH
-        E = None
+        # N_i = Σ_j n_ij (z e_j + G x_j) + a G over the active horizontal axes j, the
+        # held ones (e_j = 0, x_j = x_0j) folded into constH = a + Σ n_ij x_0j
+        G = self.g - e[..., self.iz]
+        z = p[..., self.iz]
+        N = None
         for i, _, n in self.hor:
-            H = H + n * p[..., i][None]
-            term = n * e[..., i][None]
-            E = term if E is None else E + term
-        N = G * H
-        if E is not None:
-            E *= z
-            N += E
+            A = z * e[..., i]
+            A += G * p[..., i]
+            term = A[None] * n
+            if N is None:
+                N = term
+            else:
+                N += term
+        rest = self.constH * G[None]
+        if N is None:
+            return rest
+        N += rest
         return N
 
     def tensions(self, p: np.ndarray, e: np.ndarray) -> np.ndarray:

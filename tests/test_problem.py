@@ -119,17 +119,40 @@ def test_shipped_problem_has_table1_values(path):
                                   gravity=9.81)
     assert problem.controller.surface_slope == (0.1, 0.1, 0.1, 0.1, 0.1, 0.1)
     assert problem.controller.reaching_rate == (0.1, 0.1, 0.1, 0.1, 0.1, 0.1)
-    assert problem.motion == Motion(kind="xy", start=(0.0, 0.0, 1.0))
-    assert problem.motion.dimension == 2
+    assert problem.motion.start == (0.0, 0.0, 1.0)
     assert problem.motion.depth == 1.0
-    np.testing.assert_array_equal(problem.motion.start_set_point, [0.0, 0.0])
     assert problem.method == "paper"
-    assert problem.requirements == Requirements(
-        region=Box(((0.0, 0.05), (0.0, 0.05))), min_tension=0.0, disturbance_scale=3.0)
     assert problem.path == str(path)
     assert problem.sha256 == hashlib.sha256(path.read_bytes()).hexdigest()
     np.testing.assert_array_equal(problem.robot.mass_matrix_diagonal,
                                   [11.68, 11.68, 11.68, 0.58, 0.58, 1.16])
+
+
+@pytest.mark.parametrize("name", ["acc2004-table1-xy-F0.toml", "acc2004-table1-xy-F3.toml"])
+def test_shipped_xy_problems_fig2(name):
+    problem = load_problem(PROBLEMS / name)
+    assert problem.motion == Motion(kind="xy", start=(0.0, 0.0, 1.0))
+    assert problem.motion.dimension == 2
+    np.testing.assert_array_equal(problem.motion.start_set_point, [0.0, 0.0])
+    assert problem.requirements == Requirements(
+        region=Box(((0.0, 0.05), (0.0, 0.05))), min_tension=0.0, disturbance_scale=3.0)
+
+
+@pytest.mark.parametrize(("name", "kind", "force"), [
+    ("acc2004-table1-x-F0.toml", "x", (0.0, 0.0, 0.0)),
+    ("acc2004-table1-x-F3.toml", "x", (3.0, 0.0, 0.0)),
+    ("acc2004-table1-y-F0.toml", "y", (0.0, 0.0, 0.0)),
+    ("acc2004-table1-y-F3.toml", "y", (0.0, 3.0, 0.0)),
+    ("acc2004-table1-z-F0.toml", "z", (0.0, 0.0, 0.0)),
+    ("acc2004-table1-z-F3.toml", "z", (0.0, 0.0, 3.0)),
+    ("acc2004-table1-xyz-F0.toml", "xyz", (0.0, 0.0, 0.0)),
+])
+def test_shipped_problems_of_figs_3_to_5_and_eq33(name, kind, force):
+    problem = load_problem(PROBLEMS / name)
+    assert problem.motion.kind == kind
+    assert problem.disturbance.force == force
+    assert problem.requirements.region is not None
+    assert problem.requirements.region.dimension == problem.motion.dimension
 
 
 def test_shipped_disturbances_are_0_and_3_newton():

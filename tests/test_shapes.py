@@ -79,7 +79,8 @@ def test_region_from_table_box_of_three_dimensions():
 
 @pytest.mark.parametrize(("value", "dimension", "message"), [
     ([[0, 1], [0, 1]], 2, "w.toml: r must be a table, got [[0, 1], [0, 1]]"),
-    ({"circle": [0, 0, 1]}, 2, "w.toml: unknown key 'r.circle'; expected one of: box, polygon, depth"),
+    ({"circle": [0, 0, 1]}, 2,
+     "w.toml: unknown key 'r.circle'; expected one of: box, polygon, depth"),
     ({}, 2, "w.toml: r must be a table with exactly one of 'box' or 'polygon', "
             "got a table with keys []"),
     ({"box": [[0, 1], [0, 1]], "polygon": [[0, 0], [1, 0], [0, 1]]}, 2,

@@ -16,9 +16,9 @@ def cmd_baseline(args: argparse.Namespace) -> ExitCode:
     from certify import __version__
     from certify.baseline import baseline_document, entry_dict
     from certify.metrics import design_metrics
-    from certify.region import certified_region
     from certify.report.certificate import dumps
     from certify.report.files import atomic_write, check_file_target
+    from certify.workspace import certified_set
 
     problems = [load_problem(p) for p in args.problems]
     if args.method:
@@ -27,7 +27,7 @@ def cmd_baseline(args: argparse.Namespace) -> ExitCode:
     check_file_target("-o", output)
     entries, inconclusive = [], False
     for problem in problems:
-        region = certified_region(problem)
+        region = certified_set(problem)
         metrics = design_metrics(region)
         inconclusive |= any(m.status == Status.INCONCLUSIVE for m in metrics)
         entries.append(entry_dict(problem, region.method.name, metrics))

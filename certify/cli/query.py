@@ -21,9 +21,10 @@ from certify.queries import (
     project,
     region_summary,
 )
-from certify.region import CertifiedRegion, certified_region
+from certify.region import CertifiedRegion
 from certify.shapes import TaskRegion, parse_point, parse_region
 from certify.status import Status
+from certify.workspace import certified_set
 
 QUERY_KINDS = ("region", "chebyshev", "box", "max-eta", "max-disturbance", "margin",
                "project", "contains")
@@ -59,7 +60,7 @@ def cmd_query(args: argparse.Namespace) -> ExitCode:
     problem = load_problem(args.problem)
     if args.method:
         problem = problem.with_method(args.method)
-    region = certified_region(problem)
+    region = certified_set(problem)
     answer = _answer(args, problem, region)
     if args.json:
         print(json.dumps(answer.to_dict(), indent=2, allow_nan=False))
@@ -67,7 +68,8 @@ def cmd_query(args: argparse.Namespace) -> ExitCode:
         print(answer.summary())
         if answer.status is not Status.CERTIFIED:
             print(f"status: {answer.status.value}")
-        if args.kind == "region" and answer.status is Status.CERTIFIED:
+        if args.kind == "region" and isinstance(region, CertifiedRegion) \
+                and answer.status is Status.CERTIFIED:
             for piece in region.nonempty_pieces:
                 verts = "; ".join(f"({x:.4g}, {y:.4g})" for x, y in piece.vertices + 0.0)
                 print(f"  quadrant {list(piece.quadrant)}: {verts}")

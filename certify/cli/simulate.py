@@ -13,8 +13,8 @@ from certify.bounds import QUADRANTS, hexagon_reach
 from certify.cli._common import ExitCode
 from certify.errors import CertifyError
 from certify.problem import METHODS, SWITCHING, Problem, Switching, load_problem
-from certify.region import certified_region
 from certify.simulate import simulate, simulated_safe_boundary
+from certify.workspace import certified_set
 
 
 def _search_box(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
@@ -67,7 +67,7 @@ def cmd_simulate(args: argparse.Namespace) -> ExitCode:
     kw: dict[str, Any] = {"semantics": switching.kind, "layer_width": switching.layer_width,
                           "sample_time": switching.sample_time, "seed": args.seed,
                           "threshold": problem.tension_limits.minimum}
-    region = certified_region(problem)
+    region = certified_set(problem)
     result = simulate(problem, points, **kw)
     certified = region.contains_points(points)
     failed = ~result.safe

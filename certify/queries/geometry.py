@@ -13,18 +13,32 @@ import cvxpy as cp
 import numpy as np
 import shapely
 
+from certify.errors import CertifyError
+from certify.line import LineRegion
 from certify.polytope import FEASIBILITY_TOL, Polytope
 from certify.problem import Problem
 from certify.queries._answer import SOLVER, Answer, as_list, solve, status_of
-from certify.region import CertifiedRegion, Piece, certified_region
+from certify.region import CertifiedRegion, Piece
 from certify.shapes import Box
 from certify.status import Status
+from certify.volume import VolumeRegion
 
 SOLVED_WITH = f"{SOLVER} (cvxpy)"
 
 
-def _as_region(region: CertifiedRegion | Problem) -> CertifiedRegion:
-    return certified_region(region) if isinstance(region, Problem) else region
+def _as_region(region: Any) -> Any:
+    """A region of any motion kind; a Problem is certified with its own method."""
+    if isinstance(region, Problem):
+        from certify.workspace import certified_set
+
+        return certified_set(region)
+    return region
+
+
+def _not_in_3d(kind: str) -> CertifyError:
+    return CertifyError(f"query {kind} is not defined for an x-y-z motion: ask for the "
+                        "region's slices, or for box, contains, margin, max-eta, "
+                        "max-disturbance")
 
 
 # --------------------------------------------------------------------------- region
@@ -70,8 +84,16 @@ class RegionAnswer(Answer):
 
 
 def region_summary(region: CertifiedRegion | Problem) -> RegionAnswer:
-    """The certified region, piece by piece."""
+    """The certified region, piece by piece (intervals, polygons or depth slices)."""
     region = _as_region(region)
+    if isinstance(region, LineRegion):
+        from certify.queries.line import line_region_summary
+
+        return line_region_summary(region)  # type: ignore[return-value]
+    if isinstance(region, VolumeRegion):
+        from certify.queries.volume import volume_region_summary
+
+        return volume_region_summary(region)  # type: ignore[return-value]
     return RegionAnswer(status=region.status, region=region,
                         how="tension conditions per quadrant, redundant rows pruned; "
                             "vertices by intersecting boundary lines")
@@ -93,6 +115,9 @@ class ChebyshevAnswer(Answer):
     def check(self) -> bool:
         if self.center is None or self.radius is None:
             return True
+        if len(self.center) == 1:
+            ends = np.array([self.center[0] - self.radius, self.center[0] + self.radius])
+            return bool(np.all(self.region.contains_points(ends)))
         shape = self.region.shape
         point = shapely.Point(*self.center)
         return bool(shape.covers(point)
@@ -128,6 +153,12 @@ def chebyshev(region: CertifiedRegion | Problem) -> ChebyshevAnswer:
     returned: a certified disc, and a lower bound on the union's.
     """
     region = _as_region(region)
+    if isinstance(region, LineRegion):
+        from certify.queries.line import line_chebyshev
+
+        return line_chebyshev(region)
+    if isinstance(region, VolumeRegion):
+        raise _not_in_3d("chebyshev")
     if region.status is not Status.CERTIFIED or not region.area:
         return ChebyshevAnswer(status=region.status if region.status is not Status.CERTIFIED
                                else Status.EMPTY, region=region, center=None, radius=None,
@@ -184,9 +215,11 @@ class BoxAnswer(Answer):
     def summary(self) -> str:
         if self.lower is None or self.upper is None:
             return f"box: {self.status.value}"
-        (x0, y0), (x1, y1) = self.lower, self.upper
-        return (f"largest box [{x0:.6g}, {x1:.6g}] x [{y0:.6g}, {y1:.6g}], "
-                f"area {self.area:.6g} m^2")
+        sides = " x ".join(f"[{lo:.6g}, {hi:.6g}]"
+                           for lo, hi in zip(self.lower, self.upper, strict=True))
+        word, measure, unit = {1: ("interval", "length", "m"), 2: ("box", "area", "m^2"),
+                               3: ("box", "volume", "m^3")}[len(self.lower)]
+        return f"largest {word} {sides}, {measure} {self.area:.6g} {unit}"
 
 
 #: Per axis, where the box sits relative to the start: below, above, or across it.
@@ -237,6 +270,14 @@ def largest_box(region: CertifiedRegion | Problem) -> BoxAnswer:
     nine convex problems whose best optimum is the exact answer.
     """
     region = _as_region(region)
+    if isinstance(region, LineRegion):
+        from certify.queries.line import line_box
+
+        return line_box(region)
+    if isinstance(region, VolumeRegion):
+        from certify.queries.volume import volume_box
+
+        return volume_box(region)
     how = "nine log-area maximisations, one per placement of the box about the start: exact"
     if region.status is not Status.CERTIFIED or not region.area:
         status = region.status if region.status is not Status.CERTIFIED else Status.EMPTY
@@ -300,6 +341,11 @@ class ProjectAnswer(Answer):
     def check(self) -> bool:
         if self.point is None or self.distance is None:
             return True
+        if len(self.point) == 1:
+            x = float(self.requested[0])
+            nearest = min(abs(min(max(x, lo), hi) - x) for lo, hi in self.region.intervals)
+            return bool(self.region.contains_points(self.point)[0]
+                        and abs(nearest - self.distance) <= 1e-9)
         shape = self.region.shape
         ok_inside = bool(self.region.contains_points(self.point)[0])
         exact = shape.distance(shapely.Point(*self.requested))
@@ -315,6 +361,12 @@ class ProjectAnswer(Answer):
 def project(region: CertifiedRegion | Problem, point: np.ndarray) -> ProjectAnswer:
     """The certified set-point nearest (Euclidean) to ``point``: one QP per piece."""
     region = _as_region(region)
+    if isinstance(region, LineRegion):
+        from certify.queries.line import line_project
+
+        return line_project(region, point)
+    if isinstance(region, VolumeRegion):
+        raise _not_in_3d("project")
     requested = np.asarray(point, dtype=float)
     how = "least-squares projection onto each non-empty piece, nearest kept: exact"
     if region.status is not Status.CERTIFIED:

@@ -27,7 +27,7 @@ from certify.polytope import FEASIBILITY_TOL
 from certify.problem import Problem
 from certify.queries._answer import Answer
 from certify.queries.membership import violation
-from certify.region import CertifiedRegion, certified_region
+from certify.region import CertifiedRegion
 from certify.shapes import TaskRegion
 from certify.status import Status
 
@@ -142,7 +142,11 @@ class MaxDisturbanceAnswer(Answer):
 
 
 def _as_region(region: CertifiedRegion | Problem) -> CertifiedRegion:
-    return certified_region(region) if isinstance(region, Problem) else region
+    if isinstance(region, Problem):
+        from certify.workspace import certified_set
+
+        return certified_set(region)  # type: ignore[return-value]
+    return region
 
 
 def max_eta(region: CertifiedRegion | Problem, task: TaskRegion) -> MaxEtaAnswer:
@@ -168,11 +172,11 @@ def _certifies(problem: Problem, task: TaskRegion, method: str) -> bool:
 
 
 def disturbance_direction(problem: Problem) -> tuple[float, float, float]:
-    """f̂: the force bound over its largest entry, or ones on the motion's axes if zero."""
+    """f̂: the force bound over its largest entry, or ones on the moving axes if zero."""
     f = np.asarray(problem.disturbance.force)
     if f.max() > 0:
         return tuple(float(v) for v in f / f.max())  # type: ignore[return-value]
-    return (1.0, 1.0, 0.0)
+    return tuple(1.0 if j in problem.motion.axes else 0.0 for j in range(3))  # type: ignore[return-value]
 
 
 def max_disturbance(region: CertifiedRegion | Problem, task: TaskRegion) -> MaxDisturbanceAnswer:

@@ -31,7 +31,7 @@ import numpy as np
 from certify.conditions import length_over_depth, numerator_at
 from certify.problem import Problem
 from certify.queries._answer import Answer
-from certify.region import CertifiedRegion, certified_region
+from certify.region import CertifiedRegion
 from certify.shapes import TaskRegion
 from certify.status import Status
 
@@ -89,7 +89,9 @@ def margin(region: CertifiedRegion | Problem, task: TaskRegion) -> MarginAnswer:
     otherwise, or when the task leaves the hexagon reach (then no number is given).
     """
     if isinstance(region, Problem):
-        region = certified_region(region)
+        from certify.workspace import certified_set
+
+        region = certified_set(region)
     problem = region.problem
     robot = problem.robot
     per_newton = robot.mass / (6 * robot.base_half_edge)
