@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 from certify.errors import ProblemError
@@ -95,3 +96,20 @@ def table(where: str, field: str, value: Any, allowed: Sequence[str],
             name = f"{field}.{key}" if field else key
             raise ProblemError(f"{where}: missing required key {name!r}")
     return value
+
+
+def read_bytes(path: str | Path, error: type[Exception], expected: str) -> bytes:
+    """The bytes of an input file, or ``error`` naming the file and what went wrong.
+
+    ``expected`` names the kind of file for the directory case, e.g.
+    "a TOML problem file".
+    """
+    where = str(path)
+    try:
+        return Path(path).read_bytes()
+    except FileNotFoundError:
+        raise error(f"{where}: no such file") from None
+    except IsADirectoryError:
+        raise error(f"{where}: is a directory, expected {expected}") from None
+    except OSError as exc:
+        raise error(f"{where}: cannot be read ({exc.strerror})") from None

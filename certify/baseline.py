@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path, PurePath
 from typing import Any
 
+from certify._checks import read_bytes
 from certify.errors import CertifyError
 from certify.metrics import METRIC_NAMES, NOT_APPLICABLE, Metric, metrics_dict
 from certify.problem import Problem
@@ -291,14 +292,7 @@ def load_baseline(path: str | Path) -> Baseline:
         If the file is missing, unreadable, not JSON, or not a certify document.
     """
     where = str(path)
-    try:
-        raw = Path(path).read_bytes()
-    except FileNotFoundError:
-        raise BaselineError(f"{where}: no such file") from None
-    except IsADirectoryError:
-        raise BaselineError(f"{where}: is a directory, expected a baseline JSON file") from None
-    except OSError as exc:
-        raise BaselineError(f"{where}: cannot be read ({exc.strerror})") from None
+    raw = read_bytes(path, BaselineError, "a baseline JSON file")
     try:
         data = json.loads(raw.decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:

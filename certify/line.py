@@ -13,7 +13,7 @@ from functools import cached_property
 
 import numpy as np
 
-from certify.bounds import BoundMethod, Orthant, QuadrantBounds, get_method
+from certify.bounds import BoundMethod, Orthant, QuadrantBounds, assumptions_for, get_method
 from certify.conditions import quadrant_rows, tension_rows
 from certify.polytope import FEASIBILITY_TOL, normalise_rows
 from certify.problem import Problem
@@ -67,10 +67,8 @@ class LineRegion:
 
     @property
     def assumptions(self) -> tuple[str, ...]:
-        switching = self.problem.switching.describe()
-        if switching in self.method.assumptions:
-            return self.method.assumptions
-        return (*self.method.assumptions, switching)
+        """The method's assumptions and the switching semantics its bounds cover."""
+        return assumptions_for(self.method, self.problem.switching.describe())
 
     @property
     def nonempty_pieces(self) -> tuple[Segment, ...]:

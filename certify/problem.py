@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from certify._checks import fail, number, scalar_or_vector, table, text, vector
+from certify._checks import fail, number, read_bytes, scalar_or_vector, table, text, vector
 from certify.errors import ProblemError
 from certify.shapes import TaskRegion, region_from_table
 
@@ -394,14 +394,7 @@ def load_problem(path: str | Path) -> Problem:
         If the file is missing, unreadable, not TOML, or any field is invalid.
     """
     where = str(path)
-    try:
-        raw = Path(path).read_bytes()
-    except FileNotFoundError:
-        raise ProblemError(f"{where}: no such file") from None
-    except IsADirectoryError:
-        raise ProblemError(f"{where}: is a directory, expected a TOML problem file") from None
-    except OSError as exc:
-        raise ProblemError(f"{where}: cannot be read ({exc.strerror})") from None
+    raw = read_bytes(path, ProblemError, "a TOML problem file")
     try:
         data = tomllib.loads(raw.decode("utf-8"))
     except UnicodeDecodeError:

@@ -20,7 +20,14 @@ import shapely
 from shapely.geometry import MultiPolygon
 from shapely.geometry import Polygon as ShapelyPolygon
 
-from certify.bounds import QUADRANTS, BoundMethod, Quadrant, QuadrantBounds, get_method
+from certify.bounds import (
+    QUADRANTS,
+    BoundMethod,
+    Quadrant,
+    QuadrantBounds,
+    assumptions_for,
+    get_method,
+)
 from certify.conditions import quadrant_rows, tension_rows
 from certify.polytope import Polytope, shoelace
 from certify.problem import Problem
@@ -90,10 +97,7 @@ class CertifiedRegion:
     @property
     def assumptions(self) -> tuple[str, ...]:
         """The method's assumptions and the switching semantics its bounds cover."""
-        switching = self.problem.switching.describe()
-        if switching in self.method.assumptions:
-            return self.method.assumptions
-        return (*self.method.assumptions, switching)
+        return assumptions_for(self.method, self.problem.switching.describe())
 
     @cached_property
     def status(self) -> Status:

@@ -15,7 +15,7 @@ from functools import cached_property
 
 import numpy as np
 
-from certify.bounds import QUADRANTS, BoundMethod, Orthant, get_method, orthants
+from certify.bounds import QUADRANTS, BoundMethod, Orthant, assumptions_for, get_method, orthants
 from certify.conditions import numerator_at, numerator_limits
 from certify.polytope import FEASIBILITY_TOL
 from certify.problem import Motion, Problem
@@ -39,10 +39,8 @@ class VolumeRegion:
 
     @property
     def assumptions(self) -> tuple[str, ...]:
-        switching = self.problem.switching.describe()
-        if switching in self.method.assumptions:
-            return self.method.assumptions
-        return (*self.method.assumptions, switching)
+        """The method's assumptions and the switching semantics its bounds cover."""
+        return assumptions_for(self.method, self.problem.switching.describe())
 
     @property
     def depth_range(self) -> tuple[float, float]:

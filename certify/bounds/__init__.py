@@ -74,6 +74,13 @@ METHOD_REGISTRY: dict[str, BoundMethod] = {
 }
 
 
+def assumptions_for(method: BoundMethod, switching_text: str) -> tuple[str, ...]:
+    """A method's assumptions and the switching semantics its bounds cover."""
+    if switching_text in method.assumptions:
+        return method.assumptions
+    return (*method.assumptions, switching_text)
+
+
 def get_method(name: str) -> BoundMethod:
     """The bound method called ``name``."""
     try:
@@ -83,7 +90,27 @@ def get_method(name: str) -> BoundMethod:
         raise ValueError(f"unknown bound method {name!r}; expected one of {listed}") from None
 
 
-__all__ = ["COMMON_ASSUMPTIONS", "IDEAL_SLIDING", "METHOD_REGISTRY", "QUADRANTS", "STATE",
-           "Affine", "Band", "BoundMethod", "Orthant", "Phase", "Quadrant", "QuadrantBounds",
-           "axis_band", "box_phase", "get_method", "hexagon_reach", "orthants",
-           "paper_bounds", "phase_bounds", "reach_rows", "tight_bounds"]
+__all__ = [
+    "COMMON_ASSUMPTIONS",
+    "IDEAL_SLIDING",
+    "METHOD_REGISTRY",
+    "QUADRANTS",
+    "STATE",
+    "Affine",
+    "Band",
+    "BoundMethod",
+    "Orthant",
+    "Phase",
+    "Quadrant",
+    "QuadrantBounds",
+    "assumptions_for",
+    "axis_band",
+    "box_phase",
+    "get_method",
+    "hexagon_reach",
+    "orthants",
+    "paper_bounds",
+    "phase_bounds",
+    "reach_rows",
+    "tight_bounds",
+]
