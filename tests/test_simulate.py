@@ -1,9 +1,10 @@
 """Tests of certify.simulate against independent references.
 
 References used: scipy.integrate.solve_ivp of the same closed loop (with event
-detection for ideal sliding), the paper's closed forms (Eqs. 24 and 26), the
+detection for ideal sliding), the paper's closed forms (Eqs. 24, 26 and 33), the
 6x6 statics ``robot.tensions_numeric`` (independent of the closed-form tensions
-the simulator uses) and shapely's polygon area.
+the simulator uses) and shapely's polygon area.  The x-y tests come first; the
+tests of the other motion kinds (x, y, z, x-y-z, vertical disturbance) follow.
 """
 
 from __future__ import annotations
@@ -20,14 +21,15 @@ from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 from shapely.geometry import Polygon
 
-from certify.problem import load_problem
-from certify.robot import tensions_numeric
+from certify.problem import Disturbance, Motion, load_problem
+from certify.robot import tensions_closed_form, tensions_numeric
 from certify.simulate import (
     ASSUMPTIONS,
     SEMANTICS,
     default_policies,
     simulate,
     simulated_safe_boundary,
+    simulated_safe_interval,
     trajectory,
 )
 
@@ -561,3 +563,308 @@ def test_safe_boundary_reports_rays_that_never_fail():
     np.testing.assert_allclose(b.radii, 0.05)
     # a regular hexagon of circumradius r_max
     assert b.area == pytest.approx(1.5 * math.sqrt(3) * 0.05**2, rel=1e-12)
+
+
+# ================================================================= other motion kinds
+
+
+def _problem(kind, force=(3.0, 3.0, 3.0), start=(0.0, 0.0, 1.0), lam=None, eta=None,
+             base=F3):
+    """Table I with another motion, force bounds and (optionally) per-axis λ and η."""
+    c = base.controller
+    controller = replace(c, surface_slope=c.surface_slope if lam is None else
+                         (*lam, *c.surface_slope[3:]),
+                         reaching_rate=c.reaching_rate if eta is None else
+                         (*eta, *c.reaching_rate[3:]))
+    return replace(base, motion=Motion(kind, start), disturbance=Disturbance(force),
+                   controller=controller)
+
+
+CORNERS3 = tuple(f"corner({a},{b},{c})" for a in "+-" for b in "+-" for c in "+-")
+#: x-y-z motion with three different slopes: the path bends in all three axes.
+XYZ = _problem("xyz", lam=(0.1, 0.5, 0.2), eta=(0.5, 0.5, 0.5))
+Z3 = _problem("z")                           # F = (3, 3, 3): x and y held against d
+ZF = _problem("z", force=(0.0, 0.0, 3.0))    # pure z: x, y not disturbed
+
+
+class Reference3(Reference):
+    """solve_ivp of the closed loop on all three axes, axis by axis; held axes have
+    x_d = x_0.  Tensions from the 6x6 statics at the varying depth, with the force
+    m (a_cmd,x, a_cmd,y, a_cmd,z − g) (since G = g − z̈ + d_z/m = g − a_cmd,z)."""
+
+    def __init__(self, problem, set_point3, semantics, switches=(), values=None, *,
+                 phi=None, T=None, horizon=None):
+        self.p = problem
+        r = problem.robot
+        self.m, self.g = r.mass, r.gravity
+        self.lam = np.array(problem.controller.surface_slope[:3])
+        F = np.array(problem.disturbance.force)
+        self.k = F / self.m + np.array(problem.controller.reaching_rate[:3])
+        self.pd = np.asarray(set_point3, float)
+        self.x0 = np.array(problem.motion.start)
+        moving = list(problem.motion.axes)
+        self.H = 6.0 / self.lam[moving].min() if horizon is None else horizon
+        self.switches = np.asarray(switches, float)
+        self.values = np.asarray(values, float).reshape(-1, 3)
+        self.sem, self.phi, self.T = semantics, phi, T
+        self.pieces = [self._axis(j) for j in range(3)]
+
+    def tensions(self, t, side="right"):
+        st = [self.state(t, j, side) for j in range(3)]
+        pos = np.array([s[0] for s in st])
+        acc = np.array([s[2] for s in st])
+        return tensions_numeric(self.p.robot, pos, self.m * (acc - [0.0, 0.0, self.g]))
+
+    def breakpoints(self):
+        pts = {0.0, self.H, *self.switches.tolist()}
+        for j in range(3):
+            pts.update(p[0] for p in self.pieces[j])
+        return np.array(sorted(pts))
+
+
+def _full(problem, point):
+    """The (x, y, z) target of a set-point of ``problem``'s motion."""
+    full = np.array(problem.motion.start, float)
+    full[list(problem.motion.axes)] = point
+    return full
+
+
+def _reference(problem, point, policy, semantics, *, phi=None, T=None, horizon=None):
+    F = np.array(problem.disturbance.force)
+    signs = _signs(policy)
+    H = (6.0 / np.array(problem.controller.surface_slope)[list(problem.motion.axes)].min()
+         if horizon is None else horizon)
+    kw = {"phi": phi, "T": T, "horizon": horizon}
+    if policy.startswith("late_flip"):
+        f = float(policy.split("t=")[1].rstrip(")"))
+        return Reference3(problem, _full(problem, point), semantics, [f * H],
+                          [signs * F, -signs * F], **kw)
+    return Reference3(problem, _full(problem, point), semantics, values=signs * F, **kw)
+
+
+@pytest.mark.parametrize("problem, point, policy, semantics, par", [
+    (Z3, 1.6, "corner(+,-,-)", "ideal", None),
+    (ZF, 0.4, "corner(+,+,+)", "ideal", None),             # upward
+    (Z3, 2.0, "late_flip(-,+,-;t=0.5)", "boundary_layer", 0.01),
+    (Z3, 1.5, "corner(+,+,-)", "sampled", 0.05),
+    (XYZ, (0.1, -0.08, 1.3), "corner(+,-,-)", "ideal", None),
+    (XYZ, (-0.12, 0.1, 0.7), "late_flip(+,+,-;t=0.5)", "boundary_layer", 0.01),
+    (XYZ, (0.15, 0.1, 1.4), "corner(-,+,+)", "sampled", 0.05),
+])
+def test_z_and_xyz_motion_match_solve_ivp(problem, point, policy, semantics, par):
+    """The vertical axis moves (and is disturbed): states, commands and the minimum
+    tension (6x6 statics at the varying depth) against an independent solve_ivp."""
+    kw = {"ideal": {}, "boundary_layer": {"layer_width": par},
+          "sampled": {"sample_time": par}}[semantics]
+    horizon = None if semantics == "ideal" else 8.0 if semantics == "sampled" else 20.0
+    ref = _reference(problem, point, policy, semantics, phi=par if semantics ==
+                     "boundary_layer" else None, T=par if semantics == "sampled" else None,
+                     horizon=horizon)
+    res = simulate(problem, [point], semantics=semantics, policies=[policy], horizon=horizon,
+                   **kw)
+    dt = par / 4 if semantics == "sampled" else 0.02
+    val, cable, _ = _min_of_reference(ref, dt=dt, zoom=0.2, fine=5e-4)
+    assert res.min_tension[0] == pytest.approx(val, abs=1e-6)
+    assert res.min_tension[0] <= val + 1e-9
+    # the reported cable carries the minimum at the reported time (pure z: all six tie;
+    # the time may be a reaching instant, which solve_ivp's event locates to ~1e-10 s)
+    at = [ref.tensions(res.time[0] + dt, side)[res.cable[0] - 1]
+          for side in ("left", "right") for dt in (-1e-7, 0.0, 1e-7)]
+    assert min(abs(t - res.min_tension[0]) for t in at) < 1e-5
+    if problem is not ZF:
+        assert res.cable[0] == cable
+    times = np.linspace(0.0, ref.H, 9)[:-1] + 0.013
+    tr = trajectory(problem, point, policy, semantics=semantics, horizon=horizon, times=times,
+                    **kw)
+    for j in range(3):
+        want = np.array([ref.state(t, j) for t in times])
+        np.testing.assert_allclose(tr.position_xyz[:, j], want[:, 0], atol=1e-9)
+        np.testing.assert_allclose(tr.velocity_xyz[:, j], want[:, 1], atol=1e-9)
+        np.testing.assert_allclose(tr.command_xyz[:, j], want[:, 2], atol=1e-7)
+    np.testing.assert_allclose(tr.position, tr.position_xyz[:, list(problem.motion.axes)])
+
+
+@settings(max_examples=12, deadline=None, derandomize=True)
+@given(x=st.floats(-0.3, 0.3), y=st.floats(-0.3, 0.3), z=st.floats(0.2, 3.0),
+       policy=st.sampled_from([*CORNERS3, "late_flip(+,-,-;t=0.5)", "random(1)", "greedy"]),
+       semantics=st.sampled_from(SEMANTICS))
+def test_xyz_tensions_match_the_6x6_statics_and_the_closed_form(x, y, z, policy, semantics):
+    """At sampled states of x-y-z runs: the simulator's tensions are the 6x6 statics
+    with the force m (a_cmd − g e_z), and tensions_closed_form with e = (a_x, a_y),
+    G = g − a_z; ideal sliding never overshoots on any axis."""
+    kw = {"ideal": {}, "boundary_layer": {"layer_width": 0.01},
+          "sampled": {"sample_time": 0.1}}[semantics]
+    tr = trajectory(XYZ, (x, y, z), policy, n_steps=40, times=np.linspace(0.0, 60.0, 13), **kw)
+    m, g = XYZ.robot.mass, XYZ.robot.gravity
+    for i in range(len(tr.times)):
+        p, a = tr.position_xyz[i], tr.command_xyz[i]
+        want = tensions_numeric(XYZ.robot, p, m * (a - [0.0, 0.0, g]))
+        np.testing.assert_allclose(tr.tension[i], want, rtol=1e-9, atol=1e-8)
+        np.testing.assert_allclose(tr.tension[i],
+                                   tensions_closed_form(XYZ.robot, p, a[:2], g - a[2]),
+                                   rtol=1e-12, atol=1e-10)
+    if semantics == "ideal":
+        start = np.array(XYZ.motion.start)
+        for j, xd in enumerate((x, y, z)):
+            e = tr.position_xyz[:, j] - xd
+            assert np.all(e * np.sign(start[j] - xd) >= -1e-12)
+            assert np.all(np.abs(e) <= abs(start[j] - xd) + 1e-12)
+
+
+def test_vertical_disturbance_lowers_the_minimum_tension():
+    """G = g − z̈ + d_z/m: with z held (ideal sliding, a_cmd,z = −d_z/m) G = g + d_z/m, so
+    d_z = −F_z lowers, and d_z = +F_z raises, every tension N_i = z n_i·e + (n_i·p + a) G
+    while p stays inside the hexagon n_i·p + a > 0 (inradius a/2; outside it the sign of
+    the G weight flips).  The three-sign corners cover it; the two-sign x-y names keep
+    d_z = 0."""
+    p = _problem("xy", force=(3.0, 3.0, 3.0))
+    assert default_policies(problem=p)[:8] == CORNERS3
+    assert default_policies(problem=F3) == default_policies()  # F_z = 0: the x-y names
+    rng = np.random.default_rng(5)
+    angle, radius = rng.uniform(0, 2 * np.pi, 12), 0.9 * F3.robot.base_half_edge / 2
+    pts = radius * np.sqrt(rng.uniform(0, 1, 12))[:, None] * np.c_[np.cos(angle), np.sin(angle)]
+    two = simulate(p, pts, policies=CORNERS)
+    three = simulate(p, pts, policies=[c.replace(")", ",+)") for c in CORNERS]
+                     + [c.replace(")", ",-)") for c in CORNERS])
+    planar = simulate(F3, pts, policies=CORNERS)  # F_z = 0
+    np.testing.assert_allclose(two.policy_min_tension, planar.policy_min_tension, atol=1e-12)
+    up, down = three.policy_min_tension[:, :4], three.policy_min_tension[:, 4:]
+    assert np.all(down < two.policy_min_tension - 1e-3)
+    assert np.all(up > two.policy_min_tension + 1e-3)
+    default = simulate(p, pts)
+    assert np.all(default.min_tension <= three.min_tension + 1e-12)
+    assert np.all(default.min_tension < planar.min_tension - 1e-3)
+    # at the start every axis is held: constant tensions, d = corner, the 6x6 statics
+    at = simulate(p, [(0.0, 0.0)], policies=CORNERS3)
+    m, g = p.robot.mass, p.robot.gravity
+    want = [tensions_numeric(p.robot, np.array([0.0, 0.0, 1.0]),
+                             -_signs(c) * 3.0 - [0.0, 0.0, m * g]).min() for c in CORNERS3]
+    np.testing.assert_allclose(at.policy_min_tension[0], want, rtol=1e-12)
+
+
+@pytest.mark.parametrize("semantics, kw", [
+    ("ideal", {}), ("boundary_layer", {"layer_width": 0.01}), ("sampled", {"sample_time": 0.02})])
+def test_paper_eq33_pure_z_motion_down(semantics, kw):
+    """Eq. 33: pure z motion from (0, 0, 1), F_x = F_y = 0: every N_i = a G, and the
+    paper finds every depth safe for η ≤ g − 3F_z/m.  True here.  The exact condition is
+    looser: while reaching downward a_cmd,z = −λż + k, so G = g − k + λż ≥ g − F_z/m − η at
+    t = 0+, and on s = 0, G = g + λż + d_z/m ≥ g − F_z/m.  So η between g − 3F_z/m and
+    g − F_z/m is still safe (the paper's bound is conservative), and η above g − F_z/m
+    fails at once under every policy."""
+    m, g, F = ZF.robot.mass, ZF.robot.gravity, 3.0
+    paper, exact = g - 3 * F / m, g - F / m
+    depths = [1.2, 2.0, 5.0, 10.0]
+    for eta, safe in ((0.1, True), (0.98 * paper, True), (0.5 * (paper + exact), True),
+                      (exact + 0.1, False)):
+        p = _problem("z", force=(0.0, 0.0, F), eta=(0.1, 0.1, eta))
+        res = simulate(p, depths, semantics=semantics, horizon=30.0, **kw)
+        assert res.safe.all() == safe and (~res.safe).all() == (not safe), (eta, res.min_tension)
+        if not safe:  # it fails at t = 0+ already: a_cmd,z = k, G = g − k < 0
+            assert np.all(res.policy_min_tension < 0)
+            k = F / m + eta
+            for depth in depths:
+                t0 = trajectory(p, depth, semantics=semantics, horizon=30.0, times=[0.0],
+                                **kw).tension[0]
+                np.testing.assert_allclose(t0, tensions_numeric(
+                    p.robot, np.array([0.0, 0.0, 1.0]), m * np.array([0.0, 0.0, k - g])),
+                    rtol=1e-12)
+                assert np.all(t0 < 0)
+    # with F_x, F_y > 0 the held x, y axes are pushed, and deep set-points fail
+    assert not simulate(Z3, [12.0]).safe[0]
+
+
+@pytest.mark.parametrize("force", [(3.0, 3.0, 0.0), (3.0, 3.0, 3.0), (3.0, 0.0, 0.0)])
+@pytest.mark.parametrize("semantics, kw", [
+    ("ideal", {}), ("boundary_layer", {"layer_width": 0.002}), ("sampled", {"sample_time": 0.1})])
+def test_one_axis_motions_agree_with_xy_motion_on_the_axis(force, semantics, kw):
+    """An x (y) set-point is the x-y set-point (x_d, y_0) ((x_0, y_d)): same policies, same
+    tensions, whether the held axis is simulated (F > 0) or not."""
+    lam, eta = (0.1, 0.4, 0.2), (0.3, 0.1, 0.2)
+    xy = _problem("xy", force, lam=lam, eta=eta)
+    H = 40.0 if semantics == "sampled" else 60.0
+    vals = np.array([-0.25, -0.1, 0.05, 0.2])
+    base = simulate(xy, np.r_[np.c_[vals, np.zeros(4)], np.c_[np.zeros(4), vals]],
+                    semantics=semantics, horizon=H, **kw)
+    for kind, rows in (("x", slice(0, 4)), ("y", slice(4, 8))):
+        problem = _problem(kind, force, lam=lam, eta=eta)
+        names = default_policies(problem=problem)
+        if len(names) != len(base.policies):  # F_y = F_z = 0: the x-y names repeat corners
+            base = simulate(xy, np.r_[np.c_[vals, np.zeros(4)], np.c_[np.zeros(4), vals]],
+                            semantics=semantics, horizon=H, policies=names, **kw)
+        one = simulate(problem, vals, semantics=semantics, horizon=H, **kw)
+        assert one.set_points.shape == (4, 1) and one.kind == kind and one.policies == names
+        np.testing.assert_allclose(one.policy_min_tension, base.policy_min_tension[rows],
+                                   atol=1e-9)
+        np.testing.assert_allclose(one.policy_max_tension, base.policy_max_tension[rows],
+                                   atol=1e-9)
+        assert one.cable.tolist() == base.cable[rows].tolist()
+
+
+def test_xyz_slice_at_the_start_depth_is_the_xy_boundary():
+    xy = F3
+    xyz = _problem("xyz", force=(3.0, 3.0, 0.0))
+    a = simulated_safe_boundary(xy, n_rays=8, tolerance=1e-3, policies=CORNERS)
+    b = simulated_safe_boundary(xyz, n_rays=8, tolerance=1e-3)
+    np.testing.assert_allclose(b.radii, a.radii, atol=1e-12)
+    assert b.depth == 1.0 and a.depth == 1.0 and b.safe_side.set_points.shape == (8, 3)
+    deep = simulated_safe_boundary(_problem("xyz"), n_rays=6, tolerance=1e-3, depth=1.8,
+                                   policies=CORNERS3)
+    assert deep.safe_side.safe.all() and not deep.fail_side.safe.any()
+    np.testing.assert_allclose(deep.safe_side.set_points[:, 2], 1.8)
+    assert "z_d = 1.8" in deep.method and deep.area > 0
+
+
+def test_safe_interval_of_x_motion_is_the_xy_boundary_on_the_axis():
+    b = simulated_safe_boundary(F3, n_rays=4, tolerance=1e-3)
+    iv = simulated_safe_interval(_problem("x", force=(3.0, 3.0, 0.0)), tolerance=1e-3)
+    assert iv.axis == 0 and iv.axis_name == "x" and iv.start == 0.0
+    assert iv.upper == pytest.approx(b.radii[0], abs=1e-12)
+    assert iv.lower == pytest.approx(-b.radii[2], abs=1e-12)
+    assert iv.length == pytest.approx(iv.upper - iv.lower)
+    assert not (iv.lower_never_fails or iv.upper_never_fails or iv.start_fails)
+    assert iv.safe_side.safe.all() and not iv.fail_side.safe.any()
+    assert 0 < iv.upper_fail - iv.upper <= 1e-3 and 0 < iv.lower - iv.lower_fail <= 1e-3
+    assert not iv.interval_violations.any() and "interval" in iv.interval_assumption
+
+
+def test_safe_interval_of_z_motion():
+    # pure z, eta well below Eq. 33's bound: no failure on either side up to the caps
+    iv = simulated_safe_interval(ZF, tolerance=1e-3)
+    assert iv.lower_never_fails and iv.upper_never_fails
+    assert iv.lower == pytest.approx(1e-3) and iv.upper == pytest.approx(11.0)
+    assert "Eq. 33" in iv.method and "never failed" in iv.method and "it holds" in iv.method
+    # F_x = F_y = 3 N push the held x, y: as t grows N_i -> -z_d n_i·d/m + a(g + d_z/m),
+    # zero at z* = a (g − F_z/m) m / (√3 F_x + F_y) for the worst cable; the finite horizon
+    # leaves z a little short of z_d, so the first failing set-point is a little deeper
+    iv = simulated_safe_interval(Z3, tolerance=1e-3)
+    m, g, a = Z3.robot.mass, Z3.robot.gravity, Z3.robot.base_half_edge
+    z_star = a * (g - 3.0 / m) * m / (math.sqrt(3) * 3.0 + 3.0)
+    assert z_star <= iv.upper <= z_star + 0.05 and not iv.upper_never_fails
+    assert iv.lower_never_fails and iv.lower == pytest.approx(1e-3)
+    assert not simulate(Z3, [iv.upper_fail]).safe[0] and simulate(Z3, [iv.upper]).safe[0]
+    capped = simulated_safe_interval(Z3, tolerance=1e-2, max_distance=(0.5, 2.0))
+    assert capped.lower_cap == 0.5 and capped.upper_cap == 3.0 and capped.upper_never_fails
+
+
+def test_api_of_the_other_kinds():
+    r = simulate(ZF, np.array([1.5, 2.5]), policies=["corner(+,+,-)"])
+    assert r.set_points.shape == (2, 1) and r.axes == (2,) and r.kind == "z"
+    assert default_policies(problem=ZF)[:2] == ("corner(+,+,+)", "corner(+,+,-)")
+    tr = trajectory(ZF, 1.5, times=[0.0, 30.0])
+    assert tr.position.shape == (2, 1) and tr.position_xyz.shape == (2, 3)
+    assert tr.policy == "corner(+,+,+)" and tr.axes == (2,)
+    assert tr.reaching_time.shape == (1,) and tr.reaching_time_xyz[:2].tolist() == [0.0, 0.0]
+    with pytest.raises(ValueError, match="three signs"):
+        simulate(ZF, [1.5], policies=["corner(+,-)"])
+    with pytest.raises(ValueError, match="three signs"):
+        simulate(F3, [(0.1, 0.1)], policies=["corner(+,-,+,-)"])
+    with pytest.raises(ValueError, match=r"shape \(n, 3\)"):
+        simulate(XYZ, [(0.1, 0.1)])
+    with pytest.raises(ValueError, match="> 0"):
+        simulate(ZF, [-0.5])
+    with pytest.raises(ValueError, match="simulated_safe_interval"):
+        simulated_safe_boundary(ZF)
+    with pytest.raises(ValueError, match="simulated_safe_boundary"):
+        simulated_safe_interval(F3)
+    with pytest.raises(ValueError, match="depth"):
+        simulated_safe_boundary(F3, depth=1.2)
