@@ -165,3 +165,91 @@ def test_phase_is_nearly_tight_at_table1_f3() -> None:
     assert not region.contains_points(outside).any()
     result = simulate(region.problem, outside)
     assert (~result.safe).mean() >= 0.75
+
+
+# --------------------------------------------------------------------------- other motions
+
+def line_probes(region, per_side: int = 6) -> np.ndarray:
+    """Interval ends nudged inward, and interior points, of a one-axis region."""
+    pts = []
+    for lo, hi in region.intervals:
+        hi_f = hi if np.isfinite(hi) else lo + 5.0
+        lo_f = lo if np.isfinite(lo) else hi_f - 5.0
+        pts += [lo_f + 1e-7, hi_f - 1e-7, *np.linspace(lo_f, hi_f, per_side)[1:-1]]
+    assert pts, "nothing certified: the test would be vacuous"
+    return np.array(pts)[:, None]
+
+
+def simulate_kind(problem: Problem, pts: np.ndarray):
+    sw = problem.switching
+    return simulate(problem, pts, semantics=sw.kind, layer_width=sw.layer_width,
+                    sample_time=sw.sample_time, threshold=problem.tension_limits.minimum)
+
+
+@pytest.mark.parametrize("kind", ["x", "y", "z"])
+@pytest.mark.parametrize("method", METHODS)
+def test_one_axis_certified_set_points_survive(kind: str, method: str) -> None:
+    base = load_problem(f"problems/acc2004-table1-{kind}-F3.toml")
+    # Disturb every axis: held axes too.
+    problem = replace(base, disturbance=Disturbance((2.0, 3.0, 2.5)))
+    from certify.workspace import certified_set
+
+    region = certified_set(problem, method)
+    pts = line_probes(region)
+    assert region.contains_points(pts).all()
+    result = simulate_kind(problem, pts)
+    assert result.safe.all(), pts[~result.safe]
+
+
+@pytest.mark.parametrize(("kind", "value"), [("boundary_layer", 0.05), ("sampled", 0.05)])
+@pytest.mark.parametrize("axis", ["y", "z"])
+def test_one_axis_chattering_is_covered(kind: str, value: float, axis: str) -> None:
+    base = load_problem(f"problems/acc2004-table1-{axis}-F3.toml")
+    problem = replace(base, controller=Controller((0.5,) * 6, (0.3,) * 6),
+                      disturbance=Disturbance((1.0, 2.0, 2.0)),
+                      motion=replace(base.motion, depth_range=(0.3, 3.0)))
+    switching = (Switching(kind, layer_width=value) if kind == "boundary_layer"
+                 else Switching(kind, sample_time=value))
+    from certify.workspace import certified_set
+
+    problem = problem.with_switching(switching)
+    for method in ("tight", "phase"):
+        region = certified_set(problem, method)
+        pts = line_probes(region)
+        result = simulate_kind(problem, pts)
+        assert result.safe.all(), (method, pts[~result.safe])
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_xyz_certified_set_points_survive(method: str) -> None:
+    base = load_problem("problems/acc2004-table1-xyz-F0.toml")
+    problem = replace(base, disturbance=Disturbance((2.0, 1.0, 2.0)))
+    from certify.workspace import certified_set
+
+    region = certified_set(problem, method)
+    pts = []
+    for depth in (0.6, 1.0, 1.4, 1.9):
+        sl = region.slice(depth)
+        for piece in sl.nonempty_pieces:
+            V = piece.vertices
+            centre = V.mean(axis=0)
+            for v in V:
+                q = v + 1e-7 * (centre - v) / np.linalg.norm(centre - v)
+                pts.append([q[0], q[1], depth])
+    pts = np.array(pts)
+    assert region.contains_points(pts).all()
+    result = simulate_kind(problem, pts)
+    assert result.safe.all(), pts[~result.safe]
+
+
+def test_z_tension_limits_hold_in_simulation() -> None:
+    base = load_problem("problems/acc2004-table1-z-F3.toml")
+    problem = replace(base, tension_limits=TensionLimits(12.0, 30.0),
+                      motion=replace(base.motion, depth_range=(0.3, 4.0)))
+    from certify.workspace import certified_set
+
+    for method in METHODS:
+        region = certified_set(problem, method)
+        pts = line_probes(region)
+        result = simulate_kind(problem, pts)
+        assert result.safe.all() and (result.max_tension <= 30.0).all(), method

@@ -9,40 +9,48 @@ from typing import Any
 
 import numpy as np
 
-from certify.bounds import QUADRANTS, hexagon_reach
+from certify.bounds._core import hexagon_axis_reach
 from certify.cli._common import ExitCode
 from certify.errors import CertifyError
 from certify.problem import METHODS, SWITCHING, Problem, Switching, load_problem
-from certify.simulate import simulate, simulated_safe_boundary
+from certify.simulate import simulate, simulated_safe_boundary, simulated_safe_interval
 from certify.workspace import certified_set
 
 
 def _search_box(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
-    """The box around the start that holds every certifiable set-point."""
-    start = problem.motion.start_set_point
-    lo, hi = start.copy(), start.copy()
-    for q in QUADRANTS:
-        far = start + np.asarray(q) * hexagon_reach(problem, q)
-        lo, hi = np.minimum(lo, far), np.maximum(hi, far)
-    return lo, hi
+    """The box around the start holding every set-point worth simulating: the
+    hexagon reach horizontally, the depth range (or z0/2 to 2 z0) vertically."""
+    lo, hi = [], []
+    for j in problem.motion.axes:
+        start = problem.motion.start[j]
+        if j < 2:
+            lo.append(start - hexagon_axis_reach(problem, j, -1))
+            hi.append(start + hexagon_axis_reach(problem, j, 1))
+        else:
+            z_min, z_max = problem.motion.depth_range
+            lo.append(max(z_min, 0.5 * start))
+            hi.append(min(z_max, 2.0 * start))
+    return np.array(lo), np.array(hi)
 
 
 def _set_points(args: argparse.Namespace, problem: Problem) -> np.ndarray:
     lo, hi = _search_box(problem)
+    d = len(lo)
     if args.grid:
         try:
-            nx, ny = (int(v) for v in args.grid.split(","))
+            counts = [int(v) for v in args.grid.split(",")]
         except ValueError:
-            raise CertifyError(f"--grid: expected NX,NY (two whole numbers), got {args.grid!r}"
-                               ) from None
-        if nx < 1 or ny < 1:
-            raise CertifyError(f"--grid: expected positive counts, got {args.grid!r}")
-        gx, gy = np.meshgrid(np.linspace(lo[0], hi[0], nx), np.linspace(lo[1], hi[1], ny))
-        return np.column_stack([gx.ravel(), gy.ravel()])
+            raise CertifyError(f"--grid: expected {d} whole numbers separated by commas, "
+                               f"got {args.grid!r}") from None
+        if len(counts) != d or min(counts) < 1:
+            raise CertifyError(f"--grid: expected {d} positive counts (one per moving axis), "
+                               f"got {args.grid!r}")
+        axes = [np.linspace(a, b, n) for a, b, n in zip(lo, hi, counts, strict=True)]
+        return np.stack(np.meshgrid(*axes), -1).reshape(-1, d)
     if args.points < 1:
         raise CertifyError(f"--points: expected a positive count, got {args.points}")
     rng = np.random.default_rng(args.seed)
-    return lo + (hi - lo) * rng.random((args.points, 2))
+    return lo + (hi - lo) * rng.random((args.points, d))
 
 
 def _switching(args: argparse.Namespace, problem: Problem) -> Switching:
@@ -74,7 +82,7 @@ def cmd_simulate(args: argparse.Namespace) -> ExitCode:
     if problem.tension_limits.maximum is not None:
         failed |= result.max_tension > problem.tension_limits.maximum
     unsound = certified & failed
-    boundary = simulated_safe_boundary(problem, n_rays=args.rays, **kw) if args.rays else None
+    boundary = _safe_set(problem, args.rays, kw)
     out: dict[str, Any] = {
         "problem": problem.name, "method": region.method.name,
         "semantics": switching.kind, "layer_width": switching.layer_width,
@@ -83,7 +91,7 @@ def cmd_simulate(args: argparse.Namespace) -> ExitCode:
         "simulated": len(points), "safe": int((~failed).sum()), "failed": int(failed.sum()),
         "certified": int(certified.sum()), "certified_but_failed": int(unsound.sum()),
         "certified_area": region.area,
-        "simulated_safe_area": None if boundary is None else boundary.area,
+        "simulated_safe_area": None if boundary is None else _measure(boundary),
         "simulated_safe_method": None if boundary is None else boundary.method,
         "set_points": points.tolist(), "min_tension": result.min_tension.tolist(),
         "cable": result.cable.tolist(), "time": result.time.tolist(),
@@ -97,11 +105,27 @@ def cmd_simulate(args: argparse.Namespace) -> ExitCode:
               f"{len(result.policies)} disturbance policies, {result.horizon:g} s)")
         print(f"  failed in simulation: {out['failed']}; certified by {region.method.name}: "
               f"{out['certified']}; certified but failed: {out['certified_but_failed']}")
-        if boundary is not None and region.area is not None:
-            ratio = region.area / boundary.area if boundary.area else float("nan")
-            print(f"  simulated-safe area {boundary.area:.6g} m^2 ({args.rays} rays); "
-                  f"certified {region.area:.6g} m^2; ratio {ratio:.4f}")
+        if boundary is not None and region.area is not None and _measure(boundary):
+            measure = _measure(boundary)
+            unit = "m" if problem.motion.dimension == 1 else "m^2"
+            print(f"  simulated-safe {'length' if unit == 'm' else 'area'} {measure:.6g} {unit}; "
+                  f"certified {region.area:.6g} {unit}; ratio {region.area / measure:.4f}")
     return ExitCode.FAILED if unsound.any() else ExitCode.OK
+
+
+def _safe_set(problem: Problem, rays: int, kw: dict[str, Any]) -> Any:
+    """The simulated-safe set: an interval (one-axis motions), or a boundary along
+    ``rays`` rays (x-y; the start depth's slice for x-y-z); None when rays = 0."""
+    if not rays:
+        return None
+    if problem.motion.dimension == 1:
+        return simulated_safe_interval(problem, **kw)
+    return simulated_safe_boundary(problem, n_rays=rays, **kw)
+
+
+def _measure(safe: Any) -> float | None:
+    value = getattr(safe, "length", None) if hasattr(safe, "length") else safe.area
+    return None if value is None or not np.isfinite(value) else float(value)
 
 
 def add_parser(sub: Any) -> None:
@@ -110,14 +134,16 @@ def add_parser(sub: Any) -> None:
     group = s.add_mutually_exclusive_group()
     group.add_argument("--points", type=int, default=200,
                        help="random set-points around the start (default 200)")
-    group.add_argument("--grid", help="NX,NY: a grid of set-points around the start")
+    group.add_argument("--grid", help="NX[,NY[,NZ]]: a grid of set-points around the start, "
+                       "one count per moving axis")
     s.add_argument("--seed", type=int, default=0, help="seed of points and random policies")
     s.add_argument("--semantics", choices=SWITCHING,
                    help="switching semantics (default: the file's [certify] switching)")
     s.add_argument("--layer-width", type=float, help="phi for --semantics boundary_layer")
     s.add_argument("--sample-time", type=float, help="T for --semantics sampled")
     s.add_argument("--rays", type=int, default=0,
-                   help="estimate the simulated-safe boundary along this many rays")
+                   help="estimate the simulated-safe set (boundary along this many rays; "
+                        "any positive value for an interval of a one-axis motion)")
     s.add_argument("--method", choices=METHODS, help="bound method (default: the file's)")
     s.add_argument("--json", action="store_true", help="one JSON object on stdout")
     s.set_defaults(run=cmd_simulate)
