@@ -162,3 +162,18 @@ def test_largest_xyz_box_is_certified_and_beats_a_grid_search() -> None:
             if contains(region, box).certified:
                 best = max(best, 4 * half_x * half_y * 1.5)
     assert answer.area >= best - 1e-9
+
+
+@pytest.mark.parametrize("method", ["tight", "phase"])
+def test_vertical_tight_limit_is_g_minus_f_and_exact_in_simulation(method: str) -> None:
+    """tight/phase certify downward motion up to η = g − F_z/m (e = σk at the start);
+    just above it the closed loop loses tension at once: the bound is exact."""
+    from certify.simulate import simulate
+
+    problem = load_problem("problems/acc2004-table1-z-F3.toml").with_method(method)
+    limit = G_ - 3.0 / M
+    answer = max_eta(certified_set(problem), Box(((1.0, 3.0),)))
+    assert answer.eta == pytest.approx(limit, rel=1e-8)
+    pts = np.array([[1.5], [2.5]])
+    assert simulate(problem.with_reaching_rate(0.999 * limit), pts).safe.all()
+    assert not simulate(problem.with_reaching_rate(1.01 * limit), pts).safe.any()
