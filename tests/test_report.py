@@ -3,8 +3,13 @@ atomicity, escaping, errors, and the committed reports under ``reports/``.
 
 Values in the written files are compared with values recomputed here through
 the region and query API, from the problem file by hand (shoelace areas of the
-listed vertices), and from the README's printed example; the HTML and Markdown
-are parsed, never string-compared with the code's own output.
+listed vertices, shapely areas of the listed slice polygons, the single-axis
+form of the paper's conditions, Eq. 33's g − 3F_z/m), by simulation, and from
+the README's printed example; the HTML and Markdown are parsed, never
+string-compared with the code's own output.
+
+Every shipped problem (``problems/*.toml``: x-y, one-axis x, y, z and x-y-z
+motion) is reported once, in two processes at a time, by the ``fresh`` fixture.
 """
 
 from __future__ import annotations
@@ -12,7 +17,9 @@ from __future__ import annotations
 import base64
 import io
 import json
+import os
 import re
+import subprocess
 import sys
 from html.parser import HTMLParser
 from pathlib import Path
@@ -21,26 +28,60 @@ from typing import Any
 
 import numpy as np
 import pytest
+import shapely
 from PIL import Image
 
 from certify.check import check_problem
 from certify.cli import main
 from certify.errors import ProblemError
 from certify.problem import METHODS, load_problem
-from certify.queries import chebyshev, largest_box, margin, max_disturbance, max_eta
+from certify.queries import chebyshev, contains, largest_box, margin, max_disturbance, max_eta
 from certify.region import certified_region
 from certify.report import facts as facts_module
+from certify.report.axis import axis_window
 from certify.report.progress import StatusLine
 from certify.report.provenance import report_date, versions
-from certify.report.validation import sample_points, unavailable, validate
+from certify.report.validation import (
+    line_sample_points,
+    sample_points,
+    unavailable,
+    validate,
+)
+from certify.shapes import Box
+from certify.workspace import certified_set
 
 ROOT = Path(__file__).resolve().parents[1]
-SHIPPED = ("problems/acc2004-table1-xy-F0.toml", "problems/acc2004-table1-xy-F3.toml")
-FIGURES = ("region", "methods", "disturbance", "validation")
-FILES = {"index.md", "index.html", "certificate.json",
-         *(f"{n}.{ext}" for n in FIGURES for ext in ("png", "svg"))}
+SHIPPED = tuple(sorted(f"problems/{p.name}" for p in (ROOT / "problems").glob("*.toml")))
+XY_F0 = "problems/acc2004-table1-xy-F0.toml"
+XY_F3 = "problems/acc2004-table1-xy-F3.toml"
+PLANE = (XY_F0, XY_F3)
+LINE = tuple(p for p in SHIPPED if re.search(r"-[xyz]-F\d\.toml$", p))
+HORIZONTAL = tuple(p for p in LINE if "-z-" not in p)
+VERTICAL = tuple(p for p in LINE if "-z-" in p)
+VOLUME = ("problems/acc2004-table1-xyz-F0.toml",)
+#: The figures of a report, by the motion's dimension.
+FIGURES_OF = {1: ("region", "disturbance", "validation"),
+              2: ("region", "methods", "disturbance", "validation"),
+              3: ("region", "slices", "methods", "disturbance", "validation")}
+FIGURES = FIGURES_OF[2]
 EPOCH = "1700000000"          # 2023-11-14T22:13:20Z
 EPOCH_DATE = "2023-11-14T22:13:20Z"
+#: The paper's cable normals n_i (rows), typed in from the statics, independent of
+#: certify.robot: the hexagon n_i·p + a ≥ 0.
+NORMALS = np.array([[3 ** 0.5, -1.0], [0.0, -2.0], [0.0, 2.0], [3 ** 0.5, 1.0],
+                    [-(3 ** 0.5), -1.0], [-(3 ** 0.5), 1.0]])
+
+
+def figures_of(problem: str) -> tuple[str, ...]:
+    return FIGURES_OF[load_problem(ROOT / problem).motion.dimension]
+
+
+def files_of(problem: str) -> set[str]:
+    return {"index.md", "index.html", "certificate.json",
+            *(f"{n}.{ext}" for n in figures_of(problem) for ext in ("png", "svg"))}
+
+
+FILES = files_of(XY_F0)
 
 
 def shoelace(v: np.ndarray) -> float:
@@ -56,12 +97,25 @@ def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, 
 
 @pytest.fixture(scope="module")
 def fresh(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The shipped reports regenerated (from the repository root, as documented)."""
+    """Every shipped report regenerated (from the repository root, as documented).
+
+    Half of the problems are reported by a second process at the same time (the
+    output is per problem, so the two cannot collide)."""
     out = tmp_path_factory.mktemp("reports")
-    with pytest.MonkeyPatch.context() as mp:
-        mp.chdir(ROOT)
-        mp.setenv("SOURCE_DATE_EPOCH", EPOCH)
-        assert main(["report", *SHIPPED, "-o", str(out), "--quiet"]) == 0
+    others = (*VOLUME, *LINE[:3])                 # about half of the work
+    mine = tuple(p for p in SHIPPED if p not in others)
+    env = {**os.environ, "SOURCE_DATE_EPOCH": EPOCH}
+    side = subprocess.Popen([sys.executable, "-m", "certify", "report", *others, "-o",
+                             str(out), "--quiet"], cwd=ROOT, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        with pytest.MonkeyPatch.context() as mp:
+            mp.chdir(ROOT)
+            mp.setenv("SOURCE_DATE_EPOCH", EPOCH)
+            assert main(["report", *mine, "-o", str(out), "--quiet"]) == 0
+    finally:
+        _, err = side.communicate(timeout=600)
+    assert side.returncode == 0, err
     return out
 
 
@@ -113,8 +167,11 @@ class Page(HTMLParser):
         if self._heading is not None:
             self._heading.append(data)
 
-    def table_with(self, first_header: str) -> list[list[str]]:
-        return next(t for t in self.tables if t and t[0] and t[0][0] == first_header)
+    def table_with(self, first_header: str, having: str | None = None) -> list[list[str]]:
+        """The first table whose first column is ``first_header`` (and that has a column
+        ``having``)."""
+        return next(t for t in self.tables if t and t[0] and t[0][0] == first_header
+                    and (having is None or having in t[0]))
 
 
 def parse_html(path: Path) -> Page:
@@ -144,12 +201,13 @@ def md_tables(text: str) -> list[list[list[str]]]:
 
 
 def test_every_file_is_written(fresh: Path) -> None:
+    assert len(SHIPPED) == 9 and len(LINE) == 6
     for problem in SHIPPED:
-        assert {p.name for p in folder(fresh, problem).iterdir()} == FILES
+        assert {p.name for p in folder(fresh, problem).iterdir()} == files_of(problem)
     assert not [p for p in fresh.iterdir() if p.name.startswith(".")]
 
 
-@pytest.mark.parametrize("problem", SHIPPED)
+@pytest.mark.parametrize("problem", PLANE)
 def test_certificate_values_match_the_query_api(fresh: Path, problem: str) -> None:
     doc = json.loads((folder(fresh, problem) / "certificate.json").read_text())
     p = load_problem(ROOT / problem)
@@ -189,15 +247,15 @@ def test_certificate_values_match_the_query_api(fresh: Path, problem: str) -> No
 
 def test_readme_example_area_and_vertices(fresh: Path) -> None:
     """The README prints the F3 paper region's vertices; their area is the certificate's."""
-    doc = json.loads((folder(fresh, SHIPPED[1]) / "certificate.json").read_text())
+    doc = json.loads((folder(fresh, XY_F3) / "certificate.json").read_text())
     first = np.array([[0, 0], [0.133, 0], [0.04774, 0.1477], [0, 0.1477]])
     assert 4 * shoelace(first) == pytest.approx(doc["region"]["area"], rel=2e-3)
     assert doc["region"]["area"] == pytest.approx(0.053376, abs=5e-7)
 
 
 def test_disturbance_levels_match_the_region_api(fresh: Path) -> None:
-    doc = json.loads((folder(fresh, SHIPPED[1]) / "certificate.json").read_text())
-    p = load_problem(ROOT / SHIPPED[1])
+    doc = json.loads((folder(fresh, XY_F3) / "certificate.json").read_text())
+    p = load_problem(ROOT / XY_F3)
     levels = doc["disturbance_levels"]
     assert [lv["force"][:2] for lv in levels] == [[0, 0], [1.5, 1.5], [3, 3], [4.5, 4.5]]
     assert [lv["file_level"] for lv in levels] == [False, False, True, False]
@@ -210,6 +268,26 @@ def test_disturbance_levels_match_the_region_api(fresh: Path) -> None:
 
 
 @pytest.mark.parametrize("problem", SHIPPED)
+def test_every_report_has_every_section(fresh: Path, problem: str) -> None:
+    p = load_problem(ROOT / problem)
+    for name in ("index.html", "index.md"):
+        path = folder(fresh, problem) / name
+        headings = (parse_html(path).headings if name.endswith("html") else
+                    [line.lstrip("#").strip() for line in path.read_text().splitlines()
+                     if line.startswith("#")])
+        assert headings[0] == f"Certification report: {p.name}"
+        for section in ("Provenance", "Problem parameters", "Certified region",
+                        "Query answers", "Requirements", "Bound methods compared",
+                        "Disturbance levels", "Validation by simulation"):
+            assert section in headings, (name, section)
+    params = dict(r[:2] for r in parse_html(folder(fresh, problem) / "index.html")
+                  .table_with("parameter")[1:])
+    assert params["motion.kind"] == p.motion.kind
+    assert params["requirements.region"] == p.requirements.region.describe()
+    assert ("motion.depth_range" in params) == (2 in p.motion.axes)
+
+
+@pytest.mark.parametrize("problem", PLANE)
 def test_html_tables_hold_the_recomputed_values(fresh: Path, problem: str) -> None:
     page = parse_html(folder(fresh, problem) / "index.html")
     p = load_problem(ROOT / problem)
@@ -241,7 +319,7 @@ def test_html_tables_hold_the_recomputed_values(fresh: Path, problem: str) -> No
         assert float(row[mh.index("area (m²)")]) == pytest.approx(area, rel=1e-5)
 
 
-@pytest.mark.parametrize("problem", SHIPPED)
+@pytest.mark.parametrize("problem", PLANE)
 def test_markdown_tables_hold_the_recomputed_values(fresh: Path, problem: str) -> None:
     text = (folder(fresh, problem) / "index.md").read_text(encoding="utf-8")
     p = load_problem(ROOT / problem)
@@ -265,8 +343,9 @@ def test_markdown_tables_hold_the_recomputed_values(fresh: Path, problem: str) -
 def test_images_are_embedded_and_valid(fresh: Path, problem: str) -> None:
     base = folder(fresh, problem)
     page = parse_html(base / "index.html")
-    assert len(page.images) == len(FIGURES)
-    for img, name in zip(page.images, FIGURES, strict=True):
+    names = figures_of(problem)
+    assert len(page.images) == len(names)
+    for img, name in zip(page.images, names, strict=True):
         src = img["src"] or ""
         assert src.startswith("data:image/png;base64,")
         data = base64.b64decode(src.split(",", 1)[1])
@@ -284,7 +363,7 @@ def test_images_are_embedded_and_valid(fresh: Path, problem: str) -> None:
 def test_validation_finds_no_certified_failure(fresh: Path) -> None:
     from certify.simulate import simulate
 
-    for problem in SHIPPED:
+    for problem in PLANE:
         doc = json.loads((folder(fresh, problem) / "certificate.json").read_text())
         v = doc["validation"]
         assert v["available"] is True
@@ -302,6 +381,313 @@ def test_validation_finds_no_certified_failure(fresh: Path) -> None:
                                                    rel=1e-9)
 
 
+# --------------------------------------------------------------------------- one-axis motion
+
+
+def certificate_of(base: Path, problem: str) -> dict[str, Any]:
+    return json.loads((folder(base, problem) / "certificate.json").read_text())
+
+
+def as_intervals(spans: list[tuple[float, float]]) -> list[list[float | None]]:
+    return [[lo if np.isfinite(lo) else None, hi if np.isfinite(hi) else None]
+            for lo, hi in spans]
+
+
+def printed_single_axis_reach(p: Any) -> float:
+    """How far the paper method certifies motion along x or y alone, from a start at the
+    origin, by hand: the paper's box (position between start and set-point, σe in
+    [−λ²D − f, 3f + η]) substituted into N_i = z_c n_i·e + g (n_i·p + a) ≥ 0 with the
+    held axis at rest (its disturbance bound zero).  For a cable with n_ij < 0 the
+    worst state is the set-point with e at its maximum: D ≤ a/|n_ij| − z_c(3f + η)/g;
+    with n_ij > 0, the start with e at its minimum: D ≤ (g a/(z_c n_ij) − f)/λ²."""
+    axis = p.motion.axes[0]
+    a, g, zc = p.robot.base_half_edge, p.robot.gravity, p.motion.depth
+    lam, eta = p.controller.surface_slope[axis], p.controller.reaching_rate[axis]
+    f = p.disturbance.force[axis] / p.robot.mass
+    reach = []
+    for n in NORMALS[:, axis]:
+        if n < 0:
+            reach.append(a / -n - zc * (3 * f + eta) / g)
+        elif n > 0:
+            reach.append((g * a / (zc * n) - f) / lam ** 2)
+    return min(reach)
+
+
+@pytest.mark.parametrize("problem", HORIZONTAL)
+def test_intervals_are_the_printed_single_axis_form(fresh: Path, problem: str) -> None:
+    doc = certificate_of(fresh, problem)
+    p = load_problem(ROOT / problem)
+    assert p.motion.start == (0.0, 0.0, 1.0) and p.method == "paper"
+    reach = printed_single_axis_reach(p)
+    (lo, hi), = doc["region"]["intervals"]
+    assert (lo, hi) == pytest.approx((-reach, reach), rel=1e-9)
+    assert doc["region"]["length"] == pytest.approx(2 * reach, rel=1e-9)
+    assert doc["metrics"]["area"]["value"] == pytest.approx(2 * reach, rel=1e-9)
+    # Figs. 3 and 4: the disturbance shrinks the interval.
+    if p.disturbance.force == (0.0, 0.0, 0.0):
+        other = load_problem(ROOT / problem.replace("-F0", "-F3"))
+        assert printed_single_axis_reach(other) < reach
+
+
+@pytest.mark.parametrize("problem", LINE)
+def test_line_certificate_matches_the_query_api(fresh: Path, problem: str) -> None:
+    doc = certificate_of(fresh, problem)
+    p = load_problem(ROOT / problem)
+    region = certified_set(p)
+    assert doc["region"]["intervals"] == as_intervals(region.intervals)
+    by_method = {d["method"]: d for d in doc["methods"]}
+    assert set(by_method) == set(METHODS)
+    for method in METHODS:
+        other = certified_set(p, method)
+        entry = by_method[method]
+        assert entry["intervals"] == as_intervals(other.intervals)
+        assert entry["length"] == other.length                    # None when unbounded
+        # The tension bound along the axis: the margin query per cell, inside the set,
+        # at or above the tension minimum.
+        prof = entry["tension_lower_bound_along_axis"]
+        cells, bounds = prof["cells"], prof["min_tension_N"]
+        assert len(cells) == len(bounds) >= 20
+        assert other.contains_points(np.array(cells).ravel()).all()
+        for k in (0, len(cells) // 2, len(cells) - 1):
+            want = margin(other, Box((tuple(cells[k]),))).min_tension
+            assert bounds[k] == pytest.approx(want, rel=1e-12, abs=1e-12)
+        assert min(bounds) >= p.tension_limits.minimum - 1e-9
+        assert prof["lowest_N"] == pytest.approx(min(bounds))
+    task = p.requirements.region
+    q = doc["queries"]
+    assert q["margin"]["min_tension"] == pytest.approx(margin(region, task).min_tension)
+    assert q["max-eta"]["eta"] == pytest.approx(max_eta(region, task).eta, rel=1e-9)
+    window = doc["axis_window"]
+    assert window["axis"] == "xyz"[p.motion.axes[0]]
+    assert np.isfinite(window["lower"]) and np.isfinite(window["upper"])
+    for lo, hi in region.intervals:
+        assert window["lower"] <= max(lo, window["lower"]) < min(hi, window["upper"])
+
+
+@pytest.mark.parametrize("problem", VERTICAL)
+def test_vertical_motion_reproduces_eq33(fresh: Path, problem: str) -> None:
+    """Eq. 33: downward motion is certified for every depth iff η ≤ g − 3F_z/m."""
+    doc = certificate_of(fresh, problem)
+    p = load_problem(ROOT / problem)
+    task = p.requirements.region
+    assert task.lower[0] >= p.motion.depth                    # a downward requirement
+    bound = p.robot.gravity - 3 * p.disturbance.force[2] / p.robot.mass
+    assert doc["queries"]["max-eta"]["eta"] == pytest.approx(bound, rel=1e-8)
+    assert doc["metrics"]["reaching_rate"]["value"] == pytest.approx(bound, rel=1e-8)
+    # Downward: unbounded, so no length anywhere, and the set reaches to z_d = ∞.
+    assert doc["region"]["status"] == "unbounded"
+    assert doc["region"]["intervals"][-1][1] is None
+    assert doc["region"]["length"] is None and doc["metrics"]["area"]["status"] == "unbounded"
+    assert all(m["length"] is None for m in doc["methods"])
+    assert doc["axis_window"]["unbounded_above"] is True
+    page = parse_html(folder(fresh, problem) / "index.html")
+    text = " ".join("".join(page.text).split())
+    assert f"g − 3F_z/m = {bound:.6g} m/s²" in text and "the condition holds" in text
+    segments = page.table_with("direction of motion")
+    down = next(r for r in segments[1:] if r[0].startswith("+1"))
+    assert down[1:] == ["unbounded", f"[{p.motion.depth:g}, ∞)", "unbounded"]
+    methods = page.table_with("method", having="length (m)")
+    assert all(row[methods[0].index("length (m)")] == "unbounded" for row in methods[1:])
+    levels = next(t for t in page.tables if t[0][0].startswith("disturbance bound"))
+    assert all(row[levels[0].index("length (m)")] == "unbounded" for row in levels[1:])
+    # No number is ever printed for an unbounded length, and no "inf".
+    for name in ("index.md", "index.html"):
+        assert not re.search(r"\binf\b", (folder(fresh, problem) / name).read_text())
+    md = (folder(fresh, problem) / "index.md").read_text()
+    for table in md_tables(md):
+        if "length (m)" in table[0]:
+            col = table[0].index("length (m)")
+            for row in table[1:]:
+                if "∞" in " ".join(row):
+                    assert row[col] == "unbounded", row
+
+
+@pytest.mark.parametrize("problem", LINE)
+def test_line_validation_holds_against_simulation(fresh: Path, problem: str) -> None:
+    from certify.simulate import simulate
+
+    doc = certificate_of(fresh, problem)
+    p = load_problem(ROOT / problem)
+    v = doc["validation"]
+    assert v["available"] is True and v["failed_points"] == 0
+    interval = v["simulated_safe_interval"]
+    assert interval["lower"] <= p.motion.start_set_point[0] <= interval["upper"]
+    if interval["lower_never_fails"] or interval["upper_never_fails"]:
+        assert interval["length"] is None
+    else:
+        assert interval["length"] == pytest.approx(interval["upper"] - interval["lower"])
+    for entry in v["per_method"]:
+        region = certified_set(p, entry["method"])
+        assert entry["simulated_points"] > 0
+        at = np.array(entry["lowest_at"])
+        assert region.contains_points(at)[0]
+        again = simulate(p, at.reshape(1, 1))
+        assert again.min_tension[0] == pytest.approx(entry["lowest_tension_N"], rel=1e-9)
+    # The certified tension bound of a cell is a lower bound on the simulated tension there.
+    paper = next(m for m in doc["methods"] if m["method"] == "paper")
+    prof = paper["tension_lower_bound_along_axis"]
+    picks = np.linspace(0, len(prof["cells"]) - 1, 5).round().astype(int)
+    mids = np.array([np.mean(prof["cells"][k]) for k in picks])
+    sim = simulate(p, mids.reshape(-1, 1))
+    bounds = np.array([prof["min_tension_N"][k] for k in picks])
+    assert np.all(sim.min_tension >= bounds - 1e-9)
+    page = parse_html(folder(fresh, problem) / "index.html")
+    table = next(t for t in page.tables if "below the certified tension bound" in t[0])
+    assert all(row[table[0].index("below the certified tension bound")] == "0"
+               for row in table[1:])
+
+
+def test_line_samples_stay_inside_and_within_the_window() -> None:
+    p = load_problem(ROOT / VERTICAL[0])
+    region = certified_set(p)
+    window = axis_window(p, [region])
+    assert window.open_upper and not window.open_lower
+    pts = line_sample_points(region, window)
+    assert region.contains_points(pts).all()
+    assert pts.min() > region.intervals[0][0] and pts.max() < window.upper
+    assert pts.max() == pytest.approx(window.upper, rel=1e-5)
+
+
+# --------------------------------------------------------------------------- x-y-z motion
+
+
+@pytest.mark.parametrize("problem", VOLUME)
+def test_slice_areas_are_the_areas_of_the_slice_polygons(fresh: Path, problem: str) -> None:
+    doc = certificate_of(fresh, problem)
+    p = load_problem(ROOT / problem)
+    region = certified_set(p)
+    slices = doc["region"]["slices"]
+    assert len(slices) == 7
+    assert [s["depth"] for s in slices] == pytest.approx(list(region.default_depths()))
+    for entry in slices:
+        polys = [shapely.Polygon(piece["vertices"]) for piece in entry["pieces"]
+                 if piece["vertices"] and len(piece["vertices"]) >= 3]
+        by_hand = shapely.union_all(polys).area
+        assert by_hand == pytest.approx(entry["area"], rel=1e-9)
+        assert sum(shoelace(np.array(piece["vertices"])) for piece in entry["pieces"]
+                   if piece["vertices"]) == pytest.approx(entry["area"], rel=1e-9)
+        assert region.slice(entry["depth"]).area == pytest.approx(entry["area"], rel=1e-12)
+    for m in doc["methods"]:
+        other = certified_set(p, m["method"])
+        for s in m["slice_areas"][::4]:
+            assert s["area"] == pytest.approx(other.slice(s["depth"]).area, rel=1e-12)
+    # The HTML slice table says the same, for every method.
+    page = parse_html(folder(fresh, problem) / "index.html")
+    table = page.table_with("depth z_d (m)")
+    header = table[0]
+    for row, entry in zip(table[1:], slices, strict=True):
+        assert float(row[0]) == pytest.approx(entry["depth"], rel=1e-5)
+        assert float(row[header.index("paper area (m²)")]) == pytest.approx(entry["area"],
+                                                                         rel=1e-5)
+        for method in METHODS:
+            area = certified_set(p, method).slice(entry["depth"]).area
+            assert float(row[header.index(f"{method} area (m²)")]) == pytest.approx(area,
+                                                                                  rel=1e-5)
+    # Fig. 5: the feasible x-y area decreases with increasing depth (below the start).
+    below = [s["area"] for s in slices if s["depth"] >= p.motion.depth]
+    assert below == sorted(below, reverse=True) and below[-1] < below[0]
+
+
+@pytest.mark.parametrize("problem", VOLUME)
+def test_xyz_box_queries_and_undefined_answers(fresh: Path, problem: str) -> None:
+    doc = certificate_of(fresh, problem)
+    p = load_problem(ROOT / problem)
+    region = certified_set(p)
+    box = doc["queries"]["box"]
+    lower, upper = np.array(box["lower"]), np.array(box["upper"])
+    assert len(lower) == 3
+    assert box["area"] == pytest.approx(float(np.prod(upper - lower)), rel=1e-12)
+    assert contains(region, Box(tuple(zip(lower, upper, strict=True)))).certified
+    zlo, zhi = p.motion.depth_range
+    assert zlo <= lower[2] < upper[2] <= zhi
+    for kind in ("chebyshev", "project"):
+        assert doc["queries"][kind] == {"kind": kind, "defined": False,
+                                        "reason": "not defined for x-y-z motion"}
+    assert all(m["chebyshev"]["defined"] is False for m in doc["methods"])
+    task = p.requirements.region
+    q = doc["queries"]
+    assert q["margin"]["min_tension"] == pytest.approx(margin(region, task).min_tension)
+    assert q["max-disturbance"]["scale"] == pytest.approx(
+        max_disturbance(region, task).scale, rel=1e-9)
+    page = parse_html(folder(fresh, problem) / "index.html")
+    answers = {r[0]: r for r in page.table_with("query")[1:]}
+    assert answers["chebyshev"][2] == answers["project"][2] == "not defined for x-y-z motion"
+    methods = page.table_with("method", having="largest box volume (m³)")
+    col = methods[0].index("largest box volume (m³)")
+    assert float(methods[1][col]) == pytest.approx(box["area"], rel=1e-5)
+    assert "Chebyshev radius (m)" not in methods[0]
+
+
+@pytest.mark.parametrize("problem", VOLUME)
+def test_xyz_validation_holds_against_simulation(fresh: Path, problem: str) -> None:
+    from certify.simulate import simulate
+
+    doc = certificate_of(fresh, problem)
+    p = load_problem(ROOT / problem)
+    v = doc["validation"]
+    assert v["available"] is True and v["failed_points"] == 0
+    depths = [b["depth"] for b in v["simulated_safe_boundaries"]]
+    assert depths == [0.5, p.motion.depth, 2.0]
+    for b in v["simulated_safe_boundaries"]:
+        assert shoelace(np.array(b["vertices"])) == pytest.approx(b["area"], rel=1e-9)
+    for entry in v["per_method"]:
+        at = np.array([entry["lowest_at"]])
+        assert certified_set(p, entry["method"]).contains_points(at)[0]
+        again = simulate(p, at)
+        assert again.min_tension[0] == pytest.approx(entry["lowest_tension_N"], rel=1e-9)
+
+
+def test_prism_requirement_is_reported(write_toml: Any, tmp_path: Path, quick: None,
+                                       capsys: pytest.CaptureFixture[str],
+                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    """A prism requirement of an x-y-z motion: in the tables, the figures and the
+    certificate.  The largest 3-D box (slow) is replaced by an empty answer here."""
+    from certify.queries.geometry import BoxAnswer
+    from certify.status import Status
+
+    text = (ROOT / VOLUME[0]).read_text().replace(
+        "region = { box = [[0.0, 0.05], [0.0, 0.05], [1.0, 1.5]] }",
+        "region = { polygon = [[0.0, 0.0], [0.05, 0.0], [0.0, 0.05]], depth = [0.8, 1.5] }")
+    path = write_toml(text, "prism.toml")
+
+    def no_box(region: Any) -> BoxAnswer:
+        return BoxAnswer(status=Status.EMPTY, region=region, lower=None, upper=None,
+                         how="skipped by the test")
+
+    monkeypatch.setattr(facts_module, "largest_box", no_box)
+    assert run(["report", str(path), "-o", str(tmp_path)], capsys)[0] == 0
+    out = tmp_path / "prism"
+    assert {f.name for f in out.iterdir()} == files_of(VOLUME[0]) - {"validation.png",
+                                                                    "validation.svg"}
+    p = load_problem(path)
+    doc = json.loads((out / "certificate.json").read_text())
+    assert doc["parameters"]["requirements"]["region"] == {
+        "polygon": [[0.0, 0.0], [0.05, 0.0], [0.0, 0.05]], "depth": [0.8, 1.5]}
+    assert doc["queries"]["margin"]["min_tension"] == pytest.approx(
+        margin(certified_set(p), p.requirements.region).min_tension)
+    page = parse_html(out / "index.html")
+    params = dict(r[:2] for r in page.table_with("parameter")[1:])
+    assert params["requirements.region"] == "prism: polygon with 3 vertices x depth [0.8, 1.5]"
+    reqs = {r[0]: r for r in page.table_with("requirement")[1:]}
+    assert reqs["region"][5] == "PASS" and reqs["region"][6] == params["requirements.region"]
+    assert len(page.images) == 4
+
+
+def test_empty_line_region_still_gives_a_report(write_toml: Any, tmp_path: Path, quick: None,
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    text = (ROOT / HORIZONTAL[1]).read_text().replace("force = [3.0, 0.0, 0.0]",
+                                                      "force = [300.0, 0.0, 0.0]")
+    path = write_toml(text, "empty.toml")
+    assert run(["report", str(path), "-o", str(tmp_path)], capsys)[0] == 0
+    doc = json.loads((tmp_path / "empty" / "certificate.json").read_text())
+    assert certified_set(load_problem(path)).intervals == []
+    assert doc["region"]["status"] == "empty" and doc["region"]["intervals"] == []
+    assert doc["result"] == "fail"
+    page = parse_html(tmp_path / "empty" / "index.html")
+    assert "certifies no set-point" in "".join(page.text)
+    assert len(page.images) == 2
+
+
 # --------------------------------------------------------------------------- determinism
 
 
@@ -315,9 +701,10 @@ def test_identical_inputs_differ_only_in_the_date_line(fresh: Path, tmp_path: Pa
                                                        monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(ROOT)
     monkeypatch.setenv("SOURCE_DATE_EPOCH", "1800000000")
-    assert main(["report", SHIPPED[0], "-o", str(tmp_path), "-q"]) == 0
-    a, b = folder(fresh, SHIPPED[0]), folder(tmp_path, SHIPPED[0])
-    for name in sorted(FILES):
+    problem = VERTICAL[-1]                # quick to report; the others by the next test
+    assert main(["report", problem, "-o", str(tmp_path), "-q"]) == 0
+    a, b = folder(fresh, problem), folder(tmp_path, problem)
+    for name in sorted(files_of(problem)):
         old, new = (a / name).read_bytes(), (b / name).read_bytes()
         if name.endswith((".png", ".svg")):
             assert old == new, name
@@ -341,14 +728,17 @@ def test_committed_reports_are_up_to_date(fresh: Path) -> None:
     committed = ROOT / "reports"
     for problem in SHIPPED:
         assert (folder(committed, problem) / "certificate.json").exists(), \
-            "reports/ is missing; run: certify report problems/*.toml -o reports"
-    if _recorded_versions(folder(committed, SHIPPED[0])) != dict(versions()):
+            f"reports/{Path(problem).stem} is missing; run: certify report problems/*.toml " \
+            "-o reports"
+    stale = {p.name for p in committed.iterdir()} - {Path(p).stem for p in SHIPPED}
+    assert not stale, f"reports/ holds reports of no shipped problem: {sorted(stale)}"
+    if _recorded_versions(folder(committed, XY_F0)) != dict(versions()):
         pytest.skip("the committed reports were generated with other dependency versions; "
                     "byte comparison needs the same ones (see test_committed_numbers_agree)")
     for problem in SHIPPED:
         a, b = folder(committed, problem), folder(fresh, problem)
-        assert {p.name for p in a.iterdir()} == FILES
-        for name in sorted(FILES):
+        assert {p.name for p in a.iterdir()} == files_of(problem)
+        for name in sorted(files_of(problem)):
             old, new = (a / name).read_bytes(), (b / name).read_bytes()
             if old == new:
                 continue
@@ -383,11 +773,11 @@ HOSTILE_SOURCE = "<img src=x onerror=alert(1)> [link](http://example.invalid) `t
 def quick(monkeypatch: pytest.MonkeyPatch) -> None:
     """Skip the (slow) simulation: it is tested on the shipped reports."""
     monkeypatch.setattr(facts_module, "validate",
-                        lambda problem, regions: unavailable("skipped by the test"))
+                        lambda problem, regions, **kw: unavailable("skipped by the test"))
 
 
 def hostile_problem(write_toml: Any) -> Path:
-    text = (ROOT / SHIPPED[1]).read_text(encoding="utf-8")
+    text = (ROOT / XY_F3).read_text(encoding="utf-8")
     text = re.sub(r'^name = .*$', f"name = {json.dumps(HOSTILE_NAME)}", text, flags=re.M)
     text = re.sub(r'^source = .*$', f"source = {json.dumps(HOSTILE_SOURCE)}", text, flags=re.M)
     return write_toml(text, "hostile.toml")
@@ -432,8 +822,8 @@ def test_problem_text_is_escaped_in_markdown(write_toml: Any, tmp_path: Path, qu
 def test_failed_build_leaves_previous_reports_intact(write_toml: Any, tmp_path: Path,
                                                      quick: None,
                                                      monkeypatch: pytest.MonkeyPatch) -> None:
-    first = write_toml((ROOT / SHIPPED[1]).read_text(), "one.toml")
-    second = write_toml((ROOT / SHIPPED[0]).read_text(), "two.toml")
+    first = write_toml((ROOT / XY_F3).read_text(), "one.toml")
+    second = write_toml((ROOT / XY_F0).read_text(), "two.toml")
     out = tmp_path / "out"
     (out / "one").mkdir(parents=True)
     (out / "one" / "index.md").write_text("previous report\n")
@@ -458,7 +848,7 @@ def test_interrupted_write_leaves_previous_folder_intact(write_toml: Any, tmp_pa
                                                          quick: None,
                                                          monkeypatch: pytest.MonkeyPatch
                                                          ) -> None:
-    path = write_toml((ROOT / SHIPPED[1]).read_text(), "one.toml")
+    path = write_toml((ROOT / XY_F3).read_text(), "one.toml")
     out = tmp_path / "out"
     (out / "one").mkdir(parents=True)
     (out / "one" / "index.md").write_text("previous report\n")
@@ -481,7 +871,7 @@ def test_interrupted_write_leaves_previous_folder_intact(write_toml: Any, tmp_pa
 def test_replaced_folder_holds_only_the_new_files(write_toml: Any, tmp_path: Path,
                                                   quick: None,
                                                   capsys: pytest.CaptureFixture[str]) -> None:
-    path = write_toml((ROOT / SHIPPED[1]).read_text(), "one.toml")
+    path = write_toml((ROOT / XY_F3).read_text(), "one.toml")
     out = tmp_path / "out"
     (out / "one").mkdir(parents=True)
     (out / "one" / "stale.txt").write_text("old")
@@ -498,8 +888,8 @@ def test_replaced_folder_holds_only_the_new_files(write_toml: Any, tmp_path: Pat
 
 def test_bad_problem_file_exits_2_and_writes_nothing(write_toml: Any, tmp_path: Path,
                                                      capsys: pytest.CaptureFixture[str]) -> None:
-    good = write_toml((ROOT / SHIPPED[1]).read_text(), "good.toml")
-    bad = write_toml((ROOT / SHIPPED[1]).read_text().replace("mass = 11.68", "mass = -1"),
+    good = write_toml((ROOT / XY_F3).read_text(), "good.toml")
+    bad = write_toml((ROOT / XY_F3).read_text().replace("mass = 11.68", "mass = -1"),
                      "bad.toml")
     code, out, err = run(["report", str(good), str(bad), "-o", str(tmp_path / "out")], capsys)
     assert code == 2 and out == ""
@@ -516,7 +906,7 @@ def test_missing_problem_file_exits_2(tmp_path: Path, capsys: pytest.CaptureFixt
 def test_output_that_is_a_file_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     target = tmp_path / "file"
     target.write_text("keep")
-    code, out, err = run(["report", str(ROOT / SHIPPED[1]), "-o", str(target)], capsys)
+    code, out, err = run(["report", str(ROOT / XY_F3), "-o", str(target)], capsys)
     assert (code, out) == (2, "")
     assert err == f"error: -o {target}: {target} is a file, expected a folder\n"
     assert target.read_text() == "keep"
@@ -528,8 +918,8 @@ def test_two_problems_with_one_folder_exit_2(tmp_path: Path, write_toml: Any,
     b = tmp_path / "b"
     a.mkdir()
     b.mkdir()
-    (a / "x.toml").write_text((ROOT / SHIPPED[1]).read_text())
-    (b / "x.toml").write_text((ROOT / SHIPPED[0]).read_text())
+    (a / "x.toml").write_text((ROOT / XY_F3).read_text())
+    (b / "x.toml").write_text((ROOT / XY_F0).read_text())
     out = tmp_path / "out"
     code, stdout, err = run(["report", str(a / "x.toml"), str(b / "x.toml"), "-o", str(out)],
                             capsys)
@@ -542,7 +932,7 @@ def test_two_problems_with_one_folder_exit_2(tmp_path: Path, write_toml: Any,
 def test_bad_source_date_epoch_exits_2(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                        capsys: pytest.CaptureFixture[str]) -> None:
     monkeypatch.setenv("SOURCE_DATE_EPOCH", "yesterday")
-    code, out, err = run(["report", str(ROOT / SHIPPED[1]), "-o", str(tmp_path / "o")], capsys)
+    code, out, err = run(["report", str(ROOT / XY_F3), "-o", str(tmp_path / "o")], capsys)
     assert (code, out) == (2, "")
     assert err == ("error: SOURCE_DATE_EPOCH must be a whole number of seconds since 1970, "
                    "got 'yesterday'\n")
@@ -575,7 +965,7 @@ def test_status_line_only_on_a_terminal_and_not_quiet() -> None:
 def test_report_is_silent_on_stderr_when_not_a_terminal(tmp_path: Path, quick: None,
                                                         capsys: pytest.CaptureFixture[str]
                                                         ) -> None:
-    code, out, err = run(["report", str(ROOT / SHIPPED[1]), "-o", str(tmp_path)], capsys)
+    code, out, err = run(["report", str(ROOT / XY_F3), "-o", str(tmp_path)], capsys)
     assert code == 0 and err == ""
     assert out.splitlines() == [str(tmp_path / "acc2004-table1-xy-F3" / "index.html")]
 
@@ -586,7 +976,7 @@ def test_report_is_silent_on_stderr_when_not_a_terminal(tmp_path: Path, quick: N
 def test_validation_is_unavailable_without_the_simulator(monkeypatch: pytest.MonkeyPatch
                                                          ) -> None:
     monkeypatch.setitem(sys.modules, "certify.simulate", None)
-    p = load_problem(ROOT / SHIPPED[1])
+    p = load_problem(ROOT / XY_F3)
     v = validate(p, [certified_region(p)])
     assert not v.available and v.reason.startswith("certify.simulate cannot be imported")
 
@@ -597,15 +987,32 @@ def test_validation_is_unavailable_when_the_interface_differs(monkeypatch: pytes
         raise AssertionError("not reached")
 
     monkeypatch.setitem(sys.modules, "certify.simulate", SimpleNamespace(simulate=simulate))
-    p = load_problem(ROOT / SHIPPED[1])
+    p = load_problem(ROOT / XY_F3)
     v = validate(p, [certified_region(p)])
     assert not v.available
     assert v.reason.startswith("certify.simulate does not offer the interface this report "
                                "uses (TypeError:")
 
 
+@pytest.mark.parametrize("problem", [VERTICAL[0], VOLUME[0]])
+def test_validation_is_unavailable_when_the_kind_is_not_simulated(
+        problem: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A simulator without the one-axis or x-y-z interface: said, not guessed."""
+    def simulate(problem: Any, set_points: Any, **kw: Any) -> SimpleNamespace:
+        n = len(np.asarray(set_points))
+        return SimpleNamespace(min_tension=np.ones(n), safe=np.ones(n, bool),
+                               max_tension=np.ones(n), policies=("corner(+,+)",), horizon=1.0)
+
+    monkeypatch.setitem(sys.modules, "certify.simulate", SimpleNamespace(simulate=simulate))
+    p = load_problem(ROOT / problem)
+    v = validate(p, [certified_set(p)])
+    assert not v.available
+    assert v.reason.startswith(f"certify.simulate does not offer the interface this report "
+                               f"uses for {p.motion.kind!r} motion (AttributeError:")
+
+
 def test_sample_points_lie_inside_and_reach_the_boundary() -> None:
-    p = load_problem(ROOT / SHIPPED[1])
+    p = load_problem(ROOT / XY_F3)
     region = certified_region(p)
     pts = sample_points(region)
     assert len(pts) > 100
@@ -628,7 +1035,7 @@ def test_import_loads_no_plotting() -> None:
 
 def test_failing_requirement_is_reported_as_fail(write_toml: Any, tmp_path: Path, quick: None,
                                                  capsys: pytest.CaptureFixture[str]) -> None:
-    text = (ROOT / SHIPPED[1]).read_text().replace("min_tension = 0.0", "min_tension = 100.0")
+    text = (ROOT / XY_F3).read_text().replace("min_tension = 0.0", "min_tension = 100.0")
     path = write_toml(text, "strict.toml")
     code, _, _ = run(["report", str(path), "-o", str(tmp_path)], capsys)
     assert code == 0                                  # a report is not a check
@@ -647,7 +1054,7 @@ def test_failing_requirement_is_reported_as_fail(write_toml: Any, tmp_path: Path
 
 def test_empty_region_still_gives_a_report(write_toml: Any, tmp_path: Path, quick: None,
                                            capsys: pytest.CaptureFixture[str]) -> None:
-    text = (ROOT / SHIPPED[1]).read_text().replace("force = [3.0, 3.0, 0.0]",
+    text = (ROOT / XY_F3).read_text().replace("force = [3.0, 3.0, 0.0]",
                                                    "force = [60.0, 60.0, 0.0]")
     path = write_toml(text, "empty.toml")
     assert run(["report", str(path), "-o", str(tmp_path)], capsys)[0] == 0
@@ -660,7 +1067,7 @@ def test_empty_region_still_gives_a_report(write_toml: Any, tmp_path: Path, quic
 
 def test_validation_uses_the_problem_semantics_and_tension_limits(
         write_toml: Any, monkeypatch: pytest.MonkeyPatch) -> None:
-    text = (ROOT / SHIPPED[1]).read_text().replace(
+    text = (ROOT / XY_F3).read_text().replace(
         '[certify]\nmethod = "paper"',
         '[certify]\nmethod = "tight"\nswitching = "sampled"\nsample_time = 0.01\n'
         "min_tension = 1.0\nmax_tension = 150.0")
@@ -699,7 +1106,7 @@ def test_validation_uses_the_problem_semantics_and_tension_limits(
 
 def test_inapplicable_method_is_listed_not_fatal(write_toml: Any, tmp_path: Path, quick: None,
                                                  capsys: pytest.CaptureFixture[str]) -> None:
-    text = (ROOT / SHIPPED[1]).read_text().replace(
+    text = (ROOT / XY_F3).read_text().replace(
         '[certify]\nmethod = "paper"',
         '[certify]\nmethod = "tight"\nswitching = "boundary_layer"\nlayer_width = 0.001')
     path = write_toml(text, "layer.toml")

@@ -22,6 +22,13 @@ def _finite(x: float) -> float | None:
     return float(x) if np.isfinite(x) else None
 
 
+def _span(lo: float, hi: float) -> str:
+    """[lo, hi], written with ∞ (and an open end) where unbounded."""
+    left = f"[{lo:.6g}" if np.isfinite(lo) else "(-∞"
+    right = f"{hi:.6g}]" if np.isfinite(hi) else "∞)"
+    return f"{left}, {right}"
+
+
 @dataclass(frozen=True, kw_only=True, eq=False)
 class LineRegionAnswer(Answer):
     """The certified intervals of a one-axis motion."""
@@ -53,7 +60,7 @@ class LineRegionAnswer(Answer):
         if self.region.status is Status.EMPTY:
             return "certified set: empty"
         axis = "xyz"[self.region.problem.motion.axes[0]]
-        spans = " ∪ ".join(f"[{lo:.6g}, {hi:.6g}]" for lo, hi in self.region.intervals)
+        spans = " ∪ ".join(_span(lo, hi) for lo, hi in self.region.intervals)
         text = f"certified {axis}_d ({self.method} method): {spans} m"
         if self.region.status is Status.UNBOUNDED:
             text += " (unbounded)"

@@ -22,7 +22,8 @@ from certify.queries import Answer
 from certify.queries._answer import SOLVER
 from certify.queries.robustness import CEILING, RELATIVE_RESOLUTION
 from certify.region import CONVEXITY_TOL
-from certify.report.facts import MethodFacts, ReportFacts
+from certify.report.axis import TensionProfile
+from certify.report.facts import NOT_IN_3D, DisturbanceLevel, MethodFacts, ReportFacts, SliceSeries
 from certify.report.provenance import Provenance
 from certify.report.validation import Validation
 
@@ -51,6 +52,15 @@ def solver_settings() -> dict[str, Any]:
     }
 
 
+def _motion(problem: Problem) -> dict[str, Any]:
+    """The motion's parameters; motions with z add their depth range (null: unbounded)."""
+    motion = problem.motion
+    out: dict[str, Any] = {"kind": motion.kind, "start": list(motion.start)}
+    if 2 in motion.axes:
+        out["depth_range"] = [_finite(v) for v in motion.depth_range]
+    return out
+
+
 def parameters(problem: Problem) -> dict[str, Any]:
     """The problem's parameters, as read from its file."""
     req = problem.requirements
@@ -61,7 +71,7 @@ def parameters(problem: Problem) -> dict[str, Any]:
                   "platform_half_edge": r.platform_half_edge, "gravity": r.gravity},
         "controller": {"lambda": list(c.surface_slope), "eta": list(c.reaching_rate)},
         "disturbance": {"force": list(problem.disturbance.force)},
-        "motion": {"kind": problem.motion.kind, "start": list(problem.motion.start)},
+        "motion": _motion(problem),
         "certify": {"method": problem.method,
                     "min_tension": problem.tension_limits.minimum,
                     "max_tension": problem.tension_limits.maximum,
@@ -92,24 +102,62 @@ def answer_dict(answer: Answer) -> dict[str, Any]:
     return {k: v for k, v in answer.to_dict().items() if k not in _SHARED}
 
 
+def _finite(x: float) -> float | None:
+    return float(x) if np.isfinite(x) else None
+
+
+def _intervals(region: Any) -> list[list[float | None]]:
+    """Certified intervals, an infinite end as null."""
+    return [[_finite(lo), _finite(hi)] for lo, hi in region.intervals]
+
+
+def profile_dict(profile: TensionProfile | None) -> dict[str, Any] | None:
+    """The certified tension lower bound along the axis, JSON-ready."""
+    if profile is None:
+        return None
+    return {"cells": [[float(lo), float(hi)] for lo, hi in
+                      zip(profile.lower, profile.upper, strict=True)],
+            "min_tension_N": [_finite(b) for b in profile.bound],
+            "cable": list(profile.cable), "lowest_N": profile.minimum}
+
+
+def series_dict(series: SliceSeries | None) -> list[dict[str, Any]] | None:
+    """Slice areas at every depth of the area curves, JSON-ready."""
+    if series is None:
+        return None
+    return [{"depth": float(z), "area": s.area, "status": s.status.value}
+            for z, s in zip(series.depths, series.slices, strict=True)]
+
+
 def _method_dict(m: MethodFacts) -> dict[str, Any]:
-    return {
+    out = {
         "method": m.name, "applicable": True, "summary": m.region.method.summary,
         "assumptions": list(m.region.assumptions), "status": m.region.status.value,
-        "area": m.summary.area, "chebyshev": answer_dict(m.chebyshev),
+        "area": m.summary.area,
+        "chebyshev": (answer_dict(m.chebyshev) if m.chebyshev is not None
+                      else {"kind": "chebyshev", "defined": False, "reason": NOT_IN_3D}),
         "box": answer_dict(m.box), "metrics": metrics_dict(m.metrics),
         "requirements": requirements_list(m.check), "result": result_word(m.check.status),
     }
+    dimension = m.region.problem.motion.dimension
+    if dimension == 1:
+        out.update(length=m.summary.area, intervals=_intervals(m.region),
+                   tension_lower_bound_along_axis=profile_dict(m.profile))
+    elif dimension == 3:
+        out.update(slice_areas=series_dict(m.series))
+    return out
 
 
-def _points(a: np.ndarray | None) -> list[list[float]] | None:
-    return None if a is None else (np.asarray(a, dtype=float).reshape(-1, 2) + 0.0).tolist()
+def _points(a: np.ndarray | None, d: int = 2) -> list[list[float]] | None:
+    return None if a is None else (np.asarray(a, dtype=float).reshape(-1, d) + 0.0).tolist()
 
 
 def validation_dict(v: Validation) -> dict[str, Any]:
     """The simulation validation, JSON-ready."""
     if not v.available:
         return {"available": False, "reason": v.reason}
+    if v.dimension != 2:
+        return _other_validation_dict(v)
     return {
         "available": True, "semantics": v.semantics, "policies": list(v.policies),
         "horizon_s": v.horizon, "simulated_points": v.n_points, "failed_points": v.n_failed,
@@ -129,12 +177,68 @@ def validation_dict(v: Validation) -> dict[str, Any]:
     }
 
 
+def _other_validation_dict(v: Validation) -> dict[str, Any]:
+    """One-axis and x-y-z validation, JSON-ready."""
+    d = v.dimension
+    out: dict[str, Any] = {
+        "available": True, "semantics": v.semantics, "policies": list(v.policies),
+        "horizon_s": v.horizon, "simulated_points": v.n_points, "failed_points": v.n_failed}
+    per_method = []
+    for m in v.per_method:
+        entry: dict[str, Any] = {
+            "method": m.method, "simulated_points": m.n_points, "failed_points": m.n_failed,
+            "lowest_tension_N": m.lowest_tension,
+            "lowest_at": None if m.lowest_at is None else list(m.lowest_at)}
+        if d == 1:
+            length = v.interval.length if v.interval is not None else None
+            entry.update(certified_length=m.certified_area,
+                         certified_over_simulated_length=(
+                             m.certified_area / length
+                             if m.certified_area is not None and length else None))
+        per_method.append(entry)
+    out["per_method"] = per_method
+    out["failed_set_points"] = _points(v.failed, d)
+    if d == 1 and v.interval is not None:
+        i = v.interval
+        out["simulated_safe_interval"] = {
+            "lower": i.lower, "upper": i.upper, "length": i.length,
+            "lower_never_fails": i.lower_never_fails, "upper_never_fails": i.upper_never_fails,
+            "start_fails": i.start_fails, "lower_cap": i.lower_cap, "upper_cap": i.upper_cap,
+            "lower_fail": i.lower_fail, "upper_fail": i.upper_fail,
+            "method": i.method, "assumption": i.assumption,
+            "assumption_violated": list(i.violations),
+            "failing_set_points_beyond": [float(x) for x in v.boundary_failures.reshape(-1)]}
+    if d == 3:
+        out["simulated_safe_boundaries"] = [
+            {"depth": b.depth, "area": b.area, "vertices": _points(b.vertices),
+             "rays_never_failing": b.never_fails, "method": b.method,
+             "assumption": b.assumption,
+             "failing_set_points_beyond": _points(b.failures_beyond)} for b in v.slices]
+    return out
+
+
+def _level_dict(lv: DisturbanceLevel) -> dict[str, Any]:
+    out = {"scale": lv.scale, "force": list(lv.force), "area": lv.region.area,
+           "status": lv.region.status.value, "file_level": lv.is_file_level}
+    dimension = lv.region.problem.motion.dimension
+    if dimension == 1:
+        out.update(intervals=_intervals(lv.region), length=lv.region.length,
+                   tension_lower_bound_along_axis=profile_dict(lv.profile))
+    elif dimension == 3:
+        out.update(slice_areas=series_dict(lv.series))
+    return out
+
+
 def certificate(facts: ReportFacts, prov: Provenance) -> dict[str, Any]:
     """The whole certificate of one report, JSON-ready."""
     problem, main = facts.problem, facts.main
     answers = {a.kind: answer_dict(a) for a in facts.answers}
     region = answers.pop("region")
-    return {
+    if facts.dimension == 3:
+        answers = {"chebyshev": {"kind": "chebyshev", "defined": False, "reason": NOT_IN_3D},
+                   "project": {"kind": "project", "defined": False, "reason": NOT_IN_3D},
+                   **answers}
+    doc = {
         "schema_version": SCHEMA_VERSION,
         "kind": KIND_CERTIFICATE,
         "generator": prov.generator,
@@ -155,12 +259,14 @@ def certificate(facts: ReportFacts, prov: Provenance) -> dict[str, Any]:
                            *({"method": name, "applicable": False, "reason": reason}
                              for name, reason in facts.inapplicable)],
                           key=lambda d: METHODS.index(d["method"])),
-        "disturbance_levels": [
-            {"scale": lv.scale, "force": list(lv.force), "area": lv.region.area,
-             "status": lv.region.status.value, "file_level": lv.is_file_level}
-            for lv in facts.levels],
+        "disturbance_levels": [_level_dict(lv) for lv in facts.levels],
         "validation": validation_dict(facts.validation),
     }
+    if facts.window is not None:
+        w = facts.window
+        doc["axis_window"] = {"axis": w.name, "lower": w.lower, "upper": w.upper,
+                              "unbounded_below": w.open_lower, "unbounded_above": w.open_upper}
+    return doc
 
 
 def dumps(document: dict[str, Any]) -> bytes:

@@ -2,6 +2,16 @@
 
 The Markdown, the HTML, ``certificate.json`` and the plots are all views of
 one :class:`ReportFacts`, so they cannot disagree.
+
+What is computed depends on the motion (``problem.motion.dimension``):
+
+- x-y motion (2): polygons per method, Chebyshev disc, largest box;
+- one-axis motion (1, kinds ``"x"``, ``"y"``, ``"z"``): intervals per method and
+  the certified tension lower bound along the axis (:class:`TensionProfile`),
+  over a finite *window* of the axis (:class:`AxisWindow`) that clips
+  unbounded intervals honestly;
+- x-y-z motion (3): slices at fixed depths (:class:`SliceSeries`) and the
+  largest 3-D box; Chebyshev disc and projection are not defined.
 """
 
 from __future__ import annotations
@@ -18,25 +28,67 @@ from certify.problem import METHODS, Problem
 from certify.queries import Answer, chebyshev, largest_box, margin, max_disturbance, max_eta
 from certify.queries.geometry import BoxAnswer, ChebyshevAnswer, RegionAnswer, region_summary
 from certify.queries.robustness import disturbance_direction
-from certify.region import CertifiedRegion, certified_region
+from certify.region import CertifiedRegion
+from certify.report.axis import AxisWindow, TensionProfile, axis_window, tension_profile
 from certify.report.validation import Validation, validate
+from certify.workspace import AnyRegion, certified_set
 
 #: Multiples of the file's disturbance scale overlaid in the disturbance plot.
 LEVEL_FACTORS: tuple[float, ...] = (0.0, 0.5, 1.0, 1.5)
-#: Scales overlaid when the file's disturbance bound is zero (force s·(1, 1, 0) N).
+#: Scales overlaid when the file's disturbance bound is zero (force s·f̂ N, f̂ ones on the
+#: moving axes).
 ZERO_FORCE_LEVELS: tuple[float, ...] = (0.0, 1.0, 2.0, 3.0)
+#: Slices listed for an x-y-z motion (:meth:`certify.volume.VolumeRegion.default_depths`),
+#: and the denser grid of depths the area curves and the envelope are drawn on.
+SHOWN_DEPTHS = 7
+DEPTH_GRID = 19
+#: "not defined" text of the queries an x-y-z motion has no answer for.
+NOT_IN_3D = "not defined for x-y-z motion"
+
+
+@dataclass(frozen=True, eq=False)
+class SliceSeries:
+    """Slices of an x-y-z certified set at increasing set-point depths."""
+
+    depths: np.ndarray
+    slices: tuple[CertifiedRegion, ...]
+
+    @property
+    def areas(self) -> np.ndarray:
+        """Area (m²) of each slice; NaN when a slice is unbounded."""
+        return np.array([np.nan if s.area is None else float(s.area) for s in self.slices])
+
+    def at(self, depth: float) -> CertifiedRegion:
+        """The slice at ``depth`` (one of :attr:`depths`)."""
+        return self.slices[int(np.argmin(np.abs(self.depths - depth)))]
+
+    @property
+    def smallest(self) -> float | None:
+        a = self.areas
+        return None if np.isnan(a).any() or not len(a) else float(a.min())
+
+    @property
+    def largest(self) -> float | None:
+        a = self.areas
+        return None if np.isnan(a).any() or not len(a) else float(a.max())
 
 
 @dataclass(frozen=True, eq=False)
 class MethodFacts:
-    """One bound method on this problem: its region, headline numbers and verdict."""
+    """One bound method on this problem: its region, headline numbers and verdict.
 
-    region: CertifiedRegion
+    ``chebyshev`` is None for x-y-z motion (not defined there); ``profile`` is
+    set for one-axis motion, ``series`` for x-y-z motion.
+    """
+
+    region: AnyRegion
     summary: RegionAnswer
-    chebyshev: ChebyshevAnswer
+    chebyshev: ChebyshevAnswer | None
     box: BoxAnswer
     metrics: tuple[Metric, ...]
     check: ProblemCheck
+    profile: TensionProfile | None = None
+    series: SliceSeries | None = None
 
     @property
     def name(self) -> str:
@@ -49,8 +101,10 @@ class DisturbanceLevel:
 
     scale: float
     force: tuple[float, float, float]
-    region: CertifiedRegion
+    region: AnyRegion
     is_file_level: bool
+    profile: TensionProfile | None = None
+    series: SliceSeries | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,6 +125,10 @@ class ReportFacts:
         The methods that do not (e.g. ``paper`` under non-ideal switching).
     levels : tuple of DisturbanceLevel
     validation : Validation
+    window : AxisWindow or None
+        One-axis motion only.
+    depths : tuple of float
+        x-y-z motion only: the depths of the slices listed (``main.summary.depths``).
     """
 
     problem: Problem
@@ -80,17 +138,55 @@ class ReportFacts:
     levels: tuple[DisturbanceLevel, ...]
     validation: Validation
     inapplicable: tuple[tuple[str, str], ...] = ()
+    window: AxisWindow | None = None
+    depths: tuple[float, ...] = ()
 
     @property
-    def region(self) -> CertifiedRegion:
+    def region(self) -> AnyRegion:
         return self.main.region
+
+    @property
+    def dimension(self) -> int:
+        return self.problem.motion.dimension
+
+
+# --------------------------------------------------------------------------- x-y-z
+
+
+def depth_grid(region: AnyRegion) -> tuple[tuple[float, ...], np.ndarray]:
+    """The listed depths (the region answer's) and the denser grid holding them and
+    the start depth, for the area curves and the envelope."""
+    shown = tuple(float(z) for z in region.default_depths(SHOWN_DEPTHS))
+    z0 = float(region.problem.motion.start[2])
+    dense = np.linspace(shown[0], shown[-1], DEPTH_GRID)
+    extra = [z0] if shown[0] <= z0 <= shown[-1] else []
+    merged = np.sort(np.concatenate([dense, shown, extra]))
+    keep = np.concatenate([[True], np.diff(merged) > 1e-9 * max(1.0, abs(merged[-1]))])
+    grid = merged[keep]
+    # Snap grid values to the listed depths so a listed slice is the grid's slice.
+    for z in (*shown, *extra):
+        grid[np.argmin(np.abs(grid - z))] = z
+    return shown, grid
+
+
+def slice_series(region: AnyRegion, depths: np.ndarray) -> SliceSeries:
+    return SliceSeries(np.asarray(depths, dtype=float),
+                       tuple(region.slice(float(z)) for z in depths))
+
+
+# --------------------------------------------------------------------------- all kinds
 
 
 def method_facts(problem: Problem, method: str) -> MethodFacts:
     """Region, Chebyshev disc, largest box, metrics and requirement verdicts of ``method``."""
-    region = certified_region(problem, method)
-    return MethodFacts(region, region_summary(region), chebyshev(region), largest_box(region),
-                       design_metrics(region), check_problem(problem.with_method(method), region))
+    region = certified_set(problem, method)
+    summary = region_summary(region)
+    cheb = None if problem.motion.dimension == 3 else chebyshev(region)
+    series = None
+    if problem.motion.dimension == 3:
+        series = slice_series(region, depth_grid(region)[1])
+    return MethodFacts(region, summary, cheb, largest_box(region), design_metrics(region),
+                       check_problem(problem.with_method(method), region), series=series)
 
 
 def disturbance_levels(problem: Problem) -> tuple[DisturbanceLevel, ...]:
@@ -102,18 +198,32 @@ def disturbance_levels(problem: Problem) -> tuple[DisturbanceLevel, ...]:
     for s in scales:
         force = tuple(float(v) for v in s * direction)
         varied = problem.with_force(force)  # type: ignore[arg-type]
-        levels.append(DisturbanceLevel(float(s), force, certified_region(varied),  # type: ignore[arg-type]
+        levels.append(DisturbanceLevel(float(s), force, certified_set(varied),  # type: ignore[arg-type]
                                        bool(np.isclose(s, own))))
     return tuple(levels)
 
 
-def report_answers(region: CertifiedRegion) -> tuple[Answer, ...]:
-    """Every query answer (task queries over the requirement region, when there is one)."""
-    out: list[Answer] = [region_summary(region), chebyshev(region), largest_box(region)]
+def report_answers(region: AnyRegion, known: MethodFacts | None = None) -> tuple[Answer, ...]:
+    """Every query answer (task queries over the requirement region, when there is one).
+
+    x-y-z motion has no Chebyshev answer (the report says it is not defined).
+    The region, Chebyshev and box answers of ``known`` (the same region's facts)
+    are reused rather than recomputed."""
+    reuse = known is not None and known.region is region
+    out: list[Answer] = [known.summary if reuse else region_summary(region)]  # type: ignore[union-attr]
+    if region.problem.motion.dimension != 3:
+        out.append(known.chebyshev if reuse else chebyshev(region))  # type: ignore[union-attr,arg-type]
+    out.append(known.box if reuse else largest_box(region))  # type: ignore[union-attr]
     task = region.problem.requirements.region
     if task is not None:
         out += [max_eta(region, task), max_disturbance(region, task), margin(region, task)]
     return tuple(out)
+
+
+def _with(m: MethodFacts, **changes: object) -> MethodFacts:
+    from dataclasses import replace
+
+    return replace(m, **changes)  # type: ignore[arg-type]
 
 
 def gather(problem: Problem, progress: Callable[[str], None] | None = None) -> ReportFacts:
@@ -139,10 +249,36 @@ def gather(problem: Problem, progress: Callable[[str], None] | None = None) -> R
             reason = str(exc).removeprefix(f"{problem.path}: ")
             inapplicable.append((name, reason))
     step("queries")
-    answers = report_answers(main.region)
+    answers = report_answers(main.region, main)
     step("disturbance levels")
     levels = disturbance_levels(problem)
+    window, depths = None, ()
+    dimension = problem.motion.dimension
+    if dimension == 1:
+        step("tension along the axis")
+        window = axis_window(problem, [*(m.region for m in methods),
+                                       *(lv.region for lv in levels)])
+        methods = [_with(m, profile=tension_profile(m.region, window)) for m in methods]
+        main = next(m for m in methods if m.name == problem.method)
+        levels = tuple(
+            DisturbanceLevel(lv.scale, lv.force, lv.region, lv.is_file_level,
+                             profile=tension_profile(lv.region, window)) for lv in levels)
+    elif dimension == 3:
+        step("depth slices")
+        _, grid = depth_grid(main.region)
+        depths = tuple(float(z) for z in main.summary.depths)  # type: ignore[attr-defined]
+        own = tuple(problem.disturbance.force)
+        levels = tuple(
+            DisturbanceLevel(lv.scale, lv.force, lv.region, lv.is_file_level,
+                             series=main.series if tuple(lv.force) == own
+                             else slice_series(lv.region, grid)) for lv in levels)
     step("simulation")
-    validation = validate(problem, [m.region for m in methods])
+    regions = [m.region for m in methods]
+    if dimension == 1:
+        validation = validate(problem, regions, window=window)
+    elif dimension == 3:
+        validation = validate(problem, regions, depths=depths)
+    else:
+        validation = validate(problem, regions)
     return ReportFacts(problem, main, answers, tuple(methods), levels, validation,
-                       tuple(inapplicable))
+                       tuple(inapplicable), window, depths)

@@ -1,5 +1,9 @@
 """The report's figures, as PNG and SVG bytes (matplotlib, Agg, no display).
 
+This module draws the figures of an x-y report; one-axis and x-y-z reports
+have theirs in :mod:`~certify.report.plots_axis` and
+:mod:`~certify.report.plots_volume` (:func:`figure_makers` chooses).  For x-y:
+
 - ``region``: the certified region with the start, the requirement region, the
   Chebyshev disc and the largest box;
 - ``disturbance``: the region at several disturbance bounds overlaid (as in
@@ -46,7 +50,8 @@ METHOD_STYLES: dict[str, dict[str, Any]] = {
     "tight": {"color": "#ff7f0e", "linestyle": "--"},
     "phase": {"color": "#2ca02c", "linestyle": "-."},
 }
-#: Every figure name, in report order (``validation`` only when simulation ran).
+#: Every figure name of an x-y report, in report order (``validation`` only when
+#: simulation ran); one-axis and x-y-z reports: :func:`figure_makers`.
 FIGURES = ("region", "methods", "disturbance", "validation")
 
 
@@ -230,13 +235,28 @@ def render(fig: Figure) -> dict[str, bytes]:
     return out
 
 
+def figure_makers(facts: ReportFacts) -> dict[str, Any]:
+    """The figure functions of ``facts``' motion, by name, in report order."""
+    if facts.dimension == 1:
+        from certify.report import plots_axis as kind
+    elif facts.dimension == 3:
+        from certify.report import plots_volume as kind  # type: ignore[no-redef]
+    else:
+        makers = {"region": region_figure, "methods": methods_figure,
+                  "disturbance": disturbance_figure}
+        if facts.validation.available:
+            makers["validation"] = validation_figure
+        return makers
+    makers = dict(kind.MAKERS)
+    if facts.validation.available:
+        makers["validation"] = kind.validation_figure
+    return makers
+
+
 def figures(facts: ReportFacts) -> dict[str, dict[str, bytes]]:
     """Every figure of the report: ``{name: {"png": bytes, "svg": bytes}}``."""
     import matplotlib
 
-    makers = {"region": region_figure, "methods": methods_figure,
-              "disturbance": disturbance_figure}
-    if facts.validation.available:
-        makers["validation"] = validation_figure
+    makers = figure_makers(facts)
     with matplotlib.rc_context(RC):
         return {name: render(make(facts)) for name, make in makers.items()}

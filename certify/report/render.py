@@ -125,6 +125,13 @@ def _region_sentence(facts: ReportFacts) -> str:
             f"{number(region.area)} m²; their union is {shape}.")
 
 
+def _validation_bounds(facts: ReportFacts) -> str:
+    """When a simulated set-point fails: its tension limits, as words."""
+    limits = facts.problem.tension_limits
+    return f"below {number(limits.minimum)} N" + (
+        "" if limits.maximum is None else f" or above {number(limits.maximum)} N")
+
+
 def _validation(facts: ReportFacts) -> dict[str, Any]:
     v = facts.validation
     if not v.available:
@@ -137,9 +144,7 @@ def _validation(facts: ReportFacts) -> dict[str, Any]:
                      ratio))
     outcome = ("none failed" if v.n_failed == 0
                else f"{v.n_failed} FAILED: the certificate is contradicted there")
-    limits = facts.problem.tension_limits
-    bounds = f"below {number(limits.minimum)} N" + (
-        "" if limits.maximum is None else f" or above {number(limits.maximum)} N")
+    bounds = _validation_bounds(facts)
     sentence = (f"{v.n_points} set-points certified by the bound methods (a grid over each "
                 f"region and points just inside every edge) were simulated in closed loop "
                 f"({facts.problem.switching.describe()}; horizon "
@@ -159,6 +164,78 @@ def _levels(facts: ReportFacts) -> list[tuple[Any, ...]]:
             for lv in facts.levels]
 
 
+def table(header: list[str], rows: list[tuple[Any, ...]], title: str = "",
+          note: str = "") -> dict[str, Any]:
+    """A table of the template's ``region_tables`` / ``validation.tables``."""
+    return {"title": title, "note": note, "header": header, "rows": rows}
+
+
+def figure(name: str, caption: str) -> dict[str, str]:
+    return {"name": name, "caption": caption}
+
+
+def plane_context(facts: ReportFacts) -> dict[str, Any]:
+    """The sections that depend on the motion, for x-y motion."""
+    problem = facts.problem
+    methods_header, methods = _method_rows(facts)
+    cheb, box = facts.main.chebyshev, facts.main.box
+    caption = ["Certified region (filled), start (dot)"]
+    if problem.requirements.region is not None:
+        caption.append("requirement region (dotted)")
+    if cheb is not None and cheb.radius is not None:
+        caption.append(f"Chebyshev disc (radius {number(cheb.radius, 4)} m)")
+    if box.area is not None:
+        caption.append(f"largest box (area {number(box.area, 4)} m²)")
+    validation = _validation(facts)
+    if validation["available"]:
+        validation.update(
+            header=["method", "certified set-points simulated", "failed", "lowest tension (N)",
+                    "at (x, y) (m)", "certified area (m²)", "certified / simulated-safe area"],
+            tables=[], paragraphs=[("Simulated-safe boundary: ", validation["boundary"]),
+                                   ("Policies: ", validation["policies"])])
+    figures = {
+        "region": [figure("region", ", ".join(caption) + ".")],
+        "methods": [figure("methods", "Certified regions of every bound method.")],
+        "disturbance": [figure("disturbance", "Certified region at several disturbance bounds.")],
+        "validation": [figure("validation", "Certified regions, simulated-safe boundary and "
+                                            "simulated set-points.")],
+    }
+    return {
+        "region_sentence": _region_sentence(facts), "region_notes": [],
+        "region_tables": [table(["quadrant", "status", "area (m²)", "vertices (x, y) (m)"],
+                                _piece_rows(facts))],
+        "methods_header": methods_header, "methods": methods, "methods_notes": [],
+        "levels_header": ["disturbance bound |d_x|, |d_y| (N)", "certified area (m²)",
+                          "status", "file's bound"],
+        "levels": _levels(facts), "validation": validation, "figures": figures,
+    }
+
+
+def kind_context(facts: ReportFacts) -> dict[str, Any]:
+    """The motion-dependent sections: x-y here, one-axis and x-y-z in their modules."""
+    if facts.dimension == 1:
+        from certify.report.context_axis import axis_context
+
+        return axis_context(facts)
+    if facts.dimension == 3:
+        from certify.report.context_volume import volume_context
+
+        return volume_context(facts)
+    return plane_context(facts)
+
+
+def parameters(facts: ReportFacts) -> list[tuple[Any, ...]]:
+    """The problem's parameters; motions with z also list their depth range."""
+    rows = _parameters(facts)
+    motion = facts.problem.motion
+    if 2 in motion.axes:
+        lo, hi = motion.depth_range
+        shown = f"[{number(lo)}, {number(hi)}]" if hi < float("inf") else f"[{number(lo)}, ∞)"
+        at = next(i for i, row in enumerate(rows) if row[0] == "motion.start") + 1
+        rows.insert(at, ("motion.depth_range", shown, "m"))
+    return rows
+
+
 def context(facts: ReportFacts, prov: Provenance) -> dict[str, Any]:
     """Everything the template refers to, as plain values and rows."""
     from certify.report.certificate import solver_settings
@@ -176,25 +253,14 @@ def context(facts: ReportFacts, prov: Provenance) -> dict[str, Any]:
         if isinstance(value, Mapping):
             value = ", ".join(f"{k} = {text(v)}" for k, v in value.items())
         solver_rows.append((key, value))
-    methods_header, methods = _method_rows(facts)
-    cheb, box = facts.main.chebyshev, facts.main.box
-    caption = ["Certified region (filled), start (dot)"]
-    if problem.requirements.region is not None:
-        caption.append("requirement region (dotted)")
-    if cheb.radius is not None:
-        caption.append(f"Chebyshev disc (radius {number(cheb.radius, 4)} m)")
-    if box.area is not None:
-        caption.append(f"largest box (area {number(box.area, 4)} m²)")
     return {
         "title": f"Certification report: {problem.name}",
         "verdict": verdict, "verdict_sentence": _VERDICT_SENTENCE[verdict],
         "method": facts.main.name, "provenance": provenance,
         "assumptions": list(facts.main.region.assumptions), "solver": solver_rows,
-        "parameters": _parameters(facts), "region_sentence": _region_sentence(facts),
-        "pieces": _piece_rows(facts), "region_caption": ", ".join(caption) + ".",
+        "parameters": parameters(facts),
         "answers": _answer_rows(facts), "requirements": _requirement_rows(facts),
-        "methods_header": methods_header, "methods": methods, "levels": _levels(facts),
-        "validation": _validation(facts),
+        **kind_context(facts),
     }
 
 

@@ -20,8 +20,21 @@ REPORT_TEMPLATE = """\
 {{ d.table(["parameter", "value", "unit"], parameters) }}
 {{ d.h(2, "Certified region") }}
 {{ d.p(region_sentence) }}
-{{ d.table(["quadrant", "status", "area (m²)", "vertices (x, y) (m)"], pieces) }}
-{{ d.figure("region", region_caption) }}
+{% for note in region_notes %}
+{{ d.p(note) }}
+{% endfor %}
+{% for t in region_tables %}
+{% if t.title %}
+{{ d.h(3, t.title) }}
+{% endif %}
+{% if t.note %}
+{{ d.p(t.note) }}
+{% endif %}
+{{ d.table(t.header, t.rows) }}
+{% endfor %}
+{% for f in figures.region %}
+{{ d.figure(f.name, f.caption) }}
+{% endfor %}
 {{ d.h(2, "Query answers") }}
 {{ d.table(["query", "status", "answer", "how it was computed"], answers) }}
 {{ d.h(2, "Requirements") }}
@@ -34,23 +47,33 @@ REPORT_TEMPLATE = """\
 {{ d.h(2, "Bound methods compared") }}
 {{ d.p("Every bound method on this problem; the report's method is ", d.code(method),
          ". Task values are over the requirement region.") }}
+{% for note in methods_notes %}
+{{ d.p(note) }}
+{% endfor %}
 {{ d.table(methods_header, methods) }}
-{{ d.figure("methods", "Certified regions of every bound method.") }}
+{% for f in figures.methods %}
+{{ d.figure(f.name, f.caption) }}
+{% endfor %}
 {{ d.h(2, "Disturbance levels") }}
 {{ d.p("The certified region (", d.code(method), " method) with the disturbance bound ",
          "scaled; the file's own bound is marked.") }}
-{{ d.table(["disturbance bound |d_x|, |d_y| (N)", "certified area (m²)", "status",
-            "file's bound"], levels) }}
-{{ d.figure("disturbance", "Certified region at several disturbance bounds.") }}
+{{ d.table(levels_header, levels) }}
+{% for f in figures.disturbance %}
+{{ d.figure(f.name, f.caption) }}
+{% endfor %}
 {{ d.h(2, "Validation by simulation") }}
 {% if validation.available %}
 {{ d.p(validation.sentence) }}
-{{ d.table(["method", "certified set-points simulated", "failed", "lowest tension (N)",
-            "at (x, y) (m)", "certified area (m²)", "certified / simulated-safe area"],
-           validation.rows) }}
-{{ d.p("Simulated-safe boundary: ", validation.boundary) }}
-{{ d.p("Policies: ", validation.policies) }}
-{{ d.figure("validation", "Certified regions, simulated-safe boundary and simulated set-points.") }}
+{{ d.table(validation.header, validation.rows) }}
+{% for t in validation.tables %}
+{{ d.table(t.header, t.rows) }}
+{% endfor %}
+{% for para in validation.paragraphs %}
+{{ d.p(*para) }}
+{% endfor %}
+{% for f in figures.validation %}
+{{ d.figure(f.name, f.caption) }}
+{% endfor %}
 {% else %}
 {{ d.p("validation: not available (", validation.reason, ")") }}
 {% endif %}

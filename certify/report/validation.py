@@ -1,19 +1,29 @@
 """Validation by simulation: try to break the certificate.
 
-Set-points are sampled inside each method's certified region (a grid, and
-points on every edge of every piece, pulled 1e-6 of the way toward the piece's
-centre so they are strictly inside) and simulated in closed loop under
-adversarial disturbance policies (:func:`certify.simulate.simulate`, under the
-problem's own switching semantics, the ones its bounds cover).  A certified
-set-point at which some cable's tension leaves the problem's tension limits
-(below ``certify.min_tension``, default 0 N, or above ``certify.max_tension``)
-is a counterexample; there should be none.  The simulated-safe boundary
-(:func:`certify.simulate.simulated_safe_boundary`) shows how much of what
-simulation finds safe the certificate covers.
+Set-points are sampled inside each method's certified set and simulated in
+closed loop under adversarial disturbance policies
+(:func:`certify.simulate.simulate`, under the problem's own switching
+semantics, the ones its bounds cover).  A certified set-point at which some
+cable's tension leaves the problem's tension limits (below
+``certify.min_tension``, default 0 N, or above ``certify.max_tension``) is a
+counterexample; there should be none.  The simulated-safe set shows how much of
+what simulation finds safe the certificate covers.  Per motion:
+
+- x-y: a grid over each region and points on every edge of every piece, pulled
+  1e-6 of the way toward the piece's centre so they are strictly inside; the
+  simulated-safe boundary (:func:`certify.simulate.simulated_safe_boundary`);
+- one axis (x, y or z): points spread over each certified interval within the
+  report's window (an unbounded interval is sampled up to the window's edge
+  only), ends pulled 1e-6 of the length inside; the simulated-safe interval
+  (:func:`certify.simulate.simulated_safe_interval`);
+- x-y-z: the x-y sampling of each slice at the listed depths; the
+  simulated-safe boundary of the slices at the shallowest, the start and the
+  deepest listed depth.
 
 Simulation can only find failures; its "safe" is not a proof.  When
-:mod:`certify.simulate` is missing, or does not offer the interface used here,
-the validation is reported as not available rather than guessed.
+:mod:`certify.simulate` is missing, or does not offer the interface used here
+(for this motion), the validation is reported as not available rather than
+guessed.
 """
 
 from __future__ import annotations
@@ -21,11 +31,13 @@ from __future__ import annotations
 import importlib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from certify.problem import Problem
 from certify.region import CertifiedRegion
+from certify.report.axis import AxisWindow, axis_window
 
 #: Grid points per axis over each region's bounding box.
 GRID = 13
@@ -35,6 +47,14 @@ EDGE_POINTS = 6
 PULL_IN = 1e-6
 #: Rays of the simulated-safe boundary.
 N_RAYS = 48
+#: One-axis motion: set-points per certified interval.
+LINE_POINTS = 41
+#: x-y-z motion: grid and edge points per slice, and rays per simulated-safe boundary.
+VOLUME_GRID = 7
+VOLUME_EDGE_POINTS = 3
+VOLUME_RAYS = 32
+#: x-y-z motion: bracket width (m) at which each ray's bisection stops.
+VOLUME_TOLERANCE = 1e-3
 
 
 @dataclass(frozen=True)
@@ -50,18 +70,62 @@ class MethodValidation:
         Of those, how many some cable's tension left the tension limits at.
     lowest_tension : float or None
         The smallest tension seen over them (N).
-    lowest_at : tuple of 2 floats or None
-        The set-point where it was seen.
-    certified_area : float
-        The method's certified area (m²).
+    lowest_at : tuple of floats or None
+        The set-point where it was seen (one coordinate per moving axis).
+    certified_area : float or None
+        The method's certified area (m²); for a one-axis motion its length (m),
+        None when unbounded; None for x-y-z motion (slices have areas).
     """
 
     method: str
     n_points: int
     n_failed: int
     lowest_tension: float | None
-    lowest_at: tuple[float, float] | None
-    certified_area: float
+    lowest_at: tuple[float, ...] | None
+    certified_area: float | None
+
+
+@dataclass(frozen=True)
+class SimulatedInterval:
+    """The simulated-safe interval of a one-axis motion
+    (:class:`certify.simulate.SafeInterval`, the fields a report states).
+
+    A side that ``never_fails`` was still safe at its search cap: its end is a
+    floor of the simulated-safe set, not a boundary.
+    """
+
+    lower: float
+    upper: float
+    lower_never_fails: bool
+    upper_never_fails: bool
+    start_fails: bool
+    lower_cap: float
+    upper_cap: float
+    lower_fail: float
+    upper_fail: float
+    method: str
+    assumption: str
+    violations: tuple[bool, bool]
+
+    @property
+    def length(self) -> float | None:
+        """upper − lower (m); None when a side never failed (the length is only a floor)."""
+        if self.lower_never_fails or self.upper_never_fails:
+            return None
+        return self.upper - self.lower
+
+
+@dataclass(frozen=True, eq=False)
+class SliceBoundary:
+    """The simulated-safe boundary of one x-y-z slice (set-point depth ``depth``)."""
+
+    depth: float
+    vertices: np.ndarray
+    area: float
+    never_fails: int
+    failures_beyond: np.ndarray
+    method: str
+    assumption: str
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,6 +148,16 @@ class Validation:
     simulated_area: float | None = None
     boundary_method: str = ""
     boundary_assumption: str = ""
+    dimension: int = 2
+    tensions: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    interval: SimulatedInterval | None = None
+    slices: tuple[SliceBoundary, ...] = ()
+
+    def samples_of(self, index: int) -> tuple[np.ndarray, np.ndarray]:
+        """The set-points simulated for ``per_method[index]`` and their minimum tensions."""
+        first = sum(m.n_points for m in self.per_method[:index])
+        n = self.per_method[index].n_points
+        return self.samples[first:first + n], self.tensions[first:first + n]
 
     @property
     def n_failed(self) -> int:
@@ -121,11 +195,50 @@ def sample_points(region: CertifiedRegion, grid: int = GRID,
     return pts[region.contains_points(pts)]
 
 
-def validate(problem: Problem, regions: Sequence[CertifiedRegion],
-             n_rays: int = N_RAYS) -> Validation:
-    """Simulate set-points certified by each of ``regions`` (one per method) and the
-    simulated-safe boundary of ``problem``.
+def line_sample_points(region: Any, window: AxisWindow,
+                       points: int = LINE_POINTS) -> np.ndarray:
+    """Set-points (n, 1) spread over each certified interval of a one-axis ``region``
+    within ``window``, ends pulled :data:`PULL_IN` of the length inside (deterministic)."""
+    t = PULL_IN + (1.0 - 2.0 * PULL_IN) * np.linspace(0.0, 1.0, points)
+    out = []
+    for lo, hi in region.intervals:
+        a, b = window.clip(lo, hi)
+        if b > a:
+            out.append(a + (b - a) * t)
+    pts = np.concatenate([*out, np.zeros(0)])
+    return pts[region.contains_points(pts)].reshape(-1, 1)
 
+
+def volume_sample_points(region: Any, depths: Sequence[float]) -> np.ndarray:
+    """Set-points (n, 3): the x-y sampling of the slice of ``region`` at each depth."""
+    out = [np.zeros((0, 3))]
+    for z in depths:
+        xy = sample_points(region.slice(float(z)), VOLUME_GRID, VOLUME_EDGE_POINTS)
+        out.append(np.column_stack([xy, np.full(len(xy), float(z))]))
+    return np.vstack(out)
+
+
+def boundary_depths(problem: Problem, depths: Sequence[float]) -> tuple[float, ...]:
+    """The slices whose simulated-safe boundary is searched: the shallowest and the
+    deepest of ``depths`` and the start depth between them."""
+    z0 = float(problem.motion.start[2])
+    chosen = [float(depths[0])]
+    if depths[0] < z0 < depths[-1]:
+        chosen.append(z0)
+    if depths[-1] > depths[0]:
+        chosen.append(float(depths[-1]))
+    return tuple(chosen)
+
+
+def validate(problem: Problem, regions: Sequence[Any], n_rays: int = N_RAYS, *,
+             window: AxisWindow | None = None,
+             depths: Sequence[float] | None = None) -> Validation:
+    """Simulate set-points certified by each of ``regions`` (one per method) and the
+    simulated-safe set of ``problem``.
+
+    ``window`` (one-axis motion) is where intervals are sampled (default
+    :func:`certify.report.axis.axis_window` of ``regions``); ``depths`` (x-y-z
+    motion) the slices sampled (default the first region's default depths).
     Returns a :class:`Validation` that is not ``available`` when
     :mod:`certify.simulate` cannot be imported or its interface differs.
     """
@@ -133,10 +246,20 @@ def validate(problem: Problem, regions: Sequence[CertifiedRegion],
         sim = importlib.import_module("certify.simulate")
     except ImportError as exc:
         return unavailable(f"certify.simulate cannot be imported ({exc})")
+    dimension = problem.motion.dimension
     try:
+        if dimension == 1:
+            return _run_line(sim, problem, regions,
+                             window or axis_window(problem, regions))
+        if dimension == 3:
+            chosen = regions[0].default_depths() if depths is None else depths
+            return _run_volume(sim, problem, regions, [float(z) for z in chosen])
         return _run(sim, problem, regions, n_rays)
     except (AttributeError, TypeError, ValueError, KeyError, IndexError) as exc:
         return unavailable("certify.simulate does not offer the interface this report uses "
+                           f"for {problem.motion.kind!r} motion ({type(exc).__name__}: {exc})"
+                           if dimension != 2 else
+                           "certify.simulate does not offer the interface this report uses "
                            f"({type(exc).__name__}: {exc})")
 
 
@@ -175,7 +298,7 @@ def _run(sim: object, problem: Problem, regions: Sequence[CertifiedRegion],
         failed.append(pts[~safe])
         per_method.append(MethodValidation(
             region.method.name, n, int(np.count_nonzero(~safe)), float(tension[worst]),
-            (float(pts[worst, 0]), float(pts[worst, 1])), float(region.area or 0.0)))
+            tuple(float(v) for v in pts[worst]), float(region.area or 0.0)))
     boundary = sim.simulated_safe_boundary(problem, n_rays=n_rays, **kw)  # type: ignore[attr-defined]
     vertices = np.asarray(boundary.vertices, dtype=float).reshape(-1, 2)
     fail_side = boundary.fail_side
@@ -184,7 +307,7 @@ def _run(sim: object, problem: Problem, regions: Sequence[CertifiedRegion],
     horizon = float(result.horizon) if result is not None else float(boundary.safe_side.horizon)
     return Validation(
         available=True, semantics=problem.switching.kind, policies=policies,
-        horizon=horizon,
+        horizon=horizon, tensions=_tensions(result, len(allpts)),
         per_method=tuple(per_method), samples=allpts,
         failed=np.vstack([*failed, np.zeros((0, 2))]), boundary=vertices,
         boundary_failures=beyond.reshape(-1, 2), simulated_area=float(boundary.area),
@@ -192,3 +315,99 @@ def _run(sim: object, problem: Problem, regions: Sequence[CertifiedRegion],
             "" if maximum is None else "; the search stops at the minimum tension only, "
             "the maximum is not part of it"),
         boundary_assumption=str(getattr(boundary, "star_shaped_assumption", "")))
+
+
+def _tensions(result: Any, n: int) -> np.ndarray:
+    return np.zeros(0) if result is None else np.asarray(result.min_tension[:n], dtype=float)
+
+
+def _simulate_samples(sim: Any, problem: Problem, regions: Sequence[Any],
+                      samples: list[np.ndarray], measures: Sequence[float | None],
+                      kw: dict[str, object]) -> tuple[Any, list[MethodValidation], np.ndarray]:
+    """Simulate every method's samples at once; per-method counts and the failures."""
+    d = problem.motion.dimension
+    maximum = problem.tension_limits.maximum
+    allpts = np.vstack([*samples, np.zeros((0, d))])
+    result = sim.simulate(problem, allpts, **kw) if len(allpts) else None
+    per_method, failed = [], [np.zeros((0, d))]
+    offset = 0
+    for region, pts, measure in zip(regions, samples, measures, strict=True):
+        n = len(pts)
+        if n == 0 or result is None:
+            per_method.append(MethodValidation(region.method.name, 0, 0, None, None, measure))
+            continue
+        tension = np.asarray(result.min_tension[offset:offset + n], dtype=float)
+        safe = np.asarray(result.safe[offset:offset + n], dtype=bool)
+        if maximum is not None:
+            safe &= np.asarray(result.max_tension[offset:offset + n], dtype=float) <= maximum
+        offset += n
+        worst = int(np.argmin(tension))
+        failed.append(pts[~safe])
+        per_method.append(MethodValidation(
+            region.method.name, n, int(np.count_nonzero(~safe)), float(tension[worst]),
+            tuple(float(v) for v in pts[worst]), measure))
+    return result, per_method, np.vstack(failed)
+
+
+def _maximum_note(problem: Problem) -> str:
+    return ("" if problem.tension_limits.maximum is None else
+            "; the search stops at the minimum tension only, the maximum is not part of it")
+
+
+def _run_line(sim: Any, problem: Problem, regions: Sequence[Any],
+              window: AxisWindow) -> Validation:
+    kw = semantics_of(problem)
+    samples = [line_sample_points(r, window) for r in regions]
+    result, per_method, failed = _simulate_samples(
+        sim, problem, regions, samples, [r.length for r in regions], kw)
+    found = sim.simulated_safe_interval(problem, **kw)
+    beyond = np.asarray(found.fail_side.set_points, dtype=float).reshape(-1, 1)[
+        ~np.asarray(found.fail_side.safe, dtype=bool)]
+    interval = SimulatedInterval(
+        lower=float(found.lower), upper=float(found.upper),
+        lower_never_fails=bool(found.lower_never_fails),
+        upper_never_fails=bool(found.upper_never_fails), start_fails=bool(found.start_fails),
+        lower_cap=float(found.lower_cap), upper_cap=float(found.upper_cap),
+        lower_fail=float(found.lower_fail), upper_fail=float(found.upper_fail),
+        method=str(found.method) + _maximum_note(problem),
+        assumption=str(found.interval_assumption),
+        violations=tuple(bool(v) for v in found.interval_violations))  # type: ignore[arg-type]
+    allpts = np.vstack([*samples, np.zeros((0, 1))])
+    source = result if result is not None else found.safe_side
+    return Validation(
+        available=True, semantics=problem.switching.kind, policies=tuple(source.policies),
+        horizon=float(source.horizon), per_method=tuple(per_method), samples=allpts,
+        failed=failed, boundary=None, boundary_failures=beyond.reshape(-1, 1),
+        simulated_area=interval.length, boundary_method=interval.method,
+        boundary_assumption=interval.assumption, dimension=1,
+        tensions=_tensions(result, len(allpts)), interval=interval)
+
+
+def _run_volume(sim: Any, problem: Problem, regions: Sequence[Any],
+                depths: Sequence[float]) -> Validation:
+    kw = semantics_of(problem)
+    samples = [volume_sample_points(r, depths) for r in regions]
+    result, per_method, failed = _simulate_samples(
+        sim, problem, regions, samples, [None] * len(regions), kw)
+    slices = []
+    source = result
+    for z in boundary_depths(problem, depths):
+        found = sim.simulated_safe_boundary(problem, n_rays=VOLUME_RAYS, depth=z,
+                                            tolerance=VOLUME_TOLERANCE, **kw)
+        source = source or found.safe_side
+        fail_side = found.fail_side
+        pts = np.asarray(fail_side.set_points, dtype=float)
+        beyond = pts[~np.asarray(fail_side.safe, dtype=bool)].reshape(-1, pts.shape[-1])
+        slices.append(SliceBoundary(
+            depth=z, vertices=np.asarray(found.vertices, dtype=float).reshape(-1, 2),
+            area=float(found.area), never_fails=int(np.count_nonzero(found.never_fails)),
+            failures_beyond=beyond[:, :2], method=str(found.method) + _maximum_note(problem),
+            assumption=str(getattr(found, "star_shaped_assumption", ""))))
+    allpts = np.vstack([*samples, np.zeros((0, 3))])
+    return Validation(
+        available=True, semantics=problem.switching.kind, policies=tuple(source.policies),
+        horizon=float(source.horizon), per_method=tuple(per_method), samples=allpts,
+        failed=failed, boundary=None, simulated_area=None,
+        boundary_method=slices[0].method if slices else "",
+        boundary_assumption=slices[0].assumption if slices else "", dimension=3,
+        tensions=_tensions(result, len(allpts)), slices=tuple(slices))
