@@ -13,11 +13,17 @@ import numpy as np
 
 from certify.baseline import result_word
 from certify.metrics import METRIC_NAMES
-from certify.problem import METHODS
 from certify.report.axis import interval_text, intervals_text
 from certify.report.facts import MethodFacts, ReportFacts
 from certify.report.markup import number
-from certify.report.render import _answer_rows, _metric_text, _validation_bounds, figure, table
+from certify.report.render import (
+    _answer_rows,
+    _metric_text,
+    _validation_bounds,
+    figure,
+    finish_method_rows,
+    table,
+)
 from certify.status import Status
 
 #: Relative slack when comparing a simulated tension with a certified lower bound.
@@ -151,11 +157,7 @@ def _method_rows(facts: ReportFacts) -> tuple[list[str], list[tuple[Any, ...]]]:
                      intervals_text(m.region.intervals), length_cell(m.region), ratio,
                      *(_metric_text(metrics[n]) for n in METRIC_NAMES[1:]),
                      result_word(m.check.status).upper()))
-    for name, reason in facts.inapplicable:
-        rows.append((name, f"not applicable: {reason}", *("-" * (len(header) - 2))))
-    order = {name: i for i, name in enumerate(METHODS)}
-    rows.sort(key=lambda row: order.get(str(row[0]).split()[0], len(order)))
-    return header, rows
+    return finish_method_rows(header, rows, facts)
 
 
 def _level_header(facts: ReportFacts) -> tuple[str, list[int]]:

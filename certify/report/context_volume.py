@@ -14,7 +14,6 @@ import numpy as np
 
 from certify.baseline import result_word
 from certify.metrics import METRIC_NAMES
-from certify.problem import METHODS
 from certify.region import CertifiedRegion
 from certify.report.facts import NOT_IN_3D, MethodFacts, ReportFacts
 from certify.report.markup import number
@@ -24,6 +23,7 @@ from certify.report.render import (
     _point,
     _validation_bounds,
     figure,
+    finish_method_rows,
     table,
 )
 from certify.report.validation import VOLUME_EDGE_POINTS, VOLUME_GRID
@@ -147,11 +147,7 @@ def _method_rows(facts: ReportFacts) -> tuple[list[str], list[tuple[Any, ...]]]:
                      large, _box_volume(m),
                      *(_metric_text(metrics[n]) for n in METRIC_NAMES[1:]),
                      result_word(m.check.status).upper()))
-    for name, reason in facts.inapplicable:
-        rows.append((name, f"not applicable: {reason}", *("-" * (len(header) - 2))))
-    order = {name: i for i, name in enumerate(METHODS)}
-    rows.sort(key=lambda row: order.get(str(row[0]).split()[0], len(order)))
-    return header, rows
+    return finish_method_rows(header, rows, facts)
 
 
 def _levels(facts: ReportFacts) -> tuple[list[str], list[tuple[Any, ...]]]:

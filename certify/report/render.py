@@ -80,6 +80,16 @@ def _metric_text(m: Any) -> Any:
     return m.value if m.value is not None else m.status.replace("_", " ")
 
 
+def finish_method_rows(header: list[str], rows: list[tuple[Any, ...]],
+                       facts: ReportFacts) -> tuple[list[str], list[tuple[Any, ...]]]:
+    """Add the methods that do not apply, and order the rows as METHODS."""
+    for name, reason in facts.inapplicable:
+        rows.append((name, f"not applicable: {reason}", *("-" * (len(header) - 2))))
+    order = {name: i for i, name in enumerate(METHODS)}
+    rows.sort(key=lambda row: order.get(str(row[0]).split()[0], len(order)))
+    return header, rows
+
+
 def _method_rows(facts: ReportFacts) -> tuple[list[str], list[tuple[Any, ...]]]:
     header = ["method", "area (m²)", "area / report method's", "Chebyshev radius (m)",
               "largest box area (m²)", "max disturbance scale", "max reaching rate (m/s²)",
@@ -94,11 +104,7 @@ def _method_rows(facts: ReportFacts) -> tuple[list[str], list[tuple[Any, ...]]]:
                      m.chebyshev.radius, m.box.area,
                      *(_metric_text(metrics[n]) for n in METRIC_NAMES[1:]),
                      result_word(m.check.status).upper()))
-    for name, reason in facts.inapplicable:
-        rows.append((name, f"not applicable: {reason}", *("-" * (len(header) - 2))))
-    order = {name: i for i, name in enumerate(METHODS)}
-    rows.sort(key=lambda row: order.get(str(row[0]).split()[0], len(order)))
-    return header, rows
+    return finish_method_rows(header, rows, facts)
 
 
 def _piece_rows(facts: ReportFacts) -> list[tuple[Any, ...]]:

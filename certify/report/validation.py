@@ -279,26 +279,9 @@ def _run(sim: object, problem: Problem, regions: Sequence[CertifiedRegion],
     kw = semantics_of(problem)
     maximum = problem.tension_limits.maximum
     samples = [sample_points(r) for r in regions]
+    result, per_method, failed_points = _simulate_samples(
+        sim, problem, regions, samples, [float(r.area or 0.0) for r in regions], kw)
     allpts = np.vstack([*samples, np.zeros((0, 2))])
-    result = sim.simulate(problem, allpts, **kw) if len(allpts) else None  # type: ignore[attr-defined]
-    per_method, failed = [], []
-    offset = 0
-    for region, pts in zip(regions, samples, strict=True):
-        n = len(pts)
-        if n == 0 or result is None:
-            per_method.append(MethodValidation(region.method.name, 0, 0, None, None,
-                                               float(region.area or 0.0)))
-            continue
-        tension = np.asarray(result.min_tension[offset:offset + n], dtype=float)
-        safe = np.asarray(result.safe[offset:offset + n], dtype=bool)
-        if maximum is not None:
-            safe &= np.asarray(result.max_tension[offset:offset + n], dtype=float) <= maximum
-        offset += n
-        worst = int(np.argmin(tension))
-        failed.append(pts[~safe])
-        per_method.append(MethodValidation(
-            region.method.name, n, int(np.count_nonzero(~safe)), float(tension[worst]),
-            tuple(float(v) for v in pts[worst]), float(region.area or 0.0)))
     boundary = sim.simulated_safe_boundary(problem, n_rays=n_rays, **kw)  # type: ignore[attr-defined]
     vertices = np.asarray(boundary.vertices, dtype=float).reshape(-1, 2)
     fail_side = boundary.fail_side
@@ -309,7 +292,7 @@ def _run(sim: object, problem: Problem, regions: Sequence[CertifiedRegion],
         available=True, semantics=problem.switching.kind, policies=policies,
         horizon=horizon, tensions=_tensions(result, len(allpts)),
         per_method=tuple(per_method), samples=allpts,
-        failed=np.vstack([*failed, np.zeros((0, 2))]), boundary=vertices,
+        failed=failed_points.reshape(-1, 2), boundary=vertices,
         boundary_failures=beyond.reshape(-1, 2), simulated_area=float(boundary.area),
         boundary_method=str(boundary.method) + (
             "" if maximum is None else "; the search stops at the minimum tension only, "
