@@ -858,10 +858,16 @@ def test_too_long_sample_time_is_refused(write_toml):
     from certify.region import certified_region
 
     doc = edit(table1(), "certify", {"method": "tight", "switching": "sampled",
-                                     "sample_time": 8.0})
+                                     "sample_time": 5.0})
     path = write_toml(doc)
     with pytest.raises(ProblemError, match=re.escape(
             f"{path}: certify.sample_time must be short enough that eta exceeds")):
+        certified_region(load_problem(path))
+    doc["certify"]["sample_time"] = 8.0
+    path = write_toml(doc)
+    with pytest.raises(ProblemError, match=re.escape(
+            f"{path}: certify.sample_time must be < 1/(√2 lambda) = 7.07107 s for a sound "
+            "bound, got 8")):
         certified_region(load_problem(path))
     doc["certify"]["sample_time"] = 12.0
     path = write_toml(doc)

@@ -30,15 +30,19 @@ class Band:
     *ideal*: all zero, β ∈ [−f, f], rate η.
 
     *boundary layer* φ: outside the layer (s < −φ) σṡ = k + σd/m ≥ η; inside,
-    ṡ = −(k/φ)s + d/m keeps s ∈ [−φ, s̄], s̄ = φ f/k.  Then ṙ = −λ r − s gives
-    −s̄/λ ≤ r ≤ D, and e = −λ² r − (λ + k/φ)s, so σe ∈ [−λ²D − λs̄ − f,
-    k + λ(φ + s̄)], β ∈ [−λs̄ − f, λφ + k], ε ∈ [−s̄/λ, s̄/λ + φ²/k] (the
-    transient in the layer decays at rate k/φ).
+    ṡ = −(k/φ)s + d/m keeps s ∈ [−φ, s̄], s̄ = φ f/k, and s ≥ −max(λD, s̄)
+    throughout (a disturbance against the motion can hold s at −s̄ even when
+    the start was nearer the surface).  Then ṙ = −λ r − s gives
+    −s̄/λ ≤ r ≤ max(D, s̄/λ) ≤ D + s̄/λ (the axis may settle behind its start
+    when D < s̄/λ), σẋ = s + λr ≤ λD + 2s̄, and e = −λ² r − (λ + k/φ)s, so
+    σe ∈ [−λ²D − 2λs̄ − f, k + λ(φ + s̄)], β ∈ [−λs̄ − f, λφ + k],
+    ε ∈ [−s̄/λ, s̄/λ + φ²/k] (the transient in the layer decays at rate k/φ).
 
     *sampled* T: over one sample, λ|ẋ(t) − ẋ(t_k)| ≤ ε_T = λT(λV + k + f) with
-    V ≥ |ẋ|, so σṡ ≥ η − ε_T before the first crossing of s = 0 and afterwards
-    |s| ≤ s_T = (k + f + ε_T) T.  Solving with V = λD̄ + s_T,
-    s_T = [(k + f)T(1 + λT) + λ³T²D̄] / (1 − λ²T²).  Then |r| overshoots by at most
+    V = max(λD̄ + s_T, 2 s_T) ≥ |ẋ|, so σṡ ≥ η − ε_T before the first crossing
+    of s = 0 and afterwards |s| ≤ s_T = (k + f + ε_T) T.  Solving for each form of
+    V and keeping the larger, s_T = max([(k + f)T(1 + λT) + λ³T²D̄] / (1 − λ²T²),
+    (k + f)T(1 + λT) / (1 − 2λ²T²)).  Then |r| overshoots by at most
     s_T/λ either way, e = −λẋ(t_k) − k sgn s(t_k) gives
     σe ∈ [−λ²D − 2λs_T − k, k + 2λs_T], β ∈ ±(λs_T + k + λ²VT) and
     ε ∈ [−s_T/λ − 2 s_T T̄, 2 s_T/λ].
@@ -70,7 +74,8 @@ def axis_band(problem: Problem, axis: int, reach: float, t_bar: float | None = N
     if sw.kind == "boundary_layer":
         phi = float(sw.layer_width)  # type: ignore[arg-type]
         s_bar = phi * f / k
-        return Band(overshoot=s_bar / lam, speed=s_bar, e_low=lam * s_bar,
+        return Band(overshoot=s_bar / lam, undershoot=s_bar / lam, speed=2 * s_bar,
+                    e_low=2 * lam * s_bar,
                     e_high=lam * (phi + s_bar), beta_low=-lam * s_bar - f,
                     beta_high=lam * phi + k, eps_low=-s_bar / lam,
                     eps_high=s_bar / lam + phi**2 / k, rate=eta)
@@ -82,8 +87,15 @@ def axis_band(problem: Problem, axis: int, reach: float, t_bar: float | None = N
     if not lam * T < 1:
         raise ProblemError(f"{problem.path}: certify.sample_time must be < 1/lambda = "
                            f"{1 / lam:g} s for a sound bound, got {T:g}")
-    s_T = ((k + f) * T * (1 + lam * T) + lam**3 * T**2 * reach) / (1 - lam**2 * T**2)
-    V = lam * reach + s_T
+    if not 2 * (lam * T) ** 2 < 1:
+        raise ProblemError(f"{problem.path}: certify.sample_time must be < 1/(√2 lambda) = "
+                           f"{1 / (np.sqrt(2) * lam):g} s for a sound bound, got {T:g}")
+    base = (k + f) * T * (1 + lam * T)
+    # After the first crossing ẋ = s + λr can also reach −2 s_T (r ≥ −s_T/λ), so V is
+    # the larger of λD̄ + s_T and 2 s_T; s_T solves s = (k + f)T + λT²(λV + k + f).
+    s_T = max((base + lam**3 * T**2 * reach) / (1 - lam**2 * T**2),
+              base / (1 - 2 * (lam * T) ** 2))
+    V = max(lam * reach + s_T, 2 * s_T)
     eps_rate = lam * T * (lam * V + k + f)
     if not eta > eps_rate:
         raise ProblemError(

@@ -210,8 +210,14 @@ def phase_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
     for frame in horizontal:
         j, band = frame.axis, bands[frame.axis]
         D = frame.distance
-        pos = _moving_position(frame, frame.constant(-band.undershoot),
-                               D.scaled(lam[j] * t_bar).shifted(band.speed * t_bar))
+        # Two valid bounds on the progress by T̄: (λD + speed)T̄, or the whole move
+        # D + overshoot; keep the smaller at the farthest allowed set-point.
+        by_time = D.scaled(lam[j] * t_bar).shifted(band.speed * t_bar)
+        whole = D.shifted(band.overshoot)
+        far = reach[j]
+        u_hi = (by_time if lam[j] * t_bar * far + band.speed * t_bar <= far + band.overshoot
+                else whole)
+        pos = _moving_position(frame, frame.constant(-band.undershoot), u_hi)
         _, frc = _tight_axis(problem, frame, band)
         early_parts += [(_POS[j], pos), (_E[j], frc)]
     early = product_phase("early: t <= T", [box_factor(early_parts), steady_factor], d)

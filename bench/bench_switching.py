@@ -1,0 +1,70 @@
+"""How much each switching semantics costs, certified and simulated.
+
+For Table I (F = 0 and 3 N) and each semantics (ideal sliding, a boundary
+layer of width φ, sampled switching of period T), prints the area each method
+certifies, the simulated-safe area under that same semantics (bisection along
+rays from the start, adversarial policies of ``certify.simulate``), their
+ratio, and how many probed certified set-points (edges and vertices nudged
+1e-7 m inward) failed in simulation.
+
+Run: ``python bench/bench_switching.py [--rays 32] [--phi 0.01] [--period 0.01]``.
+Sampled switching at T = 0.01 s simulates 6000 steps per set-point: minutes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from certify.problem import Switching, load_problem
+from certify.region import certified_region
+from certify.simulate import simulate, simulated_safe_boundary
+
+
+def probes(region) -> np.ndarray:  # type: ignore[no-untyped-def]
+    pts = []
+    for piece in region.nonempty_pieces:
+        V = piece.vertices
+        centre = V.mean(axis=0)
+        for i in range(len(V)):
+            for t in np.linspace(0.0, 1.0, 4, endpoint=False):
+                q = (1 - t) * V[i] + t * V[(i + 1) % len(V)]
+                pts.append(q + 1e-7 * (centre - q) / np.linalg.norm(centre - q))
+    return np.array(pts)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rays", type=int, default=32)
+    parser.add_argument("--phi", type=float, default=0.01)
+    parser.add_argument("--period", type=float, default=0.01)
+    args = parser.parse_args()
+    semantics = (Switching(), Switching("boundary_layer", layer_width=args.phi),
+                 Switching("sampled", sample_time=args.period))
+    for force in (0, 3):
+        base = load_problem(f"problems/acc2004-table1-xy-F{force}.toml")
+        print(f"\nTable I, Fx = Fy = {force} N")
+        for sw in semantics:
+            problem = base.with_switching(sw)
+            kw = {"semantics": sw.kind, "layer_width": sw.layer_width,
+                  "sample_time": sw.sample_time}
+            t0 = time.perf_counter()
+            safe = simulated_safe_boundary(problem, n_rays=args.rays, **kw)
+            took = time.perf_counter() - t0
+            print(f"  {sw.describe()}: simulated-safe area {safe.area:.5f} m^2 "
+                  f"({args.rays} rays, {took:.0f} s)")
+            for method in ("paper", "tight", "phase"):
+                if method == "paper" and sw.kind != "ideal":
+                    continue
+                region = certified_region(problem, method)
+                pts = probes(region)
+                failed = int((~simulate(problem, pts, **kw).safe).sum())
+                area = region.area or 0.0
+                print(f"    {method:<6} certified {area:.5f} m^2, ratio {area / safe.area:.3f}, "
+                      f"{failed} of {len(pts)} boundary probes failed")
+
+
+if __name__ == "__main__":
+    main()
