@@ -102,6 +102,17 @@ def _wireframe(ax: Any, outline: np.ndarray, z0: float, z1: float, **style: Any)
         ax.plot([x, x], [y, y], [z0, z1], **style)
 
 
+def _shown_slices(facts: ReportFacts,
+                  series: SliceSeries) -> list[tuple[float, CertifiedRegion, Any]]:
+    """The report's depths, each with its slice and its colour (shallow to deep)."""
+    from matplotlib import colormaps
+
+    cmap = colormaps["viridis"]
+    shown = facts.depths
+    lo, hi = shown[0], shown[-1]
+    return [(z, series.at(z), cmap(0.85 * (z - lo) / max(hi - lo, 1e-12))) for z in shown]
+
+
 def region_figure(facts: ReportFacts) -> Figure:
     """The stacked certified slices and their envelope, in 3-D."""
     from matplotlib import colormaps
@@ -120,9 +131,7 @@ def region_figure(facts: ReportFacts) -> Figure:
     shown = facts.depths
     lo, hi = shown[0], shown[-1]
     extent: list[np.ndarray] = []
-    for z in shown:
-        sl = series.at(z)
-        color = cmap(0.85 * (z - lo) / max(hi - lo, 1e-12))
+    for z, sl, color in _shown_slices(facts, series):
         for v in _outlines(sl):
             ax.add_collection3d(Poly3DCollection(
                 [np.column_stack([v, np.full(len(v), z)])], facecolors=[color], alpha=0.45,
@@ -179,18 +188,12 @@ def region_figure(facts: ReportFacts) -> Figure:
 
 def slices_figure(facts: ReportFacts) -> Figure:
     """The report method's slices at the listed depths, seen from above."""
-    from matplotlib import colormaps
 
     series = facts.main.series
     assert series is not None
     fig, ax = _new_figure()
-    cmap = colormaps["viridis"]
-    shown = facts.depths
-    lo, hi = shown[0], shown[-1]
     extent: list[np.ndarray] = []
-    for z in shown:
-        sl = series.at(z)
-        color = cmap(0.85 * (z - lo) / max(hi - lo, 1e-12))
+    for z, sl, color in _shown_slices(facts, series):
         area = "unbounded" if sl.area is None else f"area {sl.area:.4g} m²"
         _draw_region(ax, sl, f"$z_d$ = {z:g} m: {area}", fill=False, color=color,
                      linewidth=1.5)
