@@ -19,7 +19,7 @@ import time
 import numpy as np
 
 from certify.problem import Switching, load_problem
-from certify.region import certified_region
+from certify.workspace import certified_set as certified_region
 from certify.simulate import simulate, simulated_safe_boundary
 
 

@@ -24,7 +24,7 @@ import numpy as np
 
 from certify.bounds import QUADRANTS, hexagon_reach
 from certify.problem import load_problem
-from certify.region import certified_region
+from certify.workspace import certified_set as certified_region
 from certify.simulate import simulate, simulated_safe_boundary
 
 METHODS = ("paper", "tight", "phase")

@@ -24,11 +24,11 @@ from dataclasses import dataclass
 from pathlib import Path, PurePath
 from typing import Any
 
-from certify._checks import read_bytes
+from certify.inputs import read_bytes
 from certify.errors import CertifyError
 from certify.metrics import METRIC_NAMES, NOT_APPLICABLE, Metric, metrics_dict
 from certify.problem import Problem
-from certify.status import Status
+from certify.vocabulary import Status
 
 #: The version of every JSON document certify writes (certificate, baseline, check).
 SCHEMA_VERSION = 1

@@ -13,8 +13,8 @@ from certify.baseline import Baseline, Comparison, compare
 from certify.metrics import Metric, design_metrics
 from certify.problem import Problem
 from certify.queries import contains, margin, max_disturbance, max_eta, region_summary
-from certify.region import CertifiedRegion
-from certify.status import Status
+from certify.sets import CertifiedSet
+from certify.vocabulary import Status
 from certify.workspace import certified_set
 
 
@@ -119,7 +119,7 @@ def _at_least(name: str, required: float, answer_status: Status, value: float | 
                              Status.CERTIFIED if gap >= 0 else Status.NOT_CERTIFIED, unit, detail)
 
 
-def check_problem(problem: Problem, region: CertifiedRegion | None = None) -> ProblemCheck:
+def check_problem(problem: Problem, region: CertifiedSet | None = None) -> ProblemCheck:
     """Evaluate every requirement of ``problem`` with its own bound method."""
     region = region or certified_set(problem)
     req = problem.requirements
@@ -147,7 +147,8 @@ def check_problem(problem: Problem, region: CertifiedRegion | None = None) -> Pr
     if req.area is not None:
         r = region_summary(region)
         area = r.area if r.status is Status.CERTIFIED else None
-        results.append(_at_least("area", req.area, r.status, area, "m^2", "certified area"))
+        results.append(_at_least("area", req.area, r.status, area, region.measure_unit,
+                                 f"certified {region.measure_name}"))
     return ProblemCheck(problem, region.method.name, tuple(results))
 
 

@@ -40,6 +40,7 @@ import itertools
 import numpy as np
 
 from certify.bounds import Phase, QuadrantBounds
+from certify.polytope import normalise_rows
 from certify.problem import Problem, Robot
 from certify.robot import NORMALS, cable_offsets
 
@@ -147,8 +148,16 @@ def tension_rows(problem: Problem, bounds: QuadrantBounds) -> tuple[np.ndarray, 
     return np.vstack(A_parts), np.concatenate(b_parts)
 
 
-def quadrant_rows(problem: Problem, quadrant: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
-    """σ_j (x_{d,j} − x_{0,j}) ≥ 0 as rows A p ≤ b."""
-    p0 = problem.motion.start_set_point
-    A = -np.diag(np.asarray(quadrant, dtype=float))
-    return A, A @ p0
+def condition_rows(problem: Problem, bounds: QuadrantBounds) -> tuple[np.ndarray, np.ndarray]:
+    """The rows a set-point of the orthant must satisfy, beyond the orthant itself:
+    the method's own rows and the tension rows, each scaled to unit norm so that
+    a row's excess is a distance (m), unpruned."""
+    A_t, b_t = tension_rows(problem, bounds)
+    return normalise_rows(np.vstack([bounds.A_extra, A_t]),
+                          np.concatenate([bounds.b_extra, b_t]))
+
+
+def orthant_rows(start: np.ndarray, orthant: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """σ_j (x_{d,j} − x_{0,j}) ≥ 0 as rows A p ≤ b (unit norm)."""
+    A = -np.diag(np.asarray(orthant, dtype=float))
+    return A, A @ np.asarray(start, dtype=float)

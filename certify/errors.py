@@ -19,5 +19,11 @@ class RegionSyntaxError(CertifyError, ValueError):
     """A region or point given on the command line cannot be parsed."""
 
 
-class SolverError(CertifyError, RuntimeError):
-    """An optimisation backend raised instead of returning a status."""
+
+class SimulationError(CertifyError, ValueError):
+    """A simulation setting, policy name or set-point is not what the simulator expects.
+
+    The message names the setting and what was expected and found, e.g.
+    ``simulation setting sample_time must be a finite number > 0 for semantics
+    'sampled', got -1.0``.
+    """

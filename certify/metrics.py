@@ -19,8 +19,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from certify.queries import margin, max_disturbance, max_eta, region_summary
-from certify.region import CertifiedRegion
-from certify.status import Status
+from certify.sets import CertifiedSet
+from certify.vocabulary import Status
 
 #: Metric names, in the order they are reported.
 METRIC_NAMES: tuple[str, ...] = ("area", "disturbance_scale", "reaching_rate", "tension_margin")
@@ -48,7 +48,7 @@ class Metric:
     value : float or None
         The number, when there is one.
     status : str
-        A :class:`~certify.status.Status` value, or ``"not_applicable"``.
+        A :class:`~certify.vocabulary.Status` value, or ``"not_applicable"``.
         ``unbounded`` means larger than any finite requirement (``value`` None).
     """
 
@@ -69,7 +69,7 @@ class Metric:
         return {"value": self.value, "status": self.status, "unit": self.unit}
 
 
-def design_metrics(region: CertifiedRegion) -> tuple[Metric, ...]:
+def design_metrics(region: CertifiedSet) -> tuple[Metric, ...]:
     """The headline numbers of ``region``, in :data:`METRIC_NAMES` order."""
     summary = region_summary(region)
     if summary.status is Status.UNBOUNDED:

@@ -16,21 +16,22 @@ from typing import Any
 
 import numpy as np
 
-from certify._checks import fail, number, read_bytes, scalar_or_vector, table, text, vector
+from certify.inputs import fail, number, read_bytes, scalar_or_vector, table, text, vector
 from certify.errors import ProblemError
 from certify.shapes import TaskRegion, region_from_table
+from certify.vocabulary import (
+    DEFAULT_METHOD,
+    METHODS,
+    SWITCHING,
+    MethodName,
+    MotionKind,
+    SwitchingKind,
+)
 
-#: Bound methods a problem may name, loosest first.  ``bounds`` implements them.
-METHODS: tuple[str, ...] = ("paper", "tight", "phase")
-#: The method used when a problem names none.
-DEFAULT_METHOD = "phase"
 #: Motions a problem may describe, with the axes (0, 1, 2 = x, y, z) that move.
-MOTIONS: dict[str, tuple[int, ...]] = {
-    "x": (0,), "y": (1,), "z": (2,), "xy": (0, 1), "xyz": (0, 1, 2)}
+MOTIONS: dict[str, tuple[int, ...]] = {kind.value: kind.axes for kind in MotionKind}
 #: The shallowest depth a vertical motion may be sent to (m): z > 0 below the base.
 MIN_DEPTH = 1e-3
-#: Axis names of the six controlled coordinates, in the paper's order.
-AXES = ("x", "y", "z", "psi", "theta", "phi")
 
 
 @dataclass(frozen=True)
@@ -97,7 +98,7 @@ class Motion:
 
     Attributes
     ----------
-    kind : str
+    kind : MotionKind
         ``"xy"``: set-points (x_d, y_d) at the start depth z_c = z_0;
         ``"x"``, ``"y"``: motion along one horizontal axis (the paper's Figs. 4
         and 3), the other axes held; ``"z"``: vertical motion (Sec. IV.A);
@@ -109,14 +110,17 @@ class Motion:
         (m); default (MIN_DEPTH, inf).
     """
 
-    kind: str
+    kind: MotionKind
     start: tuple[float, float, float]
     depth_range: tuple[float, float] = (MIN_DEPTH, float("inf"))
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "kind", MotionKind(self.kind))
 
     @property
     def axes(self) -> tuple[int, ...]:
         """The axes that move (0, 1, 2 = x, y, z), in set-point order."""
-        return MOTIONS[self.kind]
+        return self.kind.axes
 
     @property
     def dimension(self) -> int:
@@ -133,9 +137,6 @@ class Motion:
         return self.start[2]
 
 
-#: How the switching term sgn(s) of Eq. 15 is realised.
-SWITCHING = ("ideal", "boundary_layer", "sampled")
-
 
 @dataclass(frozen=True)
 class Switching:
@@ -143,7 +144,7 @@ class Switching:
 
     Attributes
     ----------
-    kind : str
+    kind : MotionKind
         ``"ideal"``: ideal sliding, the equivalent control on s = 0 (the paper's
         assumption); ``"boundary_layer"``: sgn(s) replaced by sat(s/φ);
         ``"sampled"``: the law computed every ``sample_time`` seconds and held
@@ -154,9 +155,12 @@ class Switching:
         T (s) for ``"sampled"``.
     """
 
-    kind: str = "ideal"
+    kind: SwitchingKind = SwitchingKind.IDEAL
     layer_width: float | None = None
     sample_time: float | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "kind", SwitchingKind(self.kind))
 
     def describe(self) -> str:
         if self.kind == "boundary_layer":
@@ -227,12 +231,15 @@ class Problem:
     controller: Controller
     disturbance: Disturbance
     motion: Motion
-    method: str = DEFAULT_METHOD
+    method: MethodName = DEFAULT_METHOD
     requirements: Requirements = field(default_factory=Requirements)
     tension_limits: TensionLimits = field(default_factory=TensionLimits)
     switching: Switching = field(default_factory=Switching)
     path: str = "<memory>"
     sha256: str = ""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "method", MethodName(self.method))
 
     def with_method(self, method: str) -> Problem:
         """The same problem certified with another bound method."""
@@ -375,6 +382,11 @@ def problem_from_dict(data: dict[str, Any], where: str = "<memory>", sha256: str
         reaching_rate=optional("reaching_rate", positive=True),
         area=optional("area", nonnegative=True),
     )
+    if requirements.area is not None and motion.dimension == 3:
+        raise ProblemError(
+            f"{where}: requirements.area is not defined for an x-y-z motion (its depth "
+            "slices have areas, the set has no single one), got "
+            f"{requirements.area:g}; remove it, or require a region")
     if requirements.needs_region and region is None:
         raise ProblemError(
             f"{where}: requirements.region is missing; min_tension, disturbance_scale and "

@@ -16,7 +16,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon as ShapelyPolygon
 
-from certify._checks import fail, number, table
+from certify.inputs import fail, number, table
 from certify.errors import ProblemError, RegionSyntaxError
 
 
@@ -47,6 +47,16 @@ class Box:
         parts = " x ".join(f"[{lo:g}, {hi:g}]" for lo, hi in self.bounds)
         return f"box {parts}"
 
+    def contains_points(self, points: np.ndarray, tol: float = 1e-12) -> np.ndarray:
+        """Whether each point (n, d) lies in the box (boundary included)."""
+        pts = np.asarray(points, dtype=float).reshape(-1, self.dimension)
+        return np.all((pts >= self.lower - tol) & (pts <= self.upper + tol), axis=1)
+
+    def sample_points(self, count: int = 11) -> np.ndarray:
+        """A grid of ``count`` points per axis, corners included: (count^d, d)."""
+        axes = [np.linspace(lo, hi, count) for lo, hi in self.bounds]
+        return np.stack(np.meshgrid(*axes), -1).reshape(-1, len(axes))
+
     def as_dict(self) -> dict[str, Any]:
         return {"box": [list(b) for b in self.bounds]}
 
@@ -66,6 +76,21 @@ class Polygon:
 
     def describe(self) -> str:
         return f"polygon with {len(self.vertices)} vertices"
+
+    def contains_points(self, points: np.ndarray, tol: float = 1e-12) -> np.ndarray:
+        """Whether each point (n, 2) lies in the polygon (boundary included)."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        return shapely.contains_xy(self.to_shapely().buffer(tol), pts[:, 0], pts[:, 1])
+
+    def sample_points(self, count: int = 41) -> np.ndarray:
+        """The vertices and the points of a ``count`` × ``count`` grid over the
+        bounding box that lie in the polygon (boundary included)."""
+        shape = self.to_shapely()
+        xmin, ymin, xmax, ymax = shape.bounds
+        g = np.stack(np.meshgrid(np.linspace(xmin, xmax, count),
+                                 np.linspace(ymin, ymax, count)), -1).reshape(-1, 2)
+        inside = shapely.contains_xy(shape.buffer(1e-12), g[:, 0], g[:, 1])
+        return np.vstack([np.asarray(self.vertices, dtype=float), g[inside]])
 
     def as_dict(self) -> dict[str, Any]:
         return {"polygon": [list(v) for v in self.vertices]}
@@ -94,6 +119,18 @@ class Prism:
 
     def describe(self) -> str:
         return f"prism: {self.base.describe()} x depth [{self.depth[0]:g}, {self.depth[1]:g}]"
+
+    def contains_points(self, points: np.ndarray, tol: float = 1e-12) -> np.ndarray:
+        """Whether each point (n, 3) lies in the prism (boundary included)."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 3)
+        in_depth = (pts[:, 2] >= self.depth[0] - tol) & (pts[:, 2] <= self.depth[1] + tol)
+        return in_depth & self.base.contains_points(pts[:, :2], tol)
+
+    def sample_points(self, count: int = 11) -> np.ndarray:
+        """The base's sample points at ``count`` depths across the depth interval."""
+        xy = self.base.sample_points(count)
+        depths = np.linspace(self.depth[0], self.depth[1], count)
+        return np.vstack([np.column_stack([xy, np.full(len(xy), z)]) for z in depths])
 
     def as_dict(self) -> dict[str, Any]:
         return {**self.base.as_dict(), "depth": list(self.depth)}

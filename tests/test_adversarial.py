@@ -42,7 +42,8 @@ from certify.problem import (
     TensionLimits,
     load_problem,
 )
-from certify.region import CertifiedRegion, certified_region
+from certify.sets import PlanarSet as CertifiedRegion
+from certify.workspace import certified_set as certified_region
 from certify.robot import NORMALS, cable_offsets, tensions_numeric
 from certify.simulate import simulate
 

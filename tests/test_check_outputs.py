@@ -23,9 +23,9 @@ from certify.cli import main
 from certify.metrics import Metric
 from certify.problem import load_problem
 from certify.queries import margin, max_disturbance, max_eta
-from certify.region import certified_region
 from certify.report.junit import junit_xml
-from certify.status import Status
+from certify.vocabulary import Status
+from certify.workspace import certified_set as certified_region
 
 ROOT = Path(__file__).resolve().parents[1]
 F0 = ROOT / "problems" / "acc2004-table1-xy-F0.toml"

@@ -368,7 +368,7 @@ def test_query_needing_a_region_without_one(capsys, write_toml, kind):
 
 
 def _inaccurate(monkeypatch):
-    import certify.queries.geometry as geometry
+    import certify.queries.solver as geometry
 
     real = geometry.solve
 
@@ -450,7 +450,7 @@ def test_check_failing_requirement_exits_1(capsys, write_toml, requirements):
 def test_check_inconclusive_exits_3(capsys, monkeypatch):
     import certify.check as check_module
     from certify.queries.robustness import MaxDisturbanceAnswer
-    from certify.status import Status
+    from certify.vocabulary import Status
 
     def inconclusive(region, task):
         return MaxDisturbanceAnswer(status=Status.INCONCLUSIVE, region=region, how="test",

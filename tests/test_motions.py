@@ -17,7 +17,7 @@ from certify.problem import Disturbance, load_problem
 from certify.queries import contains, largest_box, margin, max_eta, region_summary
 from certify.robot import tensions_numeric
 from certify.shapes import Box
-from certify.status import Status
+from certify.vocabulary import Status
 from certify.workspace import certified_set
 
 S3 = np.sqrt(3.0)

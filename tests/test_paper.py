@@ -20,8 +20,8 @@ from hypothesis import strategies as st
 from certify.bounds import paper_bounds
 from certify.conditions import numerator_lower_bound
 from certify.problem import Controller, Disturbance, Motion, Problem, Robot, load_problem
-from certify.region import certified_region
 from certify.robot import tensions_numeric
+from certify.workspace import certified_set as certified_region
 
 S3 = np.sqrt(3.0)
 

@@ -843,7 +843,7 @@ def test_switching_is_read(write_toml):
 
 
 def test_paper_method_refuses_chattering_semantics(write_toml):
-    from certify.region import certified_region
+    from certify.workspace import certified_set as certified_region
 
     doc = edit(table1(), "certify", {"method": "paper", "switching": "boundary_layer",
                                      "layer_width": 0.01})
@@ -855,7 +855,7 @@ def test_paper_method_refuses_chattering_semantics(write_toml):
 
 
 def test_too_long_sample_time_is_refused(write_toml):
-    from certify.region import certified_region
+    from certify.workspace import certified_set as certified_region
 
     doc = edit(table1(), "certify", {"method": "tight", "switching": "sampled",
                                      "sample_time": 5.0})

@@ -36,10 +36,10 @@ from certify.queries import (
     project,
     region_summary,
 )
-from certify.region import certified_region
 from certify.robot import tensions_closed_form
 from certify.shapes import Box, Polygon
-from certify.status import Status
+from certify.vocabulary import Status
+from certify.workspace import certified_set as certified_region
 
 S3 = np.sqrt(3.0)
 ROOT = Path(__file__).resolve().parents[1]
@@ -987,7 +987,7 @@ def test_nothing_certified_gives_empty_and_no_numbers(change, method):
 
 
 def _inaccurate(monkeypatch):
-    import certify.queries.geometry as geometry
+    import certify.queries.solver as geometry
 
     real = geometry.solve
 

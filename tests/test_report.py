@@ -36,7 +36,7 @@ from certify.cli import main
 from certify.errors import ProblemError
 from certify.problem import METHODS, load_problem
 from certify.queries import chebyshev, contains, largest_box, margin, max_disturbance, max_eta
-from certify.region import certified_region
+from certify.workspace import certified_set as certified_region
 from certify.report import facts as facts_module
 from certify.report.axis import axis_window
 from certify.report.progress import StatusLine
@@ -642,8 +642,8 @@ def test_prism_requirement_is_reported(write_toml: Any, tmp_path: Path, quick: N
                                        monkeypatch: pytest.MonkeyPatch) -> None:
     """A prism requirement of an x-y-z motion: in the tables, the figures and the
     certificate.  The largest 3-D box (slow) is replaced by an empty answer here."""
-    from certify.queries.geometry import BoxAnswer
-    from certify.status import Status
+    from certify.queries import BoxAnswer
+    from certify.vocabulary import Status
 
     text = (ROOT / VOLUME[0]).read_text().replace(
         "region = { box = [[0.0, 0.05], [0.0, 0.05], [1.0, 1.5]] }",

@@ -14,14 +14,14 @@ valid for every set-point of the orthant (and of the extra rows the method
 adds).  :mod:`certify.conditions` turns any such description into tension
 conditions, so every method, orthant and motion share one mechanism.
 
-- :mod:`certify.bounds._core`: phases, frames, reach caps;
+- :mod:`certify.bounds.core`: phases, frames, reach caps;
 - :mod:`certify.bounds.band`: the switching semantics' widening per axis;
 - :mod:`certify.bounds.methods`: ``paper``, ``tight``, ``phase``.
 """
 
 from __future__ import annotations
 
-from certify.bounds._core import (
+from certify.bounds.core import (
     QUADRANTS,
     STATE,
     Affine,
@@ -36,6 +36,7 @@ from certify.bounds._core import (
 )
 from certify.bounds.band import Band, axis_band
 from certify.bounds.methods import paper_bounds, phase_bounds, tight_bounds
+from certify.vocabulary import MethodName
 
 Quadrant = Orthant
 
@@ -51,21 +52,21 @@ COMMON_ASSUMPTIONS: tuple[str, ...] = (
 )
 IDEAL_SLIDING = "ideal sliding: equivalent control on s = 0 (no chattering)"
 
-METHOD_REGISTRY: dict[str, BoundMethod] = {
-    "paper": BoundMethod(
-        "paper",
+METHOD_REGISTRY: dict[MethodName, BoundMethod] = {
+    MethodName.PAPER: BoundMethod(
+        MethodName.PAPER,
         "the seed paper's state ranges (Eq. 28), each substituted at its worst (Eqs. 36-41)",
         (*COMMON_ASSUMPTIONS, IDEAL_SLIDING),
         paper_bounds,
     ),
-    "tight": BoundMethod(
-        "tight",
+    MethodName.TIGHT: BoundMethod(
+        MethodName.TIGHT,
         "bounds the force the cables carry, e = ẍ − d/m, not ẍ and d separately",
         COMMON_ASSUMPTIONS,
         tight_bounds,
     ),
-    "phase": BoundMethod(
-        "phase",
+    MethodName.PHASE: BoundMethod(
+        MethodName.PHASE,
         "bounds reaching (near the start) and sliding (acceleration tied to the distance "
         "left, axes progressing together) separately, the worse kept per cable",
         COMMON_ASSUMPTIONS,
@@ -84,9 +85,9 @@ def assumptions_for(method: BoundMethod, switching_text: str) -> tuple[str, ...]
 def get_method(name: str) -> BoundMethod:
     """The bound method called ``name``."""
     try:
-        return METHOD_REGISTRY[name]
-    except KeyError:
-        listed = ", ".join(repr(m) for m in METHOD_REGISTRY)
+        return METHOD_REGISTRY[MethodName(name)]
+    except ValueError:
+        listed = ", ".join(repr(m.value) for m in METHOD_REGISTRY)
         raise ValueError(f"unknown bound method {name!r}; expected one of {listed}") from None
 
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from certify.bounds._core import AXIS_NAMES, axis_terms
+from certify.bounds.core import AXIS_NAMES, axis_terms
 from certify.errors import ProblemError
 from certify.problem import Problem
 

@@ -30,7 +30,7 @@ import itertools
 
 import numpy as np
 
-from certify.bounds._core import (
+from certify.bounds.core import (
     Affine,
     AxisFrame,
     Interval,

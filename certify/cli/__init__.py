@@ -11,7 +11,7 @@ import sys
 from collections.abc import Sequence
 
 from certify.cli import baseline, check, query, report, simulate
-from certify.cli._common import ExitCode, Parser
+from certify.cli.common import ExitCode, Parser
 from certify.errors import CertifyError
 
 __all__ = ["ExitCode", "build_parser", "main"]

@@ -7,9 +7,9 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from certify.cli._common import ExitCode
+from certify.cli.common import ExitCode
 from certify.problem import METHODS, load_problem
-from certify.status import Status
+from certify.vocabulary import Status
 
 
 def cmd_baseline(args: argparse.Namespace) -> ExitCode:

@@ -15,10 +15,10 @@ from pathlib import Path
 from typing import Any
 
 from certify.check import DesignCheck, ProblemCheck, design_check, overall_status
-from certify.cli._common import ExitCode, exit_for
+from certify.cli.common import ExitCode, exit_for
 from certify.errors import CertifyError
 from certify.problem import METHODS, load_problem
-from certify.status import Status
+from certify.vocabulary import Status
 
 
 def _fmt(value: Any) -> str:
@@ -62,10 +62,6 @@ def format_baseline_lines(results: Sequence[DesignCheck], baseline: str,
                 c.status, c.status.value.upper())
             lines.append(f"  {d.problem.path}: {word}: {c.message}")
     return "\n".join(lines)
-
-
-def check_exit_code(checks: Sequence[ProblemCheck]) -> ExitCode:
-    return exit_for(overall_status(r.status for c in checks for r in c.results))
 
 
 def _tolerance(args: argparse.Namespace) -> float:

@@ -7,7 +7,7 @@ import json
 from collections.abc import Callable
 from typing import Any
 
-from certify.cli._common import ExitCode, exit_for
+from certify.cli.common import ExitCode, exit_for
 from certify.errors import CertifyError
 from certify.problem import METHODS, Problem, load_problem
 from certify.queries import (
@@ -21,9 +21,9 @@ from certify.queries import (
     project,
     region_summary,
 )
-from certify.region import CertifiedRegion
+from certify.sets import CertifiedSet, PlanarSet
 from certify.shapes import TaskRegion, parse_point, parse_region
-from certify.status import Status
+from certify.vocabulary import Status
 from certify.workspace import certified_set
 
 QUERY_KINDS = ("region", "chebyshev", "box", "max-eta", "max-disturbance", "margin",
@@ -39,7 +39,7 @@ def _task(args: argparse.Namespace, problem: Problem) -> TaskRegion:
                        "or set requirements.region in the file")
 
 
-def _answer(args: argparse.Namespace, problem: Problem, region: CertifiedRegion) -> Answer:
+def _answer(args: argparse.Namespace, problem: Problem, region: CertifiedSet) -> Answer:
     kind = args.kind
     if kind == "project":
         if args.point is None:
@@ -47,11 +47,11 @@ def _answer(args: argparse.Namespace, problem: Problem, region: CertifiedRegion)
         return project(region, parse_point(args.point, problem.motion.dimension))
     if kind in NEEDS_TASK:
         task = _task(args, problem)
-        fn: dict[str, Callable[[CertifiedRegion, TaskRegion], Answer]] = {
+        fn: dict[str, Callable[[CertifiedSet, TaskRegion], Answer]] = {
             "max-eta": max_eta, "max-disturbance": max_disturbance,
             "margin": margin, "contains": contains}
         return fn[kind](region, task)
-    simple: dict[str, Callable[[CertifiedRegion], Answer]] = {
+    simple: dict[str, Callable[[CertifiedSet], Answer]] = {
         "region": region_summary, "chebyshev": chebyshev, "box": largest_box}
     return simple[kind](region)
 
@@ -68,11 +68,11 @@ def cmd_query(args: argparse.Namespace) -> ExitCode:
         print(answer.summary())
         if answer.status is not Status.CERTIFIED:
             print(f"status: {answer.status.value}")
-        if args.kind == "region" and isinstance(region, CertifiedRegion) \
+        if args.kind == "region" and isinstance(region, PlanarSet) \
                 and answer.status is Status.CERTIFIED:
             for piece in region.nonempty_pieces:
                 verts = "; ".join(f"({x:.4g}, {y:.4g})" for x, y in piece.vertices + 0.0)
-                print(f"  quadrant {list(piece.quadrant)}: {verts}")
+                print(f"  quadrant {list(piece.orthant)}: {verts}")
     return exit_for(answer.status)
 
 

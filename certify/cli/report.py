@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from certify.cli._common import ExitCode
+from certify.cli.common import ExitCode
 from certify.problem import METHODS, load_problem
 
 

@@ -9,8 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from certify.bounds._core import hexagon_axis_reach
-from certify.cli._common import ExitCode
+from certify.bounds.core import hexagon_axis_reach
+from certify.cli.common import ExitCode
 from certify.errors import CertifyError
 from certify.problem import METHODS, SWITCHING, Problem, Switching, load_problem
 from certify.simulate import simulate, simulated_safe_boundary, simulated_safe_interval

@@ -1,15 +1,20 @@
 """Is a task region certified?  Exact: no solver is involved.
 
-A convex piece contains a set exactly when it contains the set's vertices,
-and the union of pieces contains a task region R exactly when each piece
-P_σ contains R ∩ Q_σ (:mod:`certify.region`).  So R is certified iff
+A convex piece contains a set exactly when it contains the set's vertices
+(and a multilinear x-y-z piece a box-like part when it contains its top and
+bottom faces), and the union of pieces contains a task region R exactly when
+each piece P_σ contains R ∩ Q_σ (:mod:`certify.sets.base`).  So R is certified
+iff
 
 .. math::
 
     \\max_{σ}\\; \\max_{v \\in \\operatorname{vert}(R ∩ Q_σ)}\\;
-    \\max_r\\; (a_r · v − b_r) ≤ 0,
+    \\max_r\\; (a_r · v − b_r) ≤ ε,
 
-over the rows (a_r, b_r) of piece σ, each of unit norm.
+over the unit rows (a_r, b_r) of piece σ, ε the feasibility tolerance.  The
+rows are the set's own (a slice's at its depth), never a method looked up
+again.  A negative answer carries a witness: a set-point of R that the set
+does not contain.
 """
 
 from __future__ import annotations
@@ -19,99 +24,88 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from certify.bounds import BoundMethod, QuadrantBounds, get_method
-from certify.conditions import tension_rows
-from certify.polytope import FEASIBILITY_TOL, normalise_rows
+from certify.polytope import FEASIBILITY_TOL
 from certify.problem import Problem
-from certify.queries._answer import Answer
-from certify.region import CertifiedRegion, split_by_quadrant
-from certify.shapes import Box, TaskRegion
-from certify.status import Status
+from certify.queries.answer import Answer, as_list, as_set
+from certify.sets import CertifiedSet
+from certify.shapes import TaskRegion
+from certify.vocabulary import Status
 
-
-def violation(problem: Problem, task: TaskRegion,
-              method: str | BoundMethod | None = None) -> float:
-    """The largest distance (m) by which a vertex of R ∩ Q_σ breaks a row of P_σ.
-
-    ≤ 0 means ``task`` is certified.  Uses the unpruned rows, so it needs no
-    vertex enumeration and is cheap enough for bisection over parameters.  For
-    an x-y-z motion the conditions are multilinear in the set-point within an
-    orthant, so a part is certified iff its top and bottom faces lie in the
-    slices at their depths; the distance is then measured within those slices.
-    """
-    bound_method = (method if isinstance(method, BoundMethod)
-                    else get_method(method or problem.method))
-    worst = -np.inf
-    for quadrant, vertices in split_by_quadrant(task, problem.motion.start_set_point):
-        bounds = bound_method(problem, quadrant)
-        if problem.motion.dimension == 3:
-            for depth in np.unique(vertices[:, 2]):
-                face = vertices[vertices[:, 2] == depth, :2]
-                worst = max(worst, _row_violation(problem, bounds.at_depth(float(depth)), face))
-        else:
-            worst = max(worst, _row_violation(problem, bounds, vertices))
-    return worst
-
-
-def _row_violation(problem: Problem, bounds: QuadrantBounds, vertices: np.ndarray) -> float:
-    A_t, b_t = tension_rows(problem, bounds)
-    A, b = normalise_rows(np.vstack([bounds.A_extra, A_t]),
-                          np.concatenate([bounds.b_extra, b_t]))
-    return float(np.max(vertices @ A.T - b))
+#: Fractions of the way toward the part's other vertices tried for a witness.
+WITNESS_STEPS = (0.0, 1e-9, 1e-7, 1e-5, 1e-3, 1e-2, 0.1, 0.5)
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
 class ContainsAnswer(Answer):
-    """Whether ``task`` lies inside the certified region."""
+    """Whether ``task`` lies inside the certified set.
+
+    ``violation`` is the largest excess (m) of a condition over the task
+    (≤ 0: it clears the boundary by −violation); ``witness`` a set-point of
+    the task outside the set, when the answer is negative and one was found.
+    """
 
     kind: ClassVar[str] = "contains"
     task: TaskRegion
     certified: bool
     violation: float
+    witness: np.ndarray | None = None
 
     def payload(self) -> dict[str, Any]:
         return {"certified": self.certified, "region_tested": self.task.as_dict(),
-                "violation": self.violation}
+                "violation": self.violation, "witness": as_list(self.witness)}
 
     def check(self) -> bool:
-        # Independent of the vertex test: dense sample of the task region.
-        if isinstance(self.task, Box) and self.task.dimension != 2:
-            axes = [np.linspace(lo, hi, 11) for lo, hi in self.task.bounds]
-            grid = np.stack(np.meshgrid(*axes), -1).reshape(-1, len(axes))
-            return bool(np.all(self.region.contains_points(grid))) if self.certified else True
-        if self.task.dimension != 2:
-            return True
-        shape = self.task.to_shapely()
-        xmin, ymin, xmax, ymax = shape.bounds
-        g = np.stack(np.meshgrid(np.linspace(xmin, xmax, 41), np.linspace(ymin, ymax, 41)),
-                     -1).reshape(-1, 2)
-        import shapely
-
-        inside = shapely.contains_xy(shape.buffer(1e-12), g[:, 0], g[:, 1])
-        sampled = bool(np.all(self.region.contains_points(g[inside])))
-        return sampled if self.certified else True
+        if self.certified:
+            # Independent of the vertex test: point membership on a grid of the task.
+            return bool(np.all(self.region.contains_points(self.task.sample_points())))
+        if self.witness is None:
+            return self.region.violation(self.task) > FEASIBILITY_TOL
+        return bool(self.task.contains_points(self.witness)[0]
+                    and not self.region.contains_points(self.witness)[0])
 
     def summary(self) -> str:
         verdict = "certified" if self.certified else "NOT certified"
         return f"{self.task.describe()}: {verdict} ({self.method} method)"
 
 
-def contains(region: CertifiedRegion | Problem, task: TaskRegion) -> ContainsAnswer:
+def find_witness(region: CertifiedSet, task: TaskRegion) -> np.ndarray | None:
+    """A set-point of ``task`` that ``region`` does not contain, near the vertex
+    that breaks a condition the most."""
+    worst = None
+    for orthant, vertices in region.split(task):
+        piece = region.piece(orthant)
+        for v in vertices:
+            gap = piece.violation(v[None])
+            if worst is None or gap > worst[0]:
+                worst = (gap, v, vertices)
+    if worst is None or worst[0] <= FEASIBILITY_TOL:
+        return None
+    _, vertex, vertices = worst
+    targets = [vertices.mean(axis=0), *vertices]
+    for t in WITNESS_STEPS:
+        for target in targets:
+            candidate = vertex + t * (target - vertex)
+            if task.contains_points(candidate)[0] \
+                    and not region.contains_points(candidate)[0]:
+                return candidate
+    return None
+
+
+def contains(region: CertifiedSet | Problem, task: TaskRegion) -> ContainsAnswer:
     """Whether every set-point of ``task`` is certified.
 
     Parameters
     ----------
-    region : CertifiedRegion or Problem
-    task : Box or Polygon
+    region : CertifiedSet
+        Of any kind; a slice is tested against its own conditions.
+    task : Box, Polygon or Prism
     """
-    if isinstance(region, Problem):
-        from certify.workspace import certified_set
-
-        region = certified_set(region)
-    gap = violation(region.problem, task, region.method.name)
-    ok = gap <= FEASIBILITY_TOL
+    region = as_set(region)
+    gap = region.violation(task)
+    ok = bool(gap <= FEASIBILITY_TOL)
     return ContainsAnswer(
         status=Status.CERTIFIED if ok else Status.NOT_CERTIFIED, region=region,
-        how="vertices of the task region clipped to each quadrant, tested against that "
-            "quadrant's tension conditions",
-        task=task, certified=ok, violation=gap)
+        how="vertices of the task region clipped to each orthant, tested against that "
+            "orthant's tension conditions",
+        task=task, certified=ok, violation=float(gap),
+        witness=None if ok else find_witness(region, task))

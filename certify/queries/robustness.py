@@ -9,8 +9,9 @@ T̄ = λD̄/η grows as η shrinks: there the certified η form an interval, so 
 search first scans a logarithmic grid of η for the largest certified value,
 then bisects between it and the next grid value.  The value reported is the
 largest one *verified*
-certified (:func:`certify.queries.membership.violation` ≤ the feasibility
-tolerance, 1e-9 m), so it is at most the supremum of the values certified to
+certified (:meth:`certify.sets.CertifiedSet.violation` of the same kind of set,
+rebuilt for the varied problem — a slice stays a slice at its depth — ≤ the
+feasibility tolerance, 1e-9 m), so it is at most the supremum of the values certified to
 that tolerance, and within the bisection's resolution of it.
 """
 
@@ -25,11 +26,10 @@ import numpy as np
 from certify.errors import ProblemError
 from certify.polytope import FEASIBILITY_TOL
 from certify.problem import Problem
-from certify.queries._answer import Answer
-from certify.queries.membership import violation
-from certify.region import CertifiedRegion
+from certify.queries.answer import Answer, as_set
+from certify.sets import CertifiedSet
 from certify.shapes import TaskRegion
-from certify.status import Status
+from certify.vocabulary import Status
 
 #: Bisection stops when the bracket is this small relative to its upper end.
 RELATIVE_RESOLUTION = 1e-10
@@ -50,41 +50,56 @@ class Search:
 ETA_GRID = np.logspace(-4, 3, 57)
 
 
-def largest_certified(certifies: Callable[[float], bool], smallest: float) -> Search:
-    """The largest x ≥ ``smallest`` with ``certifies(x)``, assuming monotonicity."""
-    if not certifies(smallest):
+def largest_certified(holds: Callable[[float], bool], smallest: float) -> Search:
+    """The largest x ≥ ``smallest`` with ``holds(x)``, assuming monotonicity."""
+    if not holds(smallest):
         return Search(Status.NOT_CERTIFIED, None, 1)
     lo, hi, n = smallest, max(2 * smallest, 1.0), 1
-    while certifies(hi):
+    while holds(hi):
         lo, hi, n = hi, 2 * hi, n + 1
         if hi > CEILING:
             return Search(Status.UNBOUNDED, None, n)
-    return _bisect(certifies, lo, hi, n)
+    return _bisect(holds, lo, hi, n)
 
 
-def largest_on_grid(certifies: Callable[[float], bool], grid: np.ndarray) -> Search:
+def largest_on_grid(holds: Callable[[float], bool], grid: np.ndarray) -> Search:
     """The largest x certified, for a property certified on an interval of x:
     the largest certified grid value, then bisection up to the next one."""
-    ok = [bool(certifies(float(x))) for x in grid]
+    ok = [bool(holds(float(x))) for x in grid]
     n = len(grid)
     if not any(ok):
         return Search(Status.NOT_CERTIFIED, None, n)
     last = max(i for i, good in enumerate(ok) if good)
     if last == len(grid) - 1:
         return Search(Status.UNBOUNDED, None, n)
-    return _bisect(certifies, float(grid[last]), float(grid[last + 1]), n)
+    return _bisect(holds, float(grid[last]), float(grid[last + 1]), n)
 
 
-def _bisect(certifies: Callable[[float], bool], lo: float, hi: float, n: int) -> Search:
+def _bisect(holds: Callable[[float], bool], lo: float, hi: float, n: int) -> Search:
     """Shrink [lo, hi], lo certified and hi not, to the resolution; report lo."""
     while hi - lo > RELATIVE_RESOLUTION * hi:
         mid = 0.5 * (lo + hi)
         n += 1
-        if certifies(mid):
+        if holds(mid):
             lo = mid
         else:
             hi = mid
     return Search(Status.CERTIFIED, lo, n)
+
+
+def certifies(region: CertifiedSet, problem: Problem, task: TaskRegion) -> bool:
+    """Whether ``task`` is certified by ``region``'s kind of set and method for the
+    varied ``problem``; a parameter the method cannot bound soundly (a sample
+    time too long for that η or disturbance) counts as not certified."""
+    try:
+        return bool(region.rebuilt(problem).violation(task) <= FEASIBILITY_TOL)
+    except ProblemError:
+        return False
+
+
+#: How far past a reported largest value certification must fail, relative
+#: (a few times the bisection's resolution).
+BEYOND = 10 * RELATIVE_RESOLUTION
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -98,11 +113,17 @@ class MaxEtaAnswer(Answer):
     def payload(self) -> dict[str, Any]:
         return {"eta": self.eta, "region_tested": self.task.as_dict()}
 
+    def certifies_at(self, eta: float) -> bool:
+        return certifies(self.region, self.region.problem.with_reaching_rate(eta), self.task)
+
     def check(self) -> bool:
         if self.eta is None:
-            return True
-        return violation(self.region.problem.with_reaching_rate(self.eta), self.task,
-                         self.method) <= FEASIBILITY_TOL
+            if self.status is Status.UNBOUNDED:
+                return self.certifies_at(float(ETA_GRID[-1]))
+            if self.status is Status.NOT_CERTIFIED:
+                return not any(self.certifies_at(float(e)) for e in ETA_GRID[::8])
+            return self.status is Status.INCONCLUSIVE
+        return self.certifies_at(self.eta) and not self.certifies_at(self.eta * (1 + BEYOND))
 
     def summary(self) -> str:
         if self.eta is None:
@@ -127,11 +148,19 @@ class MaxDisturbanceAnswer(Answer):
         return {"scale": self.scale, "force": self.force, "direction": list(self.direction),
                 "region_tested": self.task.as_dict()}
 
+    def certifies_at(self, scale: float) -> bool:
+        force = tuple(scale * f for f in self.direction)
+        return certifies(self.region, self.region.problem.with_force(force), self.task)
+
     def check(self) -> bool:
         if self.scale is None:
-            return True
-        problem = self.region.problem.with_force(tuple(self.force or ()))
-        return violation(problem, self.task, self.method) <= FEASIBILITY_TOL
+            if self.status is Status.UNBOUNDED:
+                return self.certifies_at(CEILING / 2)
+            if self.status is Status.NOT_CERTIFIED:
+                return not self.certifies_at(0.0)
+            return self.status is Status.INCONCLUSIVE
+        beyond = max(self.scale * (1 + BEYOND), self.scale + 1e-300)
+        return self.certifies_at(self.scale) and not self.certifies_at(beyond)
 
     def summary(self) -> str:
         if self.scale is None:
@@ -141,34 +170,17 @@ class MaxDisturbanceAnswer(Answer):
                 f"{self.scale:.6g} (force bound [{f}] N)")
 
 
-def _as_region(region: CertifiedRegion | Problem) -> CertifiedRegion:
-    if isinstance(region, Problem):
-        from certify.workspace import certified_set
-
-        return certified_set(region)  # type: ignore[return-value]
-    return region
-
-
-def max_eta(region: CertifiedRegion | Problem, task: TaskRegion) -> MaxEtaAnswer:
+def max_eta(region: CertifiedSet | Problem, task: TaskRegion) -> MaxEtaAnswer:
     """The largest η, one value on every axis, for which ``task`` stays certified."""
-    region = _as_region(region)
-    problem, method = region.problem, region.method.name
+    region = as_set(region)
+    problem = region.problem
     search = largest_on_grid(
-        lambda eta: _certifies(problem.with_reaching_rate(eta), task, method), ETA_GRID)
+        lambda eta: certifies(region, problem.with_reaching_rate(eta), task), ETA_GRID)
     return MaxEtaAnswer(
         status=search.status, region=region, task=task, eta=search.value,
         how=f"η scanned on a logarithmic grid from {ETA_GRID[0]:g} to {ETA_GRID[-1]:g}, then "
             f"bisection above the largest certified grid value, over exact containment tests "
             f"({search.iterations} tests, relative resolution {RELATIVE_RESOLUTION:g})")
-
-
-def _certifies(problem: Problem, task: TaskRegion, method: str) -> bool:
-    """Containment, where a parameter the method cannot bound soundly (a sample time
-    too long for that η or disturbance) counts as not certified."""
-    try:
-        return violation(problem, task, method) <= FEASIBILITY_TOL
-    except ProblemError:
-        return False
 
 
 def disturbance_direction(problem: Problem) -> tuple[float, float, float]:
@@ -179,14 +191,14 @@ def disturbance_direction(problem: Problem) -> tuple[float, float, float]:
     return tuple(1.0 if j in problem.motion.axes else 0.0 for j in range(3))  # type: ignore[return-value]
 
 
-def max_disturbance(region: CertifiedRegion | Problem, task: TaskRegion) -> MaxDisturbanceAnswer:
+def max_disturbance(region: CertifiedSet | Problem, task: TaskRegion) -> MaxDisturbanceAnswer:
     """The largest s ≥ 0 such that the bound s·f̂ keeps ``task`` certified."""
-    region = _as_region(region)
-    problem, method = region.problem, region.method.name
+    region = as_set(region)
+    problem = region.problem
     direction = disturbance_direction(problem)
     fhat = np.asarray(direction)
     search = largest_certified(
-        lambda s: _certifies(problem.with_force(tuple(s * fhat)), task, method), smallest=0.0)
+        lambda s: certifies(region, problem.with_force(tuple(s * fhat)), task), smallest=0.0)
     return MaxDisturbanceAnswer(
         status=search.status, region=region, task=task, scale=search.value, direction=direction,
         how=f"doubling then bisection on the disturbance scale over exact containment tests "

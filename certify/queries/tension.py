@@ -1,24 +1,27 @@
-"""The certified lower bound on every cable's tension over a task region.
+"""Certified bounds on every cable's tension over a task region.
 
-With t_i = m q_i/(6 a z_c) N_i (reference page) and the states of each phase
+With t_i = m q_i/(6 a z) N_i (reference page) and the states of each phase
 in conv{v_j(p)}, for set-points p ∈ R ∩ Q_σ
 
 .. math::
 
     N_i ≥ \\underline N_i =
-    \\min_{σ, j, v ∈ \\operatorname{vert}(R ∩ Q_σ)} w_i · v_j(v) + a g,
+    \\min_{σ, j, v ∈ \\operatorname{vert}(R ∩ Q_σ)} N_i(v_j(v)),
 
-exact because N_i ∘ v_j is affine in p.  The cable length q_i varies with the
-pose; over the box B holding every position any phase allows,
-q_i ∈ [\\min_B q_i, \\max_B q_i] (q_i is convex in p: its maximum is at a corner
-of B, its minimum at the nearest point of B).  Hence
+exact because N_i ∘ v_j is affine in p (multilinear for x-y-z motion, whose
+extremes over a box are at its corners).  The ratio q_i/z varies with the
+pose; over the box B holding every state's position, it lies between its
+extremes on B (:func:`certify.conditions.length_over_depth`).  Hence
 
 .. math::
 
-    t_i ≥ \\frac{m}{6 a z_c} \\begin{cases}
-    \\min_B q_i\\, \\underline N_i & \\underline N_i ≥ 0 \\\\
-    \\max_B q_i\\, \\underline N_i & \\underline N_i < 0.
+    t_i ≥ \\frac{m}{6 a} \\begin{cases}
+    \\min_B (q_i/z)\\, \\underline N_i & \\underline N_i ≥ 0 \\\\
+    \\max_B (q_i/z)\\, \\underline N_i & \\underline N_i < 0,
     \\end{cases}
+
+and the upper bound likewise.  The states are the pieces' own bounds (a
+slice's at its depth).
 """
 
 from __future__ import annotations
@@ -29,11 +32,16 @@ from typing import Any, ClassVar
 import numpy as np
 
 from certify.conditions import length_over_depth, numerator_at
+from certify.polytope import FEASIBILITY_TOL
 from certify.problem import Problem
-from certify.queries._answer import Answer
-from certify.region import CertifiedRegion
+from certify.queries.answer import Answer, as_set
+from certify.robot import tensions_closed_form
+from certify.sets import CertifiedSet
 from certify.shapes import TaskRegion
-from certify.status import Status
+from certify.vocabulary import Status
+
+#: Relative slack when re-measuring tensions against the certified bounds.
+TENSION_RTOL = 1e-9
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -70,6 +78,34 @@ class MarginAnswer(Answer):
                 "lower_margin": self.lower_margin, "upper_margin": self.upper_margin,
                 "region_tested": self.task.as_dict()}
 
+    def check(self) -> bool:
+        region = self.region
+        if self.min_tension is None:
+            # No number: the task must leave the rows the method's bounds need.
+            return any(bool(np.any(v @ region.piece(q).bounds.A_extra.T
+                                   > region.piece(q).bounds.b_extra + FEASIBILITY_TOL))
+                       for q, v in region.split(self.task))
+        # Tensions in closed form at every state vertex of sample set-points of
+        # the task must respect the certified bounds.
+        points = self.task.sample_points(5)
+        robot = region.problem.robot
+        for q, _ in region.split(self.task):
+            bounds = region.piece(q).bounds
+            here = points[np.all(np.asarray(q) * (points - region.start) >= 0, axis=1)]
+            if not len(here):
+                continue
+            for phase in bounds.phases:
+                v = phase.vertices_at(here).reshape(-1, 6)
+                t = tensions_closed_form(robot, v[:, :3], v[:, 3:5], v[:, 5])
+                slack = TENSION_RTOL * max(1.0, float(np.abs(t).max()))
+                if t.min() < self.min_tension - slack:
+                    return False
+                if self.max_tension is not None and t.max() > self.max_tension + slack:
+                    return False
+        ok = self.min_tension >= self.limits[0] and (
+            self.limits[1] is None or (self.max_tension or 0.0) <= self.limits[1])
+        return ok == (self.status is Status.CERTIFIED)
+
     def summary(self) -> str:
         if self.min_tension is None:
             return f"margin: {self.status.value}"
@@ -80,30 +116,28 @@ class MarginAnswer(Answer):
         return f"{text}; {self.status.value}"
 
 
-def margin(region: CertifiedRegion | Problem, task: TaskRegion) -> MarginAnswer:
+def margin(region: CertifiedSet | Problem, task: TaskRegion) -> MarginAnswer:
     """Certified bounds (N) on every cable's tension over set-points of ``task``, all
     admissible disturbances and the whole motion.
 
     Returns status CERTIFIED when the bounds respect the problem's tension
     limits (by default: every cable stays in tension), NOT_CERTIFIED
-    otherwise, or when the task leaves the hexagon reach (then no number is given).
+    otherwise, or when the task leaves the rows the method's bounds need (the
+    reach caps; then no number is given).
     """
-    if isinstance(region, Problem):
-        from certify.workspace import certified_set
-
-        region = certified_set(region)
+    region = as_set(region)
     problem = region.problem
     robot = problem.robot
     per_newton = robot.mass / (6 * robot.base_half_edge)
     limits = problem.tension_limits
     lower = np.full(6, np.inf)
     upper = np.full(6, -np.inf)
-    how = ("N_i bounded exactly over the task region's vertices per quadrant and the "
+    how = ("N_i bounded exactly over the task region's vertices per orthant and the "
            "method's state vertices; cable lengths and depth bounded over the box of "
            "visited positions")
-    for quadrant, vertices in region.split(task):
-        bounds = region.method(problem, quadrant)
-        if np.any(vertices @ bounds.A_extra.T > bounds.b_extra + 1e-12):
+    for orthant, vertices in region.split(task):
+        bounds = region.piece(orthant).bounds
+        if np.any(vertices @ bounds.A_extra.T > bounds.b_extra + FEASIBILITY_TOL):
             return MarginAnswer(status=Status.NOT_CERTIFIED, region=region, how=how, task=task,
                                 min_tension=None, cable=None, per_cable=None,
                                 limits=(limits.minimum, limits.maximum))

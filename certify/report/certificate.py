@@ -19,13 +19,13 @@ from certify.metrics import metrics_dict
 from certify.polytope import FEASIBILITY_TOL
 from certify.problem import METHODS, Problem
 from certify.queries import Answer
-from certify.queries._answer import SOLVER
 from certify.queries.robustness import CEILING, RELATIVE_RESOLUTION
-from certify.region import CONVEXITY_TOL
+from certify.queries.solver import SOLVER
 from certify.report.axis import TensionProfile
 from certify.report.facts import NOT_IN_3D, DisturbanceLevel, MethodFacts, ReportFacts, SliceSeries
 from certify.report.provenance import Provenance
 from certify.report.validation import Validation
+from certify.sets.planar import CONVEXITY_TOL
 
 #: Keys of an answer's dict that the certificate states once, not per answer.
 _SHARED = ("problem", "problem_file", "assumptions", "method")

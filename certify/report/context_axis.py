@@ -24,7 +24,7 @@ from certify.report.render import (
     finish_method_rows,
     table,
 )
-from certify.status import Status
+from certify.vocabulary import Status
 
 #: Relative slack when comparing a simulated tension with a certified lower bound.
 BOUND_SLACK = 1e-6

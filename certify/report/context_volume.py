@@ -14,7 +14,6 @@ import numpy as np
 
 from certify.baseline import result_word
 from certify.metrics import METRIC_NAMES
-from certify.region import CertifiedRegion
 from certify.report.facts import NOT_IN_3D, MethodFacts, ReportFacts
 from certify.report.markup import number
 from certify.report.render import (
@@ -27,14 +26,15 @@ from certify.report.render import (
     table,
 )
 from certify.report.validation import VOLUME_EDGE_POINTS, VOLUME_GRID
-from certify.status import Status
+from certify.sets import PlanarSet
+from certify.vocabulary import Status
 
 
 def _z0(facts: ReportFacts) -> float:
     return float(facts.problem.motion.start[2])
 
 
-def _area(sl: CertifiedRegion) -> Any:
+def _area(sl: PlanarSet) -> Any:
     return "unbounded" if sl.status is Status.UNBOUNDED else sl.area
 
 

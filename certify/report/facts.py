@@ -25,20 +25,30 @@ from certify.check import ProblemCheck, check_problem
 from certify.errors import ProblemError
 from certify.metrics import Metric, design_metrics
 from certify.problem import METHODS, Problem
-from certify.queries import Answer, chebyshev, largest_box, margin, max_disturbance, max_eta
-from certify.queries.geometry import BoxAnswer, ChebyshevAnswer, RegionAnswer, region_summary
+from certify.queries import (
+    Answer,
+    BoxAnswer,
+    ChebyshevAnswer,
+    RegionAnswer,
+    chebyshev,
+    largest_box,
+    margin,
+    max_disturbance,
+    max_eta,
+    region_summary,
+)
 from certify.queries.robustness import disturbance_direction
-from certify.region import CertifiedRegion
 from certify.report.axis import AxisWindow, TensionProfile, axis_window, tension_profile
 from certify.report.validation import Validation, validate
-from certify.workspace import AnyRegion, certified_set
+from certify.sets import CertifiedSet, PlanarSet
+from certify.workspace import certified_set
 
 #: Multiples of the file's disturbance scale overlaid in the disturbance plot.
 LEVEL_FACTORS: tuple[float, ...] = (0.0, 0.5, 1.0, 1.5)
 #: Scales overlaid when the file's disturbance bound is zero (force s·f̂ N, f̂ ones on the
 #: moving axes).
 ZERO_FORCE_LEVELS: tuple[float, ...] = (0.0, 1.0, 2.0, 3.0)
-#: Slices listed for an x-y-z motion (:meth:`certify.volume.VolumeRegion.default_depths`),
+#: Slices listed for an x-y-z motion (:meth:`certify.sets.VolumeSet.default_depths`),
 #: and the denser grid of depths the area curves and the envelope are drawn on.
 SHOWN_DEPTHS = 7
 DEPTH_GRID = 19
@@ -51,14 +61,14 @@ class SliceSeries:
     """Slices of an x-y-z certified set at increasing set-point depths."""
 
     depths: np.ndarray
-    slices: tuple[CertifiedRegion, ...]
+    slices: tuple[PlanarSet, ...]
 
     @property
     def areas(self) -> np.ndarray:
         """Area (m²) of each slice; NaN when a slice is unbounded."""
         return np.array([np.nan if s.area is None else float(s.area) for s in self.slices])
 
-    def at(self, depth: float) -> CertifiedRegion:
+    def at(self, depth: float) -> PlanarSet:
         """The slice at ``depth`` (one of :attr:`depths`)."""
         return self.slices[int(np.argmin(np.abs(self.depths - depth)))]
 
@@ -81,7 +91,7 @@ class MethodFacts:
     set for one-axis motion, ``series`` for x-y-z motion.
     """
 
-    region: AnyRegion
+    region: CertifiedSet
     summary: RegionAnswer
     chebyshev: ChebyshevAnswer | None
     box: BoxAnswer
@@ -101,7 +111,7 @@ class DisturbanceLevel:
 
     scale: float
     force: tuple[float, float, float]
-    region: AnyRegion
+    region: CertifiedSet
     is_file_level: bool
     profile: TensionProfile | None = None
     series: SliceSeries | None = None
@@ -142,7 +152,7 @@ class ReportFacts:
     depths: tuple[float, ...] = ()
 
     @property
-    def region(self) -> AnyRegion:
+    def region(self) -> CertifiedSet:
         return self.main.region
 
     @property
@@ -153,7 +163,7 @@ class ReportFacts:
 # --------------------------------------------------------------------------- x-y-z
 
 
-def depth_grid(region: AnyRegion) -> tuple[tuple[float, ...], np.ndarray]:
+def depth_grid(region: CertifiedSet) -> tuple[tuple[float, ...], np.ndarray]:
     """The listed depths (the region answer's) and the denser grid holding them and
     the start depth, for the area curves and the envelope."""
     shown = tuple(float(z) for z in region.default_depths(SHOWN_DEPTHS))
@@ -169,7 +179,7 @@ def depth_grid(region: AnyRegion) -> tuple[tuple[float, ...], np.ndarray]:
     return shown, grid
 
 
-def slice_series(region: AnyRegion, depths: np.ndarray) -> SliceSeries:
+def slice_series(region: CertifiedSet, depths: np.ndarray) -> SliceSeries:
     return SliceSeries(np.asarray(depths, dtype=float),
                        tuple(region.slice(float(z)) for z in depths))
 
@@ -203,7 +213,7 @@ def disturbance_levels(problem: Problem) -> tuple[DisturbanceLevel, ...]:
     return tuple(levels)
 
 
-def report_answers(region: AnyRegion, known: MethodFacts | None = None) -> tuple[Answer, ...]:
+def report_answers(region: CertifiedSet, known: MethodFacts | None = None) -> tuple[Answer, ...]:
     """Every query answer (task queries over the requirement region, when there is one).
 
     x-y-z motion has no Chebyshev answer (the report says it is not defined).

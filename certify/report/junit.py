@@ -16,7 +16,7 @@ from pathlib import Path
 
 from certify.baseline import result_word
 from certify.check import DesignCheck
-from certify.status import Status
+from certify.vocabulary import Status
 
 
 def _case(suite: ET.Element, classname: str, name: str, file: str, status: Status,

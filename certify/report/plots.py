@@ -25,8 +25,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from certify.region import CertifiedRegion
 from certify.report.facts import ReportFacts
+from certify.sets import PlanarSet
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -66,12 +66,12 @@ def _new_figure() -> tuple[Figure, Axes]:
     return fig, ax
 
 
-def _pieces(region: CertifiedRegion) -> list[np.ndarray]:
+def _pieces(region: PlanarSet) -> list[np.ndarray]:
     return [p.vertices for p in region.nonempty_pieces
             if p.is_bounded and len(p.vertices) >= 3]
 
 
-def _draw_region(ax: Axes, region: CertifiedRegion, label: str, *, fill: bool,
+def _draw_region(ax: Axes, region: PlanarSet, label: str, *, fill: bool,
                  color: str, linestyle: str = "-", linewidth: float = 1.5,
                  alpha: float = 0.25) -> None:
     from matplotlib.patches import Polygon
@@ -85,13 +85,13 @@ def _draw_region(ax: Axes, region: CertifiedRegion, label: str, *, fill: bool,
                              linewidth=linewidth, label=None if fill else first))
 
 
-def _draw_start(ax: Axes, region: CertifiedRegion) -> None:
+def _draw_start(ax: Axes, region: PlanarSet) -> None:
     x0, y0 = region.problem.motion.start_set_point
     ax.plot([x0], [y0], marker="o", color="black", linestyle="none", markersize=6,
             label=f"start ({x0:g}, {y0:g})")
 
 
-def _draw_task(ax: Axes, region: CertifiedRegion) -> None:
+def _draw_task(ax: Axes, region: PlanarSet) -> None:
     task = region.problem.requirements.region
     if task is None:
         return
@@ -114,7 +114,7 @@ def _limits(ax: Axes, point_sets: Iterable[np.ndarray]) -> None:
     ax.set_ylim(lo[1] - pad, hi[1] + 1.9 * pad + 0.35 * float(hi[1] - lo[1]))
 
 
-def _empty_note(ax: Axes, region: CertifiedRegion) -> None:
+def _empty_note(ax: Axes, region: PlanarSet) -> None:
     if not _pieces(region):
         ax.text(0.5, 0.5, f"certified region: {region.status.value}", transform=ax.transAxes,
                 ha="center", va="center")

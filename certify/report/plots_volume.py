@@ -20,7 +20,6 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from certify.region import CertifiedRegion
 from certify.report.facts import ReportFacts, SliceSeries
 from certify.report.plots import (
     DPI,
@@ -31,6 +30,7 @@ from certify.report.plots import (
     _new_figure,
     _pieces,
 )
+from certify.sets import PlanarSet
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -63,7 +63,7 @@ def _depths_of(task: Any) -> tuple[float, float] | None:
     return float(task.lower[2]), float(task.upper[2])
 
 
-def radial_extent(sl: CertifiedRegion, start: np.ndarray, angles: np.ndarray,
+def radial_extent(sl: PlanarSet, start: np.ndarray, angles: np.ndarray,
                   reach: float) -> np.ndarray:
     """Along each ray from ``start``, the distance to the farthest certified point of
     the slice (0 when the ray misses it)."""
@@ -83,7 +83,7 @@ def radial_extent(sl: CertifiedRegion, start: np.ndarray, angles: np.ndarray,
     return out
 
 
-def _outlines(sl: CertifiedRegion) -> list[np.ndarray]:
+def _outlines(sl: PlanarSet) -> list[np.ndarray]:
     """The outer boundary of each polygon of a slice's union (pieces merged)."""
     if sl.status.value != "certified" or not sl.area:
         return []
@@ -103,7 +103,7 @@ def _wireframe(ax: Any, outline: np.ndarray, z0: float, z1: float, **style: Any)
 
 
 def _shown_slices(facts: ReportFacts,
-                  series: SliceSeries) -> list[tuple[float, CertifiedRegion, Any]]:
+                  series: SliceSeries) -> list[tuple[float, PlanarSet, Any]]:
     """The report's depths, each with its slice and its colour (shallow to deep)."""
     from matplotlib import colormaps
 

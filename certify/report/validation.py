@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from certify.problem import Problem
-from certify.region import CertifiedRegion
+from certify.sets import PlanarSet
 from certify.report.axis import AxisWindow, axis_window
 
 #: Grid points per axis over each region's bounding box.
@@ -173,7 +173,7 @@ def unavailable(reason: str) -> Validation:
     return Validation(available=False, reason=reason)
 
 
-def sample_points(region: CertifiedRegion, grid: int = GRID,
+def sample_points(region: PlanarSet, grid: int = GRID,
                   edge_points: int = EDGE_POINTS) -> np.ndarray:
     """Set-points inside ``region``: a grid over its bounding box and points just
     inside every edge of every piece (deterministic)."""
@@ -274,7 +274,7 @@ def semantics_of(problem: Problem) -> dict[str, object]:
     return kw
 
 
-def _run(sim: object, problem: Problem, regions: Sequence[CertifiedRegion],
+def _run(sim: object, problem: Problem, regions: Sequence[PlanarSet],
          n_rays: int) -> Validation:
     kw = semantics_of(problem)
     maximum = problem.tension_limits.maximum

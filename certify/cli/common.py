@@ -7,7 +7,7 @@ import sys
 from enum import IntEnum
 
 from certify.errors import CertifyError
-from certify.status import Status
+from certify.vocabulary import Status
 
 
 class ExitCode(IntEnum):

@@ -1,17 +1,19 @@
-"""The result type every query returns, and the cvxpy/Clarabel solve wrapper."""
+"""The result type every query returns."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
-import cvxpy as cp
 import numpy as np
 
-from certify.region import CertifiedRegion
-from certify.status import CVXPY_INFEASIBLE, CVXPY_OPTIMAL, CVXPY_UNBOUNDED, Status
+from certify.problem import Problem
+from certify.sets import CertifiedSet
+from certify.vocabulary import Status
+from certify.workspace import certified_set
 
-SOLVER = "CLARABEL"
+#: What an answer found by exact evaluation says in its ``solver`` field.
+EXACT = "none: exact evaluation"
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -21,9 +23,10 @@ class Answer:
     Attributes
     ----------
     status : Status
-        The closed vocabulary of :mod:`certify.status`.
-    region : CertifiedRegion
-        The certified region the answer is about (method and problem included).
+        The closed vocabulary of :mod:`certify.vocabulary`.
+    region : CertifiedSet
+        The certified set the answer is about (method and problem included),
+        of any kind: intervals, polygons, a slice, an x-y-z set.
     how : str
         What was computed and by which formulation.
     solver : str
@@ -34,9 +37,9 @@ class Answer:
 
     kind: ClassVar[str] = "answer"
     status: Status
-    region: CertifiedRegion = field(repr=False)
+    region: CertifiedSet = field(repr=False)
     how: str
-    solver: str = "none: exact evaluation"
+    solver: str = EXACT
     solver_status: str | None = None
 
     @property
@@ -68,34 +71,30 @@ class Answer:
         }
 
     def check(self) -> bool:
-        """Re-verify the answer independently of how it was computed."""
-        return True
+        """Re-verify the answer by a computation independent of how it was found
+        (a residual, a sample of points, a witness); False when it does not hold."""
+        raise NotImplementedError
 
     def summary(self) -> str:
         """A short human-readable answer."""
         return f"{self.kind}: {self.status.value}"
 
 
-def solve(problem: cp.Problem) -> str:
-    """Solve with Clarabel; return cvxpy's status string (``"error"`` if it raised)."""
-    try:
-        problem.solve(solver=SOLVER)
-    except cp.error.SolverError:
-        return "error"
-    return str(problem.status)
+def as_set(region: CertifiedSet | Problem) -> CertifiedSet:
+    """A certified set; a problem is certified with its own method first."""
+    return certified_set(region) if isinstance(region, Problem) else region
 
 
-def status_of(raw: str) -> Status | None:
-    """Map a cvxpy status to the vocabulary: None for an optimum (caller decides)."""
-    if raw in CVXPY_OPTIMAL:
-        return None
-    if raw in CVXPY_INFEASIBLE:
-        return Status.EMPTY
-    if raw in CVXPY_UNBOUNDED:
-        return Status.UNBOUNDED
-    return Status.INCONCLUSIVE
+def no_interior(region: CertifiedSet) -> bool:
+    """Whether the set has nothing a disc, box or point could be placed in: not
+    certified, or of zero measure."""
+    return region.status is not Status.CERTIFIED or not region.measure
 
 
 def as_list(a: np.ndarray | None) -> list[Any] | None:
     """A numpy array as nested lists of floats, negative zeros cleaned."""
     return None if a is None else (np.asarray(a, dtype=float) + 0.0).tolist()
+
+
+def finite_or_none(x: float) -> float | None:
+    return float(x) if np.isfinite(x) else None

@@ -95,8 +95,8 @@ class QuadrantBounds:
     position_lo: np.ndarray
     position_hi: np.ndarray
 
-    def position_box(self, start: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """The box [lo, hi] in (x, y, z) of every position visited (``start`` unused)."""
+    def position_box(self) -> tuple[np.ndarray, np.ndarray]:
+        """The box [lo, hi] in (x, y, z) of every position visited."""
         return self.position_lo, self.position_hi
 
     def at_depth(self, depth: float) -> QuadrantBounds:

@@ -1,0 +1,256 @@
+"""The largest axis-aligned box of certified set-points.
+
+x-y: a box B lies in the union iff B ∩ Q_σ ⊆ P_σ for each quadrant it meets.
+Fixing, per axis, whether B lies below, above or across the start makes every
+such condition linear in the box's corners (A⁺ hi − A⁻ lo ≤ b per part) and
+the log-area concave: nine convex problems
+
+.. math::  \\max \\textstyle\\sum_j \\log(u_j − l_j)
+
+whose best optimum is the exact answer.
+
+x-y-z: within one orthant the conditions are multilinear in the set-point, so
+a box [x] × [y] × [z_a, z_b] on one side of the start depth is certified
+exactly when its x-y face lies in the slices at z_a and at z_b; a box across
+the start depth splits there.  The largest box is searched over a grid of
+depth pairs, the inner problem solved exactly as above.
+
+One-axis: the longest certified interval.
+
+Every box reported is verified by the set's exact containment test
+(:meth:`certify.sets.CertifiedSet.violation`), shrunk by at most 1e-5 of its
+size if the solver's optimum sat a hair outside.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+from functools import singledispatch
+from typing import Any, ClassVar
+
+import numpy as np
+
+from certify.bounds import Orthant
+from certify.polytope import FEASIBILITY_TOL, Polytope
+from certify.problem import Problem
+from certify.queries import solver
+from certify.queries.answer import Answer, as_list, as_set, no_interior
+from certify.queries.chebyshev import longest_interval
+from certify.queries.solver import SOLVED_WITH
+from certify.sets import CertifiedSet, IntervalSet, PlanarSet, VolumeSet
+from certify.shapes import Box
+from certify.vocabulary import Status
+
+#: Per axis, where the box sits relative to the start: below, above, or across it.
+SIDES = ("below", "above", "across")
+#: Depths on the grid searched for the largest x-y-z box.
+BOX_DEPTHS = 7
+#: Relative shrinkages tried, in turn, to pull a solver's box exactly inside.
+SHRINKS = (0.0, 1e-9, 1e-7, 1e-5)
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class BoxAnswer(Answer):
+    """The largest axis-aligned box (interval) inside the certified set."""
+
+    kind: ClassVar[str] = "box"
+    lower: np.ndarray | None
+    upper: np.ndarray | None
+
+    @property
+    def area(self) -> float | None:
+        """Its length, area or volume."""
+        if self.lower is None or self.upper is None:
+            return None
+        return float(np.prod(self.upper - self.lower))
+
+    def as_task(self) -> Box | None:
+        if self.lower is None or self.upper is None:
+            return None
+        return Box(tuple(zip(self.lower.tolist(), self.upper.tolist(), strict=True)))
+
+    def payload(self) -> dict[str, Any]:
+        return {"lower": as_list(self.lower), "upper": as_list(self.upper), "area": self.area}
+
+    def check(self) -> bool:
+        box = self.as_task()
+        if box is None:
+            return self.status is not Status.CERTIFIED and (
+                self.status is Status.INCONCLUSIVE or no_interior(self.region))
+        if np.any(self.upper < self.lower):  # type: ignore[operator]
+            return False
+        # Point membership on a grid of the box, independent of the face test.
+        return bool(np.all(self.region.contains_points(box.sample_points(7))))
+
+    def summary(self) -> str:
+        if self.lower is None or self.upper is None:
+            return f"box: {self.status.value}"
+        sides = " x ".join(f"[{lo:.6g}, {hi:.6g}]"
+                           for lo, hi in zip(self.lower, self.upper, strict=True))
+        word, measure, unit = {1: ("interval", "length", "m"), 2: ("box", "area", "m^2"),
+                               3: ("box", "volume", "m^3")}[len(self.lower)]
+        return f"largest {word} {sides}, {measure} {self.area:.6g} {unit}"
+
+
+def box_pattern(polytopes: dict[Orthant, Polytope], start: np.ndarray,
+                sides: tuple[str, str]) -> tuple[str, np.ndarray | None, np.ndarray | None]:
+    """Largest box with the given side pattern: max Σ log(u − l) s.t. every part of
+    the box in quadrant σ lies in the polytope of σ, written A⁺ hi − A⁻ lo ≤ b."""
+    import cvxpy as cp
+
+    lower, upper = cp.Variable(2), cp.Variable(2)
+    cons: list[Any] = []
+    signs: list[tuple[int, ...]] = []
+    for j, side in enumerate(sides):
+        if side == "below":
+            cons.append(upper[j] <= start[j])
+            signs.append((-1,))
+        elif side == "above":
+            cons.append(lower[j] >= start[j])
+            signs.append((1,))
+        else:
+            cons += [lower[j] <= start[j], upper[j] >= start[j]]
+            signs.append((-1, 1))
+    for quadrant in itertools.product(*signs):
+        poly = polytopes[quadrant]
+        if poly.is_empty:
+            return "infeasible", None, None
+        lo = [start[j] if sides[j] == "across" and quadrant[j] > 0 else lower[j]
+              for j in range(2)]
+        hi = [start[j] if sides[j] == "across" and quadrant[j] < 0 else upper[j]
+              for j in range(2)]
+        Ap, Am = np.maximum(poly.A, 0), np.maximum(-poly.A, 0)
+        cons.append(Ap @ cp.hstack(hi) - Am @ cp.hstack(lo) <= poly.b)
+    prob = cp.Problem(cp.Maximize(cp.sum(cp.log(upper - lower))), cons)
+    raw = solver.solve(prob)
+    if raw != "optimal" or lower.value is None:
+        return raw, None, None
+    return raw, np.asarray(lower.value, float), np.asarray(upper.value, float)
+
+
+def largest_planar_box(polytopes: dict[Orthant, Polytope], start: np.ndarray,
+                       ) -> tuple[list[str], tuple[float, np.ndarray, np.ndarray] | None]:
+    """The nine side patterns solved; (raw statuses, (area, lower, upper) of the best)."""
+    best, raws = None, []
+    for sides in itertools.product(SIDES, repeat=2):
+        raw, lo, hi = box_pattern(polytopes, start, sides)
+        raws.append(raw)
+        if lo is not None and hi is not None:
+            area = float(np.prod(hi - lo))
+            if best is None or area > best[0]:
+                best = (area, lo, hi)
+    return raws, best
+
+
+def verified(region: CertifiedSet, lower: np.ndarray,
+             upper: np.ndarray) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """Interior-point optima may sit a hair outside; pull the box in until exact
+    containment holds, so the reported box is certified, not merely optimal."""
+    centre = 0.5 * (lower + upper)
+    for shrink in SHRINKS:
+        lo = centre + (lower - centre) * (1 - shrink)
+        hi = centre + (upper - centre) * (1 - shrink)
+        if np.all(hi > lo):
+            box = Box(tuple(zip(lo.tolist(), hi.tolist(), strict=True)))
+            if region.violation(box) <= FEASIBILITY_TOL:
+                return lo, hi
+    return None, None
+
+
+def _answer(region: CertifiedSet, how: str, raws: list[str],
+            best: tuple[float, np.ndarray, np.ndarray] | None) -> BoxAnswer:
+    failed = [r for r in raws if r not in ("optimal", "infeasible")]
+    raw_text = f"{len(raws)} solves, {len(failed)} not clean" if len(raws) > 9 \
+        else ", ".join(raws)
+    if failed or best is None:
+        return BoxAnswer(status=Status.INCONCLUSIVE if failed or not no_interior(region)
+                         else Status.EMPTY, region=region, lower=None, upper=None, how=how,
+                         solver=SOLVED_WITH, solver_status=raw_text)
+    lo, hi = verified(region, best[1], best[2])
+    if lo is None:
+        return BoxAnswer(status=Status.INCONCLUSIVE, region=region, lower=None, upper=None,
+                         how=how + "; the solver's box failed verification",
+                         solver=SOLVED_WITH, solver_status=raw_text)
+    return BoxAnswer(status=Status.CERTIFIED, region=region, lower=lo, upper=hi, how=how,
+                     solver=SOLVED_WITH, solver_status=raw_text)
+
+
+@singledispatch
+def largest_box(region: CertifiedSet) -> BoxAnswer:
+    """The largest axis-aligned box of certified set-points (length, area, volume)."""
+    raise TypeError(f"no largest box for {type(region).__name__}")
+
+
+@largest_box.register
+def _(region: Problem) -> Answer:
+    return largest_box(as_set(region))
+
+
+@largest_box.register
+def _(region: PlanarSet) -> BoxAnswer:
+    if no_interior(region):
+        status = region.status if region.status is not Status.CERTIFIED else Status.EMPTY
+        return BoxAnswer(status=status, region=region, lower=None, upper=None,
+                         how="no interior: no box")
+
+    polytopes = {p.orthant: p.polytope for p in region.pieces}
+    raws, best = largest_planar_box(polytopes, region.start)
+    return _answer(region, "nine log-area maximisations, one per placement of the box about "
+                           "the start: exact", raws, best)
+
+
+@largest_box.register
+def _(region: IntervalSet) -> BoxAnswer:
+    how = "longest certified interval (exact)"
+    span = longest_interval(region)
+    if region.status is not Status.CERTIFIED or span is None:
+        status = region.status if region.status is not Status.CERTIFIED else Status.EMPTY
+        return BoxAnswer(status=status, region=region, lower=None, upper=None, how=how)
+    return BoxAnswer(status=Status.CERTIFIED, region=region, lower=np.array([span[0]]),
+                     upper=np.array([span[1]]), how=how)
+
+
+def _face_depths(z0: float, za: float, zb: float) -> list[float]:
+    return sorted({za, zb} | ({z0} if za < z0 < zb else set()))
+
+
+def slice_intersection(region: VolumeSet, za: float, zb: float) -> dict[Orthant, Polytope]:
+    """Per x-y quadrant, the set-points certified at every face depth of [za, zb]."""
+    z0 = region.problem.motion.start[2]
+    slices = []
+    for z in _face_depths(z0, za, zb):
+        slices.append(region.slice(z))
+        if z == z0 and za < z0:
+            # The face at the start depth also bounds the part above it.
+            slices.append(region.slice(float(np.nextafter(z0, -np.inf))))
+    out = {}
+    for q in slices[0].orthants:
+        A = np.vstack([s.piece(q).polytope.A for s in slices])
+        b = np.concatenate([s.piece(q).polytope.b for s in slices])
+        out[q] = Polytope.from_rows(A, b)
+    return out
+
+
+@largest_box.register
+def _(region: VolumeSet) -> BoxAnswer:
+    lo, hi = region.depth_range
+    depths = (np.linspace(lo, hi, BOX_DEPTHS) if np.isfinite(hi)
+              else region.default_depths(BOX_DEPTHS))
+    how = (f"largest x-y box (nine convex problems) in the slices at the faces of each "
+           f"pair of {len(depths)} depths from {depths[0]:.4g} to {depths[-1]:.4g} m, "
+           "best volume kept: exact for those depths, a certified box in any case")
+    if region.status is Status.EMPTY:
+        return BoxAnswer(status=Status.EMPTY, region=region, lower=None, upper=None,
+                         how="no certified set-point: no box")
+    start = region.start[:2]
+    best, raws = None, []
+    for za, zb in itertools.combinations(depths, 2):
+        pattern_raws, found = largest_planar_box(slice_intersection(region, float(za),
+                                                                    float(zb)), start)
+        raws += pattern_raws
+        if found is not None:
+            volume = found[0] * float(zb - za)
+            if best is None or volume > best[0]:
+                best = (volume, np.append(found[1], za), np.append(found[2], zb))
+    return _answer(region, how, raws, best)

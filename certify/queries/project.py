@@ -1,0 +1,145 @@
+"""The certified set-point nearest to a requested one.
+
+x-y: one least-squares projection per non-empty piece,
+
+.. math::  \\min_p \\lVert p − p_{req} \\rVert^2 \\quad \\text{s.t.}\\quad A_σ p ≤ b_σ,
+
+nearest kept (exact: the union's nearest point is some piece's).  One-axis:
+a clamp into each interval.  The point reported is verified certified.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import singledispatch
+from typing import Any, ClassVar
+
+import numpy as np
+import shapely
+
+from certify.errors import CertifyError
+from certify.polytope import FEASIBILITY_TOL, Polytope
+from certify.problem import Problem
+from certify.queries import solver
+from certify.queries.answer import Answer, as_list, as_set
+from certify.queries.solver import SOLVED_WITH, status_of
+from certify.sets import CertifiedSet, IntervalSet, PlanarSet, VolumeSet
+from certify.vocabulary import Status
+
+#: Agreement asked between the reported distance and an independent one (m).
+DISTANCE_TOL = 1e-6
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class ProjectAnswer(Answer):
+    """The certified set-point nearest to ``requested``."""
+
+    kind: ClassVar[str] = "project"
+    requested: np.ndarray
+    point: np.ndarray | None
+    distance: float | None
+
+    def payload(self) -> dict[str, Any]:
+        return {"requested": as_list(self.requested), "point": as_list(self.point),
+                "distance": self.distance}
+
+    def check(self) -> bool:
+        if self.point is None or self.distance is None:
+            return self.status is not Status.CERTIFIED
+        if not self.region.contains_points(self.point)[0]:
+            return False
+        if abs(float(np.linalg.norm(self.point - self.requested)) - self.distance) \
+                > DISTANCE_TOL:
+            return False
+        if isinstance(self.region, IntervalSet):
+            x = float(self.requested[0])
+            nearest = min(abs(min(max(x, lo), hi) - x) for lo, hi in self.region.intervals)
+        else:
+            assert isinstance(self.region, PlanarSet)
+            nearest = self.region.shape.distance(shapely.Point(*self.requested))
+        return abs(nearest - self.distance) <= DISTANCE_TOL
+
+    def summary(self) -> str:
+        if self.point is None:
+            return f"project: {self.status.value}"
+        p = ", ".join(f"{v:.6g}" for v in self.point)
+        return f"nearest certified set-point ({p}), at distance {self.distance:.6g} m"
+
+
+@singledispatch
+def project(region: CertifiedSet, point: np.ndarray) -> ProjectAnswer:
+    """The certified set-point nearest (Euclidean) to ``point``."""
+    raise CertifyError(f"query project is not defined for {type(region).__name__}")
+
+
+@project.register
+def _(region: Problem, point: np.ndarray) -> Answer:
+    return project(as_set(region), point)
+
+
+@project.register
+def _(region: VolumeSet, point: np.ndarray) -> ProjectAnswer:
+    raise CertifyError("query project is not defined for an x-y-z motion: ask for the "
+                       "region's slices, or for box, contains, margin, max-eta, "
+                       "max-disturbance")
+
+
+
+@project.register
+def _(region: IntervalSet, point: np.ndarray) -> ProjectAnswer:
+    requested = np.asarray(point, dtype=float).reshape(1)
+    how = "clamp into each certified interval, nearest kept (exact)"
+    if region.status is Status.EMPTY:
+        return ProjectAnswer(status=Status.EMPTY, region=region, requested=requested,
+                             point=None, distance=None, how=how)
+    x = float(requested[0])
+    best = min((min(max(x, lo), hi) for lo, hi in region.intervals), key=lambda c: abs(c - x))
+    return ProjectAnswer(status=Status.CERTIFIED, region=region, requested=requested,
+                         point=np.array([best]), distance=abs(best - x), how=how)
+
+
+def _into(poly: Polytope, point: np.ndarray) -> np.ndarray | None:
+    """Nudge a solver's point onto the exact feasible side (toward the vertex mean)."""
+    inner = poly.vertices.mean(axis=0)
+    for t in (0.0, 1e-9, 1e-7, 1e-5):
+        candidate = point + t * (inner - point)
+        if poly.contains(candidate, tol=FEASIBILITY_TOL)[0]:
+            return candidate
+    return None
+
+
+@project.register
+def _(region: PlanarSet, point: np.ndarray) -> ProjectAnswer:
+    import cvxpy as cp
+
+    requested = np.asarray(point, dtype=float).reshape(2)
+    how = "least-squares projection onto each non-empty piece, nearest kept: exact"
+    if region.status is not Status.CERTIFIED:
+        return ProjectAnswer(status=region.status, region=region, requested=requested,
+                             point=None, distance=None, how=how)
+    if region.contains_points(requested)[0]:
+        return ProjectAnswer(status=Status.CERTIFIED, region=region, requested=requested,
+                             point=requested, distance=0.0,
+                             how="the requested set-point is certified")
+    raws, best = [], None
+    for piece in region.nonempty_pieces:
+        p = cp.Variable(2)
+        prob = cp.Problem(cp.Minimize(cp.sum_squares(p - requested)),
+                          [piece.polytope.A @ p <= piece.polytope.b])
+        raw = solver.solve(prob)
+        raws.append(raw)
+        if raw == "optimal" and p.value is not None:
+            candidate = _into(piece.polytope, np.asarray(p.value, float))
+            if candidate is not None:
+                d = float(np.linalg.norm(candidate - requested))
+                if best is None or d < best[0]:
+                    best = (d, candidate)
+    raw_text = ", ".join(raws)
+    status = status_of(raw_text) if len(set(raws)) == 1 else None
+    if any(r != "optimal" for r in raws) or best is None:
+        return ProjectAnswer(status=status or Status.INCONCLUSIVE, region=region,
+                             requested=requested, point=None, distance=None, how=how,
+                             solver=SOLVED_WITH, solver_status=raw_text)
+    return ProjectAnswer(status=Status.CERTIFIED, region=region, requested=requested,
+                         point=best[1], distance=best[0], how=how, solver=SOLVED_WITH,
+                         solver_status=raw_text)

@@ -1,0 +1,263 @@
+"""What every certified set is: pieces, one per orthant of motion, and the
+questions any set answers the same way (status, membership, containment).
+
+For each orthant σ of set-points relative to the start
+(σ_j = sign(p_j − p_{0,j}) per moving axis), a bound method gives the states
+the closed loop may visit (:mod:`certify.bounds`), and :mod:`certify.conditions`
+turns them into conditions on the set-point.  The certified set is
+
+.. math::  S = ⋃_σ P_σ, \\qquad P_σ = \\{p ∈ Q_σ : \\text{every tension condition of σ}\\},
+
+with Q_σ the closed orthant.  Pieces meet only on the axes through the start,
+so a task region R is certified exactly when R ∩ Q_σ ⊆ P_σ for every closed
+orthant R meets with positive measure (:meth:`CertifiedSet.violation`).
+
+The kinds of set differ only in what a piece is: an interval (one-axis
+motion, :mod:`certify.sets.interval`), a polygon (x-y motion or a slice of an
+x-y-z set at one depth, :mod:`certify.sets.planar`), or a region of R³ whose
+conditions are multilinear in the set-point (:mod:`certify.sets.volume`).
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+from typing import ClassVar, Self
+
+import numpy as np
+
+from certify.bounds import BoundMethod, Orthant, QuadrantBounds, assumptions_for, orthants
+from certify.conditions import condition_rows, orthant_rows
+from certify.polytope import FEASIBILITY_TOL
+from certify.problem import Problem
+from certify.sets.split import split_by_orthant
+from certify.shapes import TaskRegion
+from certify.vocabulary import Status
+
+
+@dataclass(frozen=True, eq=False)
+class Piece(ABC):
+    """The certified set-points of one orthant of motion.
+
+    Attributes
+    ----------
+    orthant : tuple of ±1
+        σ, one sign per set-point coordinate.
+    bounds : QuadrantBounds
+        The bound method's states for this orthant, which the piece's
+        conditions come from; queries that need the states (tension margins)
+        use these, never the method looked up again.
+    problem : Problem
+        The problem whose robot and tension limits the conditions use.
+    start : ndarray
+        The start as a set-point of this set's coordinates.
+    """
+
+    orthant: Orthant
+    bounds: QuadrantBounds
+    problem: Problem = field(repr=False)
+    start: np.ndarray = field(repr=False)
+
+    @property
+    def quadrant(self) -> Orthant:
+        """The orthant (the x-y name)."""
+        return self.orthant
+
+    @property
+    @abstractmethod
+    def is_empty(self) -> bool:
+        """No set-point of the orthant is certified."""
+
+    @property
+    @abstractmethod
+    def is_bounded(self) -> bool:
+        """The piece is bounded (an empty piece is)."""
+
+    @property
+    @abstractmethod
+    def measure(self) -> float | None:
+        """Length, area or volume: 0 when empty, inf when unbounded, None when
+        the kind does not report one."""
+
+    @abstractmethod
+    def contains(self, points: np.ndarray) -> np.ndarray:
+        """Whether each set-point (n, d) lies in this piece (orthant included)."""
+
+    @abstractmethod
+    def violation(self, vertices: np.ndarray) -> float:
+        """The largest excess (m) of a condition of the piece over the convex set
+        of set-points with these ``vertices``, assumed to lie in the closed
+        orthant: ≤ 0 means every one of them is certified."""
+
+
+@dataclass(frozen=True, eq=False)
+class LinearPiece(Piece):
+    """A piece whose conditions are linear in the set-point: {p ∈ Q_σ : A p ≤ b}."""
+
+    @cached_property
+    def conditions(self) -> tuple[np.ndarray, np.ndarray]:
+        """(A, b): the method's rows and the tension rows, unit norm, unpruned."""
+        return condition_rows(self.problem, self.bounds)
+
+    @cached_property
+    def rows(self) -> tuple[np.ndarray, np.ndarray]:
+        """(A, b): the orthant rows followed by :attr:`conditions`."""
+        A_q, b_q = orthant_rows(self.start, self.orthant)
+        A_c, b_c = self.conditions
+        return np.vstack([A_q, A_c]), np.concatenate([b_q, b_c])
+
+    def violation(self, vertices: np.ndarray) -> float:
+        """max_r max_v (a_r · v − b_r) over the unit rows: exact for a convex set."""
+        A, b = self.conditions
+        if len(b) == 0:
+            return -np.inf
+        return float(np.max(np.atleast_2d(vertices) @ A.T - b))
+
+
+@dataclass(frozen=True, eq=False)
+class CertifiedSet(ABC):
+    """The set-points a bound method certifies for a problem.
+
+    Attributes
+    ----------
+    problem : Problem
+    method : BoundMethod
+    """
+
+    #: The set-point's dimension (1, 2 or 3).
+    dimension: ClassVar[int]
+    #: What :attr:`measure` measures: ``"length"``, ``"area"`` or ``"volume"``.
+    measure_name: ClassVar[str]
+    #: The unit of :attr:`measure`.
+    measure_unit: ClassVar[str]
+
+    problem: Problem
+    method: BoundMethod
+    _pieces: dict[Orthant, Piece] = field(default_factory=dict, init=False, repr=False)
+    _bounds: dict[Orthant, QuadrantBounds] = field(default_factory=dict, init=False,
+                                                   repr=False)
+
+    # ------------------------------------------------------------------ pieces
+
+    @property
+    def orthants(self) -> tuple[Orthant, ...]:
+        """Every orthant of motion, in the order pieces are listed."""
+        return orthants(self.dimension)
+
+    @property
+    def start(self) -> np.ndarray:
+        """The start, as a set-point of this set's coordinates."""
+        return self.problem.motion.start_set_point[:self.dimension]
+
+    def method_bounds(self, orthant: Orthant) -> QuadrantBounds:
+        """The bound method's states for ``orthant``, computed."""
+        return self.method(self.problem, orthant)
+
+    def bounds_for(self, orthant: Orthant) -> QuadrantBounds:
+        """The bound method's states for ``orthant`` (computed once)."""
+        orthant = tuple(int(s) for s in orthant)
+        if orthant not in self._bounds:
+            self._bounds[orthant] = self.method_bounds(orthant)
+        return self._bounds[orthant]
+
+    def validated(self) -> Self:
+        """This set with every orthant's bounds computed, so that a method that cannot
+        bound the problem soundly says so (:class:`~certify.errors.ProblemError`) now."""
+        for orthant in self.orthants:
+            self.bounds_for(orthant)
+        return self
+
+    @abstractmethod
+    def make_piece(self, orthant: Orthant, bounds: QuadrantBounds) -> Piece:
+        """The piece of ``orthant`` built from its bounds."""
+
+    def piece(self, orthant: Orthant) -> Piece:
+        """The piece of ``orthant``, built on first use (a containment test
+        builds only the pieces the task region meets)."""
+        orthant = tuple(int(s) for s in orthant)
+        if orthant not in self._pieces:
+            self._pieces[orthant] = self.make_piece(orthant, self.bounds_for(orthant))
+        return self._pieces[orthant]
+
+    @property
+    def pieces(self) -> tuple[Piece, ...]:
+        """One per orthant, in the order of :attr:`orthants`."""
+        return tuple(self.piece(q) for q in self.orthants)
+
+    @property
+    def nonempty_pieces(self) -> tuple[Piece, ...]:
+        return tuple(p for p in self.pieces if not p.is_empty)
+
+    def rebuilt(self, problem: Problem) -> Self:
+        """The same kind of set, by the same method, for a varied ``problem``
+        (another disturbance, reaching rate, ...): how parameter searches ask
+        "would this still be certified?"."""
+        return replace(self, problem=problem)
+
+    # ------------------------------------------------------------------ answers
+
+    @property
+    def assumptions(self) -> tuple[str, ...]:
+        """The method's assumptions and the switching semantics its bounds cover."""
+        return assumptions_for(self.method, self.problem.switching.describe())
+
+    @cached_property
+    def status(self) -> Status:
+        """EMPTY when no piece holds a point, UNBOUNDED when a piece is unbounded,
+        else CERTIFIED."""
+        nonempty = self.nonempty_pieces
+        if not nonempty:
+            return Status.EMPTY
+        if any(not p.is_bounded for p in nonempty):
+            return Status.UNBOUNDED
+        return Status.CERTIFIED
+
+    @property
+    def measure(self) -> float | None:
+        """Total length / area (pieces overlap only on the axes): 0 when empty,
+        None when unbounded or not reported."""
+        if self.status is Status.EMPTY:
+            return 0.0
+        if self.status is not Status.CERTIFIED:
+            return None
+        values = [p.measure for p in self.nonempty_pieces]
+        if any(v is None for v in values):
+            return None
+        return float(sum(v for v in values if v is not None))
+
+    @property
+    def area(self) -> float | None:
+        """The set's measure (its length for one-axis motion; None for x-y-z,
+        whose slices have areas)."""
+        return self.measure
+
+    def contains_points(self, points: np.ndarray) -> np.ndarray:
+        """Whether each set-point (n, d) is certified (within the feasibility tolerance)."""
+        pts = np.asarray(points, dtype=float).reshape(-1, self.dimension)
+        inside = np.zeros(len(pts), dtype=bool)
+        for orthant in self.orthants:
+            near = np.all(np.asarray(orthant) * (pts - self.start) >= -FEASIBILITY_TOL, axis=1)
+            if near.any():
+                idx = np.flatnonzero(near & ~inside)
+                if len(idx):
+                    inside[idx] = self.piece(orthant).contains(pts[idx])
+        return inside
+
+    def split(self, task: TaskRegion) -> list[tuple[Orthant, np.ndarray]]:
+        """The parts of ``task`` in each closed orthant it meets with positive
+        measure, as (orthant, vertices of that part)."""
+        return split_by_orthant(task, self.start)
+
+    def violation(self, task: TaskRegion) -> float:
+        """The largest excess (m) of a condition over ``task``: ≤ the feasibility
+        tolerance means ``task`` is certified; −inf for a task of no measure."""
+        worst = -np.inf
+        for orthant, vertices in self.split(task):
+            worst = max(worst, self.piece(orthant).violation(vertices))
+        return worst
+
+    @property
+    def kind(self) -> str:
+        """The motion kind this set is about (``"xy"`` for a slice)."""
+        return self.problem.motion.kind.value

@@ -1,0 +1,142 @@
+"""The certified set of x-y set-points: the union of one polygon per quadrant.
+
+For each quadrant σ of set-points relative to the start, the piece
+
+.. math::  P_σ = \\{p : σ_j (p_j − p_{0,j}) ≥ 0,\\; A_σ p ≤ b_σ\\}
+
+holds the set-points whose tension conditions (:mod:`certify.conditions`) the
+bound method proves.  The set is ⋃_σ P_σ.  The same kind serves x-y motion at
+the start depth and a *slice* of an x-y-z set at a set-point depth z_d: a
+slice's pieces carry the x-y-z bounds with z_d substituted
+(:meth:`certify.bounds.QuadrantBounds.at_depth`), so every question about a
+slice is answered from the slice's own conditions.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import ClassVar
+
+import numpy as np
+import shapely
+from shapely.geometry import MultiPolygon
+from shapely.geometry import Polygon as ShapelyPolygon
+
+from certify.bounds import Orthant, QuadrantBounds
+from certify.polytope import Polytope, shoelace
+from certify.sets.base import CertifiedSet, LinearPiece
+from certify.vocabulary import Status
+
+#: Relative area defect below which a union of pieces counts as convex.
+CONVEXITY_TOL = 1e-9
+
+
+@dataclass(frozen=True, eq=False)
+class PolygonPiece(LinearPiece):
+    """The certified set-points of one quadrant: a convex polygon."""
+
+    @cached_property
+    def polytope(self) -> Polytope:
+        """The piece as an H-polytope, redundant rows pruned."""
+        return Polytope.from_rows(*self.rows).pruned()
+
+    @property
+    def is_empty(self) -> bool:
+        return self.polytope.is_empty
+
+    @property
+    def is_bounded(self) -> bool:
+        return self.polytope.is_bounded or self.polytope.is_empty
+
+    @property
+    def vertices(self) -> np.ndarray:
+        return self.polytope.vertices
+
+    @property
+    def area(self) -> float:
+        """Area (m²): 0 when empty, inf when unbounded."""
+        if self.is_empty:
+            return 0.0
+        return self.polytope.area if self.polytope.is_bounded else float("inf")
+
+    @property
+    def measure(self) -> float:
+        return self.area
+
+    def contains(self, points: np.ndarray) -> np.ndarray:
+        return self.polytope.contains(np.asarray(points, dtype=float).reshape(-1, 2))
+
+
+@dataclass(frozen=True, eq=False)
+class PlanarSet(CertifiedSet):
+    """The x-y set-points a bound method certifies.
+
+    Attributes
+    ----------
+    depth : float or None
+        None for x-y motion; the set-point depth z_d for a slice of an x-y-z
+        set, whose ``problem`` is then the x-y-z problem.
+    """
+
+    dimension: ClassVar[int] = 2
+    measure_name: ClassVar[str] = "area"
+    measure_unit: ClassVar[str] = "m^2"
+
+    depth: float | None = None
+
+    def method_bounds(self, orthant: Orthant) -> QuadrantBounds:
+        if self.depth is None:
+            return self.method(self.problem, orthant)
+        sigma_z = 1 if self.depth >= self.problem.motion.start[2] else -1
+        return self.method(self.problem, (*orthant, sigma_z)).at_depth(self.depth)
+
+    def make_piece(self, orthant: Orthant, bounds: QuadrantBounds) -> PolygonPiece:
+        return PolygonPiece(orthant, bounds, self.problem, self.start)
+
+    @property
+    def pieces(self) -> tuple[PolygonPiece, ...]:  # type: ignore[override]
+        return tuple(self.piece(q) for q in self.orthants)  # type: ignore[misc]
+
+    @property
+    def nonempty_pieces(self) -> tuple[PolygonPiece, ...]:  # type: ignore[override]
+        return tuple(p for p in self.pieces if not p.is_empty)
+
+    @property
+    def kind(self) -> str:
+        return "xy"
+
+    @cached_property
+    def shape(self) -> ShapelyPolygon | MultiPolygon:
+        """The union as a shapely geometry (bounded pieces only)."""
+        polys = [ShapelyPolygon(p.vertices) for p in self.nonempty_pieces
+                 if p.is_bounded and shoelace(p.vertices) > 0]
+        return shapely.union_all(polys) if polys else ShapelyPolygon()
+
+    @cached_property
+    def hull(self) -> Polytope | None:
+        """The union as one polytope when it is convex, else None.
+
+        The union is convex exactly when its convex hull has no more area than
+        the pieces together.
+        """
+        if self.status is not Status.CERTIFIED or not self.area:
+            return None
+        V = np.vstack([p.vertices for p in self.nonempty_pieces])
+        hull = Polytope.from_rows(*_hull_rows(V))
+        if hull.area - self.area > CONVEXITY_TOL * max(hull.area, 1e-300):
+            return None
+        return hull
+
+    @property
+    def is_convex(self) -> bool:
+        return self.hull is not None
+
+
+def _hull_rows(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Half-planes of the convex hull of 2-D ``points``."""
+    from scipy.spatial import ConvexHull
+
+    hull = ConvexHull(points)
+    # qhull's equations are n·p + offset ≤ 0 with outward unit normals.
+    return hull.equations[:, :2], -hull.equations[:, 2]
