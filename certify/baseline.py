@@ -24,8 +24,8 @@ from dataclasses import dataclass
 from pathlib import Path, PurePath
 from typing import Any
 
-from certify.inputs import read_bytes
 from certify.errors import CertifyError
+from certify.inputs import read_bytes
 from certify.metrics import METRIC_NAMES, NOT_APPLICABLE, Metric, metrics_dict
 from certify.problem import Problem
 from certify.vocabulary import Status
@@ -294,7 +294,10 @@ def load_baseline(path: str | Path) -> Baseline:
     where = str(path)
     raw = read_bytes(path, BaselineError, "a baseline JSON file")
     try:
-        data = json.loads(raw.decode("utf-8"))
+        data = json.loads(raw.decode("utf-8-sig"))
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise BaselineError(f"{where}: is not valid JSON ({exc})") from None
+    except RecursionError:
+        raise BaselineError(f"{where}: nests arrays or objects too deeply to be a "
+                            "baseline") from None
     return parse_baseline(data, where)

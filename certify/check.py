@@ -55,7 +55,10 @@ class RequirementResult:
         unit = f" {self.unit}" if self.unit else ""
         if self.name == "region":
             if self.margin is None:
-                return f"region {self.detail}: required to be certified, found: inconclusive"
+                found = ("inconclusive" if self.status is Status.INCONCLUSIVE else
+                         f"{self.certified} (the certified set is empty where it lies: no "
+                         "distance to its boundary)")
+                return f"region {self.detail}: required to be certified, found {found}"
             how = ("clears the certified boundary by" if self.margin >= 0
                    else "pokes out of the certified region by")
             return (f"region {self.detail}: required to be certified, found {self.certified} "
@@ -129,7 +132,8 @@ def check_problem(problem: Problem, region: CertifiedSet | None = None) -> Probl
         ans = contains(region, task)
         results.append(RequirementResult(
             "region", "certified", "certified" if ans.certified else "not certified",
-            -ans.violation, ans.status, "m", task.describe()))
+            None if ans.violation is None else -ans.violation, ans.status, "m",
+            task.describe()))
     if req.min_tension is not None and task is not None:
         m = margin(region, task)
         cable = f"cable {m.cable}" if m.cable else ""

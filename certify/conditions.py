@@ -148,13 +148,18 @@ def tension_rows(problem: Problem, bounds: QuadrantBounds) -> tuple[np.ndarray, 
     return np.vstack(A_parts), np.concatenate(b_parts)
 
 
+def raw_condition_rows(problem: Problem,
+                       bounds: QuadrantBounds) -> tuple[np.ndarray, np.ndarray]:
+    """The method's own rows and the tension rows, as computed (not normalised)."""
+    A_t, b_t = tension_rows(problem, bounds)
+    return np.vstack([bounds.A_extra, A_t]), np.concatenate([bounds.b_extra, b_t])
+
+
 def condition_rows(problem: Problem, bounds: QuadrantBounds) -> tuple[np.ndarray, np.ndarray]:
     """The rows a set-point of the orthant must satisfy, beyond the orthant itself:
     the method's own rows and the tension rows, each scaled to unit norm so that
     a row's excess is a distance (m), unpruned."""
-    A_t, b_t = tension_rows(problem, bounds)
-    return normalise_rows(np.vstack([bounds.A_extra, A_t]),
-                          np.concatenate([bounds.b_extra, b_t]))
+    return normalise_rows(*raw_condition_rows(problem, bounds))
 
 
 def orthant_rows(start: np.ndarray, orthant: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:

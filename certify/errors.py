@@ -27,3 +27,8 @@ class SimulationError(CertifyError, ValueError):
     ``simulation setting sample_time must be a finite number > 0 for semantics
     'sampled', got -1.0``.
     """
+
+
+class NumericalError(CertifyError, ArithmeticError):
+    """A computed coefficient overflowed or is NaN: nothing can be certified from it
+    (the answer is inconclusive)."""

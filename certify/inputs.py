@@ -34,9 +34,41 @@ def fail(where: str, field: str, expected: str, found: Any) -> ProblemError:
     return ProblemError(f"{where}: {field} must be {expected}, got {describe(found)}")
 
 
+#: The supported range of each numeric field of a problem file (``docs/numerics.md``).
+#: Outside it double precision cannot carry the tension conditions (products of
+#: gains, distances and forces overflow, or masses underflow to subnormals), so
+#: a file is refused rather than answered; inside it every coefficient is finite.
+SUPPORTED: dict[str, tuple[float, float]] = {
+    "robot.mass": (1e-3, 1e6),
+    "robot.inertia": (1e-9, 1e9),
+    "robot.base_half_edge": (1e-3, 1e3),
+    "robot.platform_half_edge": (1e-4, 1e3),
+    "robot.gravity": (1e-2, 1e3),
+    "controller.lambda": (1e-4, 1e4),
+    "controller.eta": (1e-6, 1e6),
+    "disturbance.force": (0.0, 1e7),
+    "motion.start": (-1e3, 1e3),
+    "motion.depth_range": (1e-3, 1e3),
+    "certify.min_tension": (0.0, 1e7),
+    "certify.max_tension": (0.0, 1e7),
+    "certify.layer_width": (1e-9, 1e6),
+    "certify.sample_time": (1e-6, 1e3),
+    "requirements.min_tension": (0.0, 1e7),
+    "requirements.disturbance_scale": (0.0, 1e7),
+    "requirements.reaching_rate": (0.0, 1e6),
+    "requirements.area": (0.0, 1e7),
+}
+
+
+def supported_range(field: str) -> tuple[float, float] | None:
+    """The supported range of ``field`` (an index such as ``[0]`` ignored)."""
+    return SUPPORTED.get(field.split("[", 1)[0])
+
+
 def number(where: str, field: str, value: Any, *, positive: bool = False,
            nonnegative: bool = False) -> float:
-    """A finite real number, optionally > 0 or >= 0."""
+    """A finite real number, optionally > 0 or >= 0, within the field's supported
+    range (:data:`SUPPORTED`) when it has one."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise fail(where, field, "a number", value)
     try:
@@ -49,6 +81,10 @@ def number(where: str, field: str, value: Any, *, positive: bool = False,
         raise fail(where, field, "> 0", value)
     if nonnegative and not x >= 0:
         raise fail(where, field, ">= 0", value)
+    span = supported_range(field)
+    if span is not None and not span[0] <= x <= span[1]:
+        raise fail(where, field, f"within the supported range [{span[0]:g}, {span[1]:g}] "
+                   "(docs/numerics.md)", value)
     return x
 
 

@@ -1,8 +1,8 @@
 """Two-dimensional H-polytopes {p : A p ≤ b}: vertices, area, boundedness, pruning.
 
 The certified region is a union of such polytopes.  Rows are normalised to unit
-normals so that slacks are distances in metres and one tolerance,
-:data:`FEASIBILITY_TOL`, serves every membership test.
+normals so that slacks are distances in metres; membership is exact
+(:mod:`certify.tolerance`), the geometry relative to :data:`GEOMETRY_TOL`.
 """
 
 from __future__ import annotations
@@ -12,17 +12,47 @@ from functools import cached_property
 
 import numpy as np
 
-#: A point is inside a half-plane when its signed distance outside is at most this (m).
-FEASIBILITY_TOL = 1e-9
+from certify.errors import NumericalError
+from certify.tolerance import CERTIFY_TOL, GEOMETRY_TOL
+
+#: The excess (m) a certified condition may have (none): :mod:`certify.tolerance`.
+FEASIBILITY_TOL = CERTIFY_TOL
+
+
+def trivially_infeasible(A: np.ndarray, b: np.ndarray) -> bool:
+    """Whether some row reads 0 ≤ b < 0 (its coefficients vanish): the set is empty
+    whatever the point, and excesses over it are no distance."""
+    A = np.atleast_2d(np.asarray(A, dtype=float))
+    b = np.asarray(b, dtype=float).reshape(-1)
+    with np.errstate(over="ignore", invalid="ignore"):
+        norms = np.linalg.norm(A, axis=1)
+    scale = max(float(np.nanmax(norms, initial=0.0)), float(np.nanmax(np.abs(b), initial=0.0)),
+                1.0)
+    return bool(np.any((norms <= 1e-14 * scale) & (b < 0)))
 
 
 def normalise_rows(A: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Scale each row a·p ≤ b to ‖a‖ = 1; rows with a = 0 are kept only if infeasible."""
+    """Scale each row a·p ≤ b to ‖a‖ = 1; rows with a = 0 are kept only if infeasible.
+
+    Raises
+    ------
+    NumericalError
+        When a coefficient is not finite (an overflow or a NaN upstream): such a
+        row cannot be normalised, and dropping it would certify what it excludes.
+    """
     A = np.atleast_2d(np.asarray(A, dtype=float))
     b = np.asarray(b, dtype=float).reshape(-1)
-    norms = np.linalg.norm(A, axis=1)
-    trivial = norms <= 1e-14
-    if np.any(trivial & (b < -FEASIBILITY_TOL)):
+    if not (np.all(np.isfinite(A)) and np.all(np.isfinite(b))):
+        raise NumericalError("a tension condition has a coefficient that is not finite "
+                             "(overflow or NaN): nothing is certified from it")
+    with np.errstate(over="ignore"):
+        norms = np.linalg.norm(A, axis=1)
+    if not np.all(np.isfinite(norms)):
+        raise NumericalError("a tension condition's coefficients overflow when normalised: "
+                             "nothing is certified from it")
+    scale = max(float(norms.max(initial=0.0)), float(np.abs(b).max(initial=0.0)), 1.0)
+    trivial = norms <= 1e-14 * scale
+    if np.any(trivial & (b < 0)):
         # 0 ≤ b < 0: the whole polytope is empty; keep one contradictory pair.
         unit = np.eye(A.shape[1])[0]
         return np.array([unit, -unit]), np.array([-1.0, -1.0])
@@ -51,7 +81,7 @@ class Polytope:
         """b − A p for each point: (n, rows).  Negative entries are violations (m)."""
         return self.b - np.atleast_2d(points) @ self.A.T
 
-    def contains(self, points: np.ndarray, tol: float = FEASIBILITY_TOL) -> np.ndarray:
+    def contains(self, points: np.ndarray, tol: float = CERTIFY_TOL) -> np.ndarray:
         """Whether each point (n, 2) satisfies every row within ``tol``."""
         return np.all(self.slack(points) >= -tol, axis=1)
 
@@ -100,7 +130,7 @@ class Polytope:
         # Unbounded sets can be non-empty without vertices (a strip, a half-plane).
         from scipy.optimize import linprog
 
-        res = linprog(np.zeros(2), A_ub=self.A, b_ub=self.b + FEASIBILITY_TOL,
+        res = linprog(np.zeros(2), A_ub=self.A, b_ub=self.b + GEOMETRY_TOL,
                       bounds=[(None, None)] * 2, method="highs")
         return res.status == 2
 

@@ -16,8 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from certify.inputs import fail, number, read_bytes, scalar_or_vector, table, text, vector
 from certify.errors import ProblemError
+from certify.inputs import fail, number, read_bytes, scalar_or_vector, table, text, vector
 from certify.shapes import TaskRegion, region_from_table
 from certify.vocabulary import (
     DEFAULT_METHOD,
@@ -408,9 +408,13 @@ def load_problem(path: str | Path) -> Problem:
     where = str(path)
     raw = read_bytes(path, ProblemError, "a TOML problem file")
     try:
-        data = tomllib.loads(raw.decode("utf-8"))
+        # utf-8-sig: a byte-order mark, as some editors write one, is not content.
+        data = tomllib.loads(raw.decode("utf-8-sig"))
     except UnicodeDecodeError:
         raise ProblemError(f"{where}: is not UTF-8 text, expected a TOML problem file") from None
     except tomllib.TOMLDecodeError as exc:
         raise ProblemError(f"{where}: is not valid TOML ({exc})") from None
+    except RecursionError:
+        raise ProblemError(f"{where}: nests arrays or tables too deeply to be a problem "
+                           "file") from None
     return problem_from_dict(data, where, hashlib.sha256(raw).hexdigest())

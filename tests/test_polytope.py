@@ -257,12 +257,14 @@ def test_point(A, b):
 # --------------------------------------------------------------------------- membership tolerance
 
 
-def test_membership_tolerance_is_in_metres():
+def test_membership_is_exact_and_a_tolerance_is_in_metres():
     P = poly([[10, 0], [-1, 0], [0, 1], [0, -1]], [10, 0, 1, 0])  # x <= 1, scaled row
-    on = np.array([[1.0 + 0.5 * FEASIBILITY_TOL, 0.5]])
-    off = np.array([[1.0 + 10 * FEASIBILITY_TOL, 0.5]])
-    assert P.contains(on)[0]
-    assert not P.contains(off)[0]
+    assert FEASIBILITY_TOL == 0.0
+    assert P.contains(np.array([[1.0, 0.5]]))[0]
+    assert not P.contains(np.array([[1.0 + 1e-12, 0.5]]))[0]
+    # A tolerance, as self-checks pass it, is a distance: 1e-9 m past x = 1.
+    assert P.contains(np.array([[1.0 + 0.5e-9, 0.5]]), tol=1e-9)[0]
+    assert not P.contains(np.array([[1.0 + 2e-9, 0.5]]), tol=1e-9)[0]
 
 
 # --------------------------------------------------------------------------- nearly parallel rows

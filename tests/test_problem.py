@@ -778,11 +778,20 @@ _non_positive = (st.floats(max_value=0.0, allow_nan=False, allow_infinity=False)
 
 
 @settings(derandomize=True, max_examples=50)
-@given(mass=_positive)
-def test_any_positive_finite_mass_round_trips(mass):
+@given(mass=st.floats(min_value=1e-3, max_value=1e6) | st.integers(min_value=1, max_value=10**6))
+def test_any_mass_in_the_supported_range_round_trips(mass):
     problem = problem_from_dict(edit(table1(), "robot.mass", mass), "p.toml")
     assert problem.robot.mass == mass
     assert type(problem.robot.mass) is float
+
+
+@settings(derandomize=True, max_examples=50)
+@given(mass=_positive.filter(lambda m: not 1e-3 <= m <= 1e6))
+def test_a_positive_mass_outside_the_supported_range_is_refused(mass):
+    message = f"robot.mass must be within the supported range [0.001, 1e+06] " \
+              f"(docs/numerics.md), got {mass!r}"
+    with pytest.raises(ProblemError, match=exactly("p.toml", message)):
+        problem_from_dict(edit(table1(), "robot.mass", mass), "p.toml")
 
 
 @settings(derandomize=True, max_examples=50)

@@ -12,7 +12,7 @@ from collections.abc import Sequence
 
 from certify.cli import baseline, check, query, report, simulate
 from certify.cli.common import ExitCode, Parser
-from certify.errors import CertifyError
+from certify.errors import CertifyError, NumericalError
 
 __all__ = ["ExitCode", "build_parser", "main"]
 
@@ -52,6 +52,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         args = parser.parse_args(_join_signed_values(sys.argv[1:] if argv is None else argv))
         return int(args.run(args))
+    except NumericalError as exc:
+        # Out of double precision's reach: nothing is claimed, as for a failed solve.
+        print(f"inconclusive: {exc}", file=sys.stderr)
+        return int(ExitCode.INCONCLUSIVE)
     except CertifyError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return int(ExitCode.USAGE_ERROR)

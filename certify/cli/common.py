@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from enum import IntEnum
 
 from certify.errors import CertifyError
@@ -20,11 +19,10 @@ class ExitCode(IntEnum):
 
 
 class Parser(argparse.ArgumentParser):
-    """argparse that reports usage errors as a one-line message and exit 2."""
+    """argparse that reports usage errors as one ``error:`` line and exit 2."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.print_usage(sys.stderr)
-        raise CertifyError(f"{self.prog}: {message}")
+        raise CertifyError(f"{self.prog}: {message} (see {self.prog} --help)")
 
 
 def exit_for(status: Status) -> ExitCode:

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import json
 from collections.abc import Callable
 from typing import Any
 
+from certify import jsonout
 from certify.cli.common import ExitCode, exit_for
 from certify.errors import CertifyError
 from certify.problem import METHODS, Problem, load_problem
@@ -29,6 +29,9 @@ from certify.workspace import certified_set
 QUERY_KINDS = ("region", "chebyshev", "box", "max-eta", "max-disturbance", "margin",
                "project", "contains")
 NEEDS_TASK = {"max-eta", "max-disturbance", "margin", "contains"}
+#: Queries for which an unbounded answer is a positive one: a certified set
+#: that is unbounded, a tolerated gain or disturbance larger than any.
+UNBOUNDED_IS_POSITIVE = {"region", "max-eta", "max-disturbance"}
 
 def _task(args: argparse.Namespace, problem: Problem) -> TaskRegion:
     if args.region is not None:
@@ -63,7 +66,7 @@ def cmd_query(args: argparse.Namespace) -> ExitCode:
     region = certified_set(problem)
     answer = _answer(args, problem, region)
     if args.json:
-        print(json.dumps(answer.to_dict(), indent=2, allow_nan=False))
+        print(jsonout.dumps(answer.to_dict(), indent=2))
     else:
         print(answer.summary())
         if answer.status is not Status.CERTIFIED:
@@ -73,6 +76,8 @@ def cmd_query(args: argparse.Namespace) -> ExitCode:
             for piece in region.nonempty_pieces:
                 verts = "; ".join(f"({x:.4g}, {y:.4g})" for x, y in piece.vertices + 0.0)
                 print(f"  quadrant {list(piece.orthant)}: {verts}")
+    if answer.status is Status.UNBOUNDED and args.kind in UNBOUNDED_IS_POSITIVE:
+        return ExitCode.OK
     return exit_for(answer.status)
 
 

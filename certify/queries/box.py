@@ -18,8 +18,9 @@ depth pairs, the inner problem solved exactly as above.
 One-axis: the longest certified interval.
 
 Every box reported is verified by the set's exact containment test
-(:meth:`certify.sets.CertifiedSet.violation`), shrunk by at most 1e-5 of its
-size if the solver's optimum sat a hair outside.
+(:meth:`certify.sets.CertifiedSet.violation`), shrunk about its centre by the
+smallest step that makes it so if the solver's optimum sat a hair outside
+(:func:`certify.queries.solver.smallest_step`).
 """
 
 from __future__ import annotations
@@ -32,7 +33,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from certify.bounds import Orthant
-from certify.polytope import FEASIBILITY_TOL, Polytope
+from certify.polytope import Polytope
 from certify.problem import Problem
 from certify.queries import solver
 from certify.queries.answer import Answer, as_list, as_set, no_interior
@@ -40,14 +41,13 @@ from certify.queries.chebyshev import longest_interval
 from certify.queries.solver import SOLVED_WITH
 from certify.sets import CertifiedSet, IntervalSet, PlanarSet, VolumeSet
 from certify.shapes import Box
+from certify.tolerance import CERTIFY_TOL, CHECK_TOL
 from certify.vocabulary import Status
 
 #: Per axis, where the box sits relative to the start: below, above, or across it.
 SIDES = ("below", "above", "across")
 #: Depths on the grid searched for the largest x-y-z box.
 BOX_DEPTHS = 7
-#: Relative shrinkages tried, in turn, to pull a solver's box exactly inside.
-SHRINKS = (0.0, 1e-9, 1e-7, 1e-5)
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -81,7 +81,7 @@ class BoxAnswer(Answer):
         if np.any(self.upper < self.lower):  # type: ignore[operator]
             return False
         # Point membership on a grid of the box, independent of the face test.
-        return bool(np.all(self.region.contains_points(box.sample_points(7))))
+        return bool(np.all(self.region.contains_points(box.sample_points(7), CHECK_TOL)))
 
     def summary(self) -> str:
         if self.lower is None or self.upper is None:
@@ -124,8 +124,9 @@ def box_pattern(polytopes: dict[Orthant, Polytope], start: np.ndarray,
         cons.append(Ap @ cp.hstack(hi) - Am @ cp.hstack(lo) <= poly.b)
     prob = cp.Problem(cp.Maximize(cp.sum(cp.log(upper - lower))), cons)
     raw = solver.solve(prob)
-    if raw != "optimal" or lower.value is None:
-        return raw, None, None
+    if raw != "optimal" or lower.value is None or upper.value is None \
+            or not np.all(np.isfinite(np.concatenate([lower.value, upper.value]))):
+        return ("optimal_non_finite" if raw == "optimal" else raw), None, None
     return raw, np.asarray(lower.value, float), np.asarray(upper.value, float)
 
 
@@ -138,7 +139,7 @@ def largest_planar_box(polytopes: dict[Orthant, Polytope], start: np.ndarray,
         raws.append(raw)
         if lo is not None and hi is not None:
             area = float(np.prod(hi - lo))
-            if best is None or area > best[0]:
+            if area > 0 and (best is None or area > best[0]):
                 best = (area, lo, hi)
     return raws, best
 
@@ -148,14 +149,17 @@ def verified(region: CertifiedSet, lower: np.ndarray,
     """Interior-point optima may sit a hair outside; pull the box in until exact
     containment holds, so the reported box is certified, not merely optimal."""
     centre = 0.5 * (lower + upper)
-    for shrink in SHRINKS:
-        lo = centre + (lower - centre) * (1 - shrink)
-        hi = centre + (upper - centre) * (1 - shrink)
-        if np.all(hi > lo):
-            box = Box(tuple(zip(lo.tolist(), hi.tolist(), strict=True)))
-            if region.violation(box) <= FEASIBILITY_TOL:
-                return lo, hi
-    return None, None
+
+    def shrunk(t: float) -> tuple[np.ndarray, np.ndarray]:
+        return centre + (lower - centre) * (1 - t), centre + (upper - centre) * (1 - t)
+
+    def inside(t: float) -> bool:
+        lo, hi = shrunk(t)
+        return bool(np.all(hi > lo)) and region.violation(
+            Box(tuple(zip(lo.tolist(), hi.tolist(), strict=True)))) <= CERTIFY_TOL
+
+    t = solver.smallest_step(inside)
+    return (None, None) if t is None or t >= 1 else shrunk(t)
 
 
 def _answer(region: CertifiedSet, how: str, raws: list[str],
@@ -235,6 +239,9 @@ def slice_intersection(region: VolumeSet, za: float, zb: float) -> dict[Orthant,
 @largest_box.register
 def _(region: VolumeSet) -> BoxAnswer:
     lo, hi = region.depth_range
+    if not hi > lo:
+        return BoxAnswer(status=Status.EMPTY, region=region, lower=None, upper=None,
+                         how="the depth range has no length: no box of positive volume")
     depths = (np.linspace(lo, hi, BOX_DEPTHS) if np.isfinite(hi)
               else region.default_depths(BOX_DEPTHS))
     how = (f"largest x-y box (nine convex problems) in the slices at the faces of each "
@@ -251,6 +258,6 @@ def _(region: VolumeSet) -> BoxAnswer:
         raws += pattern_raws
         if found is not None:
             volume = found[0] * float(zb - za)
-            if best is None or volume > best[0]:
+            if volume > 0 and (best is None or volume > best[0]):
                 best = (volume, np.append(found[1], za), np.append(found[2], zb))
     return _answer(region, how, raws, best)

@@ -26,10 +26,8 @@ from certify.queries import solver
 from certify.queries.answer import Answer, as_list, as_set, no_interior
 from certify.queries.solver import SOLVED_WITH
 from certify.sets import CertifiedSet, IntervalSet, PlanarSet, VolumeSet
+from certify.tolerance import CHECK_TOL
 from certify.vocabulary import Status
-
-#: Slack allowed when re-measuring a disc against the set (m).
-DISC_TOL = 1e-8
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -52,12 +50,12 @@ class ChebyshevAnswer(Answer):
             return False
         if len(self.center) == 1:
             ends = np.array([self.center[0] - self.radius, self.center[0] + self.radius])
-            return bool(np.all(self.region.contains_points(ends)))
+            return bool(np.all(self.region.contains_points(ends, CHECK_TOL)))
         assert isinstance(self.region, PlanarSet)
         shape = self.region.shape
         point = shapely.Point(*self.center)
         return bool(shape.covers(point)
-                    and shape.boundary.distance(point) >= self.radius - DISC_TOL)
+                    and shape.boundary.distance(point) >= self.radius - CHECK_TOL)
 
     def summary(self) -> str:
         if self.center is None:
@@ -76,8 +74,8 @@ def chebyshev_lp(poly: Polytope) -> tuple[str, np.ndarray | None, float | None]:
     r = cp.Variable()
     prob = cp.Problem(cp.Maximize(r), [poly.A @ c + r <= poly.b, r >= 0])
     raw = solver.solve(prob)
-    if raw != "optimal" or c.value is None:
-        return raw, None, None
+    if raw != "optimal" or c.value is None or not np.all(np.isfinite(c.value)):
+        return ("optimal_non_finite" if raw == "optimal" else raw), None, None
     centre = np.asarray(c.value, dtype=float)
     return raw, centre, float(np.min(poly.slack(centre)))
 

@@ -24,11 +24,11 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from certify.polytope import FEASIBILITY_TOL
 from certify.problem import Problem
 from certify.queries.answer import Answer, as_list, as_set
 from certify.sets import CertifiedSet
 from certify.shapes import TaskRegion
+from certify.tolerance import CERTIFY_TOL, CHECK_TOL
 from certify.vocabulary import Status
 
 #: Fractions of the way toward the part's other vertices tried for a witness.
@@ -40,14 +40,16 @@ class ContainsAnswer(Answer):
     """Whether ``task`` lies inside the certified set.
 
     ``violation`` is the largest excess (m) of a condition over the task
-    (≤ 0: it clears the boundary by −violation); ``witness`` a set-point of
+    (≤ 0: it clears the boundary by −violation; None where the task meets an
+    orthant of which nothing is certified, so that there is no boundary to
+    measure to); ``witness`` a set-point of
     the task outside the set, when the answer is negative and one was found.
     """
 
     kind: ClassVar[str] = "contains"
     task: TaskRegion
     certified: bool
-    violation: float
+    violation: float | None
     witness: np.ndarray | None = None
 
     def payload(self) -> dict[str, Any]:
@@ -57,9 +59,9 @@ class ContainsAnswer(Answer):
     def check(self) -> bool:
         if self.certified:
             # Independent of the vertex test: point membership on a grid of the task.
-            return bool(np.all(self.region.contains_points(self.task.sample_points())))
+            return bool(np.all(self.region.contains_points(self.task.sample_points(), CHECK_TOL)))
         if self.witness is None:
-            return self.region.violation(self.task) > FEASIBILITY_TOL
+            return self.region.violation(self.task) > CERTIFY_TOL
         return bool(self.task.contains_points(self.witness)[0]
                     and not self.region.contains_points(self.witness)[0])
 
@@ -78,7 +80,7 @@ def find_witness(region: CertifiedSet, task: TaskRegion) -> np.ndarray | None:
             gap = piece.violation(v[None])
             if worst is None or gap > worst[0]:
                 worst = (gap, v, vertices)
-    if worst is None or worst[0] <= FEASIBILITY_TOL:
+    if worst is None or worst[0] <= CERTIFY_TOL:
         return None
     _, vertex, vertices = worst
     targets = [vertices.mean(axis=0), *vertices]
@@ -102,10 +104,11 @@ def contains(region: CertifiedSet | Problem, task: TaskRegion) -> ContainsAnswer
     """
     region = as_set(region)
     gap = region.violation(task)
-    ok = bool(gap <= FEASIBILITY_TOL)
+    ok = bool(gap <= CERTIFY_TOL)
+    measured = float(gap) if np.isfinite(gap) else None
     return ContainsAnswer(
         status=Status.CERTIFIED if ok else Status.NOT_CERTIFIED, region=region,
         how="vertices of the task region clipped to each orthant, tested against that "
             "orthant's tension conditions",
-        task=task, certified=ok, violation=float(gap),
+        task=task, certified=ok, violation=measured,
         witness=None if ok else find_witness(region, task))

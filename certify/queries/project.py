@@ -1,8 +1,8 @@
 """The certified set-point nearest to a requested one.
 
-x-y: one least-squares projection per non-empty piece,
+x-y: one projection (a second-order cone program) per non-empty piece,
 
-.. math::  \\min_p \\lVert p − p_{req} \\rVert^2 \\quad \\text{s.t.}\\quad A_σ p ≤ b_σ,
+.. math::  \\min_p \\lVert p − p_{req} \\rVert \\quad \\text{s.t.}\\quad A_σ p ≤ b_σ,
 
 nearest kept (exact: the union's nearest point is some piece's).  One-axis:
 a clamp into each interval.  The point reported is verified certified.
@@ -18,16 +18,14 @@ import numpy as np
 import shapely
 
 from certify.errors import CertifyError
-from certify.polytope import FEASIBILITY_TOL, Polytope
+from certify.polytope import Polytope
 from certify.problem import Problem
 from certify.queries import solver
 from certify.queries.answer import Answer, as_list, as_set
 from certify.queries.solver import SOLVED_WITH, status_of
 from certify.sets import CertifiedSet, IntervalSet, PlanarSet, VolumeSet
+from certify.tolerance import CERTIFY_TOL, CHECK_TOL
 from certify.vocabulary import Status
-
-#: Agreement asked between the reported distance and an independent one (m).
-DISTANCE_TOL = 1e-6
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -46,10 +44,10 @@ class ProjectAnswer(Answer):
     def check(self) -> bool:
         if self.point is None or self.distance is None:
             return self.status is not Status.CERTIFIED
-        if not self.region.contains_points(self.point)[0]:
+        if not self.region.contains_points(self.point, CHECK_TOL)[0]:
             return False
         if abs(float(np.linalg.norm(self.point - self.requested)) - self.distance) \
-                > DISTANCE_TOL:
+                > 1e3 * CHECK_TOL:
             return False
         if isinstance(self.region, IntervalSet):
             x = float(self.requested[0])
@@ -57,7 +55,7 @@ class ProjectAnswer(Answer):
         else:
             assert isinstance(self.region, PlanarSet)
             nearest = self.region.shape.distance(shapely.Point(*self.requested))
-        return abs(nearest - self.distance) <= DISTANCE_TOL
+        return abs(nearest - self.distance) <= 1e3 * CHECK_TOL
 
     def summary(self) -> str:
         if self.point is None:
@@ -99,13 +97,12 @@ def _(region: IntervalSet, point: np.ndarray) -> ProjectAnswer:
 
 
 def _into(poly: Polytope, point: np.ndarray) -> np.ndarray | None:
-    """Nudge a solver's point onto the exact feasible side (toward the vertex mean)."""
+    """Move a solver's point onto the exact feasible side, toward the vertex mean,
+    by the smallest step that gets it there."""
     inner = poly.vertices.mean(axis=0)
-    for t in (0.0, 1e-9, 1e-7, 1e-5):
-        candidate = point + t * (inner - point)
-        if poly.contains(candidate, tol=FEASIBILITY_TOL)[0]:
-            return candidate
-    return None
+    t = solver.smallest_step(
+        lambda t: bool(poly.contains(point + t * (inner - point), tol=CERTIFY_TOL)[0]))
+    return None if t is None else point + t * (inner - point)
 
 
 @project.register
@@ -113,7 +110,7 @@ def _(region: PlanarSet, point: np.ndarray) -> ProjectAnswer:
     import cvxpy as cp
 
     requested = np.asarray(point, dtype=float).reshape(2)
-    how = "least-squares projection onto each non-empty piece, nearest kept: exact"
+    how = "Euclidean projection onto each non-empty piece, nearest kept: exact"
     if region.status is not Status.CERTIFIED:
         return ProjectAnswer(status=region.status, region=region, requested=requested,
                              point=None, distance=None, how=how)
@@ -124,11 +121,12 @@ def _(region: PlanarSet, point: np.ndarray) -> ProjectAnswer:
     raws, best = [], None
     for piece in region.nonempty_pieces:
         p = cp.Variable(2)
-        prob = cp.Problem(cp.Minimize(cp.sum_squares(p - requested)),
+        # The distance itself, not its square: its optimum is accurate in metres.
+        prob = cp.Problem(cp.Minimize(cp.norm(p - requested)),
                           [piece.polytope.A @ p <= piece.polytope.b])
         raw = solver.solve(prob)
         raws.append(raw)
-        if raw == "optimal" and p.value is not None:
+        if raw == "optimal" and p.value is not None and np.all(np.isfinite(p.value)):
             candidate = _into(piece.polytope, np.asarray(p.value, float))
             if candidate is not None:
                 d = float(np.linalg.norm(candidate - requested))

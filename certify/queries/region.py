@@ -15,6 +15,7 @@ import numpy as np
 from certify.problem import Problem
 from certify.queries.answer import Answer, as_list, as_set, finite_or_none
 from certify.sets import CertifiedSet, IntervalSet, PlanarSet, VolumeSet
+from certify.tolerance import CHECK_TOL
 from certify.vocabulary import Status
 
 #: Relative agreement asked of two independent computations of an area.
@@ -62,7 +63,7 @@ class PlanarRegionAnswer(RegionAnswer):
         vertices = [p.vertices for p in self.region.nonempty_pieces if len(p.vertices)]
         if self.region.status is Status.EMPTY:
             return not vertices and self.area == 0.0
-        return all(bool(np.all(self.region.contains_points(v))) for v in vertices)
+        return all(bool(np.all(self.region.contains_points(v, CHECK_TOL))) for v in vertices)
 
     def summary(self) -> str:
         if self.region.status is not Status.CERTIFIED or self.area is None:
@@ -115,7 +116,7 @@ class IntervalRegionAnswer(RegionAnswer):
                 if not np.isfinite(end):
                     continue
                 beyond = end + outward * 1e-6 * max(1.0, abs(end))
-                if not self.region.contains_points(np.array([end]))[0] \
+                if not self.region.contains_points(np.array([end]), CHECK_TOL)[0] \
                         or self.region.contains_points(np.array([beyond]))[0]:
                     return False
         total = sum(hi - lo for lo, hi in self.intervals)
@@ -169,7 +170,7 @@ class VolumeRegionAnswer(RegionAnswer):
         witness = self.region.witness
         if witness is None:
             return self.status is Status.EMPTY
-        return bool(self.region.contains_points(witness)[0])
+        return bool(self.region.contains_points(witness, CHECK_TOL)[0])
 
     def summary(self) -> str:
         if self.status is Status.EMPTY:

@@ -24,11 +24,11 @@ from typing import Any, ClassVar
 import numpy as np
 
 from certify.errors import ProblemError
-from certify.polytope import FEASIBILITY_TOL
 from certify.problem import Problem
 from certify.queries.answer import Answer, as_set
 from certify.sets import CertifiedSet
 from certify.shapes import TaskRegion
+from certify.tolerance import CERTIFY_TOL
 from certify.vocabulary import Status
 
 #: Bisection stops when the bracket is this small relative to its upper end.
@@ -92,7 +92,7 @@ def certifies(region: CertifiedSet, problem: Problem, task: TaskRegion) -> bool:
     varied ``problem``; a parameter the method cannot bound soundly (a sample
     time too long for that η or disturbance) counts as not certified."""
     try:
-        return bool(region.rebuilt(problem).violation(task) <= FEASIBILITY_TOL)
+        return bool(region.rebuilt(problem).violation(task) <= CERTIFY_TOL)
     except ProblemError:
         return False
 

@@ -6,6 +6,7 @@ the commands that do not is not charged for it.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 from certify.vocabulary import Status
@@ -24,13 +25,29 @@ CVXPY_UNBOUNDED = frozenset({"unbounded"})
 def solve(problem: Any) -> str:
     """Solve a ``cvxpy.Problem`` with Clarabel; return cvxpy's status string
     (``"error"`` if the solver raised)."""
-    import cvxpy as cp
-
     try:
         problem.solve(solver=SOLVER)
-    except cp.error.SolverError:
+    except Exception:  # whatever a solver raises (cvxpy's SolverError or not), nothing is claimed
         return "error"
     return str(problem.status)
+
+
+#: The steps toward the inside tried by :func:`smallest_step`: 0, then 2^-50 … 1.
+STEPS = (0.0, *(2.0 ** -k for k in range(50, -1, -1)))
+
+
+def smallest_step(inside: Callable[[float], bool]) -> float | None:
+    """The first t of :data:`STEPS` with ``inside(t)``, or None.
+
+    An interior-point optimum may sit a rounding error outside the set;
+    certifying is exact (:mod:`certify.tolerance`), so a solver's point or box
+    is moved toward the inside by the smallest such step that makes it
+    certified (within a factor two of the least needed).
+    """
+    for t in STEPS:
+        if inside(t):
+            return t
+    return None
 
 
 def status_of(raw: str) -> Status | None:

@@ -32,12 +32,12 @@ from typing import Any, ClassVar
 import numpy as np
 
 from certify.conditions import length_over_depth, numerator_at
-from certify.polytope import FEASIBILITY_TOL
 from certify.problem import Problem
 from certify.queries.answer import Answer, as_set
 from certify.robot import tensions_closed_form
 from certify.sets import CertifiedSet
 from certify.shapes import TaskRegion
+from certify.tolerance import CERTIFY_TOL
 from certify.vocabulary import Status
 
 #: Relative slack when re-measuring tensions against the certified bounds.
@@ -83,7 +83,7 @@ class MarginAnswer(Answer):
         if self.min_tension is None:
             # No number: the task must leave the rows the method's bounds need.
             return any(bool(np.any(v @ region.piece(q).bounds.A_extra.T
-                                   > region.piece(q).bounds.b_extra + FEASIBILITY_TOL))
+                                   > region.piece(q).bounds.b_extra + CERTIFY_TOL))
                        for q, v in region.split(self.task))
         # Tensions in closed form at every state vertex of sample set-points of
         # the task must respect the certified bounds.
@@ -137,7 +137,7 @@ def margin(region: CertifiedSet | Problem, task: TaskRegion) -> MarginAnswer:
            "visited positions")
     for orthant, vertices in region.split(task):
         bounds = region.piece(orthant).bounds
-        if np.any(vertices @ bounds.A_extra.T > bounds.b_extra + FEASIBILITY_TOL):
+        if np.any(vertices @ bounds.A_extra.T > bounds.b_extra + CERTIFY_TOL):
             return MarginAnswer(status=Status.NOT_CERTIFIED, region=region, how=how, task=task,
                                 min_tension=None, cable=None, per_cable=None,
                                 limits=(limits.minimum, limits.maximum))

@@ -28,11 +28,12 @@ from typing import ClassVar, Self
 import numpy as np
 
 from certify.bounds import BoundMethod, Orthant, QuadrantBounds, assumptions_for, orthants
-from certify.conditions import condition_rows, orthant_rows
-from certify.polytope import FEASIBILITY_TOL
+from certify.conditions import orthant_rows, raw_condition_rows
+from certify.polytope import normalise_rows, trivially_infeasible
 from certify.problem import Problem
 from certify.sets.split import split_by_orthant
 from certify.shapes import TaskRegion
+from certify.tolerance import CERTIFY_TOL
 from certify.vocabulary import Status
 
 
@@ -81,8 +82,9 @@ class Piece(ABC):
         the kind does not report one."""
 
     @abstractmethod
-    def contains(self, points: np.ndarray) -> np.ndarray:
-        """Whether each set-point (n, d) lies in this piece (orthant included)."""
+    def contains(self, points: np.ndarray, tol: float = CERTIFY_TOL) -> np.ndarray:
+        """Whether each set-point (n, d) lies in this piece (orthant included), every
+        condition's excess at most ``tol`` (m): exact by default."""
 
     @abstractmethod
     def violation(self, vertices: np.ndarray) -> float:
@@ -98,7 +100,17 @@ class LinearPiece(Piece):
     @cached_property
     def conditions(self) -> tuple[np.ndarray, np.ndarray]:
         """(A, b): the method's rows and the tension rows, unit norm, unpruned."""
-        return condition_rows(self.problem, self.bounds)
+        return normalise_rows(*self.raw_conditions)
+
+    @cached_property
+    def raw_conditions(self) -> tuple[np.ndarray, np.ndarray]:
+        return raw_condition_rows(self.problem, self.bounds)
+
+    @cached_property
+    def vacuous(self) -> bool:
+        """A condition reads 0 ≤ b < 0: nothing of the orthant is certified, and no
+        excess over the conditions is a distance."""
+        return trivially_infeasible(*self.raw_conditions)
 
     @cached_property
     def rows(self) -> tuple[np.ndarray, np.ndarray]:
@@ -108,7 +120,10 @@ class LinearPiece(Piece):
         return np.vstack([A_q, A_c]), np.concatenate([b_q, b_c])
 
     def violation(self, vertices: np.ndarray) -> float:
-        """max_r max_v (a_r · v − b_r) over the unit rows: exact for a convex set."""
+        """max_r max_v (a_r · v − b_r) over the unit rows: exact for a convex set;
+        +inf when the piece is :attr:`vacuous`."""
+        if self.vacuous:
+            return np.inf
         A, b = self.conditions
         if len(b) == 0:
             return -np.inf
@@ -232,16 +247,17 @@ class CertifiedSet(ABC):
         whose slices have areas)."""
         return self.measure
 
-    def contains_points(self, points: np.ndarray) -> np.ndarray:
-        """Whether each set-point (n, d) is certified (within the feasibility tolerance)."""
+    def contains_points(self, points: np.ndarray, tol: float = CERTIFY_TOL) -> np.ndarray:
+        """Whether each set-point (n, d) is certified: exact by default; a self-check
+        re-measuring boundary points passes ``tol`` (m)."""
         pts = np.asarray(points, dtype=float).reshape(-1, self.dimension)
         inside = np.zeros(len(pts), dtype=bool)
         for orthant in self.orthants:
-            near = np.all(np.asarray(orthant) * (pts - self.start) >= -FEASIBILITY_TOL, axis=1)
+            near = np.all(np.asarray(orthant) * (pts - self.start) >= -tol, axis=1)
             if near.any():
                 idx = np.flatnonzero(near & ~inside)
                 if len(idx):
-                    inside[idx] = self.piece(orthant).contains(pts[idx])
+                    inside[idx] = self.piece(orthant).contains(pts[idx], tol)
         return inside
 
     def split(self, task: TaskRegion) -> list[tuple[Orthant, np.ndarray]]:
@@ -250,12 +266,21 @@ class CertifiedSet(ABC):
         return split_by_orthant(task, self.start)
 
     def violation(self, task: TaskRegion) -> float:
-        """The largest excess (m) of a condition over ``task``: ≤ the feasibility
-        tolerance means ``task`` is certified; −inf for a task of no measure."""
-        worst = -np.inf
-        for orthant, vertices in self.split(task):
-            worst = max(worst, self.piece(orthant).violation(vertices))
-        return worst
+        """The largest excess (m) of a condition over ``task``: ≤ 0
+        (:data:`~certify.tolerance.CERTIFY_TOL`) means ``task`` is certified.
+
+        Raises
+        ------
+        ValueError
+            When ``task`` has no part of positive measure (nothing to certify).
+        NumericalError
+            When a condition's coefficients are not finite.
+        """
+        parts = self.split(task)
+        if not parts:
+            raise ValueError(f"{task.describe()} has no interior: ask about a point with "
+                             "contains_points")
+        return max(self.piece(orthant).violation(vertices) for orthant, vertices in parts)
 
     @property
     def kind(self) -> str:

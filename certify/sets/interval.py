@@ -15,8 +15,8 @@ from typing import ClassVar
 import numpy as np
 
 from certify.bounds import Orthant, QuadrantBounds
-from certify.polytope import FEASIBILITY_TOL
 from certify.sets.base import CertifiedSet, LinearPiece
+from certify.tolerance import CERTIFY_TOL, GEOMETRY_TOL
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,7 +35,7 @@ class Segment(LinearPiece):
     def interval(self) -> tuple[float, float]:
         """[lower, upper]; (inf, −inf) when empty."""
         a, b = self.A[:, 0], self.b
-        if np.any((a == 0) & (b < -FEASIBILITY_TOL)):
+        if np.any((a == 0) & (b < 0)):
             return (np.inf, -np.inf)
         lower = max([bi / ai for ai, bi in zip(a, b, strict=True) if ai < 0], default=-np.inf)
         upper = min([bi / ai for ai, bi in zip(a, b, strict=True) if ai > 0], default=np.inf)
@@ -44,7 +44,7 @@ class Segment(LinearPiece):
     @property
     def is_empty(self) -> bool:
         lo, hi = self.interval
-        return lo > hi + FEASIBILITY_TOL
+        return lo > hi + GEOMETRY_TOL * max(1.0, abs(lo), abs(hi))
 
     @property
     def is_bounded(self) -> bool:
@@ -60,12 +60,12 @@ class Segment(LinearPiece):
     def measure(self) -> float:
         return self.length
 
-    def contains(self, points: np.ndarray) -> np.ndarray:
+    def contains(self, points: np.ndarray, tol: float = CERTIFY_TOL) -> np.ndarray:
         if self.is_empty:
             return np.zeros(len(np.atleast_1d(points)), dtype=bool)
         p = np.asarray(points, dtype=float).reshape(-1)
         lo, hi = self.interval
-        return (p >= lo - FEASIBILITY_TOL) & (p <= hi + FEASIBILITY_TOL)
+        return (p >= lo - tol) & (p <= hi + tol)
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,7 +93,7 @@ class IntervalSet(CertifiedSet):
         spans = sorted(p.interval for p in self.nonempty_pieces)
         merged: list[tuple[float, float]] = []
         for lo, hi in spans:
-            if merged and lo <= merged[-1][1] + FEASIBILITY_TOL:
+            if merged and lo <= merged[-1][1] + GEOMETRY_TOL * max(1.0, abs(lo)):
                 merged[-1] = (merged[-1][0], max(merged[-1][1], hi))
             else:
                 merged.append((lo, hi))

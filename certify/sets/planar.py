@@ -26,6 +26,7 @@ from shapely.geometry import Polygon as ShapelyPolygon
 from certify.bounds import Orthant, QuadrantBounds
 from certify.polytope import Polytope, shoelace
 from certify.sets.base import CertifiedSet, LinearPiece
+from certify.tolerance import CERTIFY_TOL
 from certify.vocabulary import Status
 
 #: Relative area defect below which a union of pieces counts as convex.
@@ -64,8 +65,8 @@ class PolygonPiece(LinearPiece):
     def measure(self) -> float:
         return self.area
 
-    def contains(self, points: np.ndarray) -> np.ndarray:
-        return self.polytope.contains(np.asarray(points, dtype=float).reshape(-1, 2))
+    def contains(self, points: np.ndarray, tol: float = CERTIFY_TOL) -> np.ndarray:
+        return self.polytope.contains(np.asarray(points, dtype=float).reshape(-1, 2), tol)
 
 
 @dataclass(frozen=True, eq=False)

@@ -19,9 +19,9 @@ import numpy as np
 
 from certify.bounds import Orthant, QuadrantBounds
 from certify.conditions import condition_rows
-from certify.polytope import FEASIBILITY_TOL
 from certify.sets.base import CertifiedSet, Piece
 from certify.sets.planar import PlanarSet
+from certify.tolerance import CERTIFY_TOL
 from certify.vocabulary import Status
 
 #: Depths, across the depth range, searched for a certified set-point before an
@@ -50,19 +50,19 @@ class VolumePiece(Piece):
     def measure(self) -> None:
         return None
 
-    def contains(self, points: np.ndarray) -> np.ndarray:
+    def contains(self, points: np.ndarray, tol: float = CERTIFY_TOL) -> np.ndarray:
         """Each set-point (n, 3) tested against the linear conditions of this octant
         at its own depth, so that the tolerance is a distance (m), as in
         :meth:`violation`."""
         pts = np.asarray(points, dtype=float).reshape(-1, 3)
         z_lo, z_hi = self.depth_range
-        ok = np.all(np.asarray(self.orthant) * (pts - self.start) >= -FEASIBILITY_TOL, axis=1)
+        ok = np.all(np.asarray(self.orthant) * (pts - self.start) >= -tol, axis=1)
         ok &= (pts[:, 2] >= z_lo) & (pts[:, 2] <= z_hi)
         for depth in np.unique(pts[ok, 2]):
             at = ok & (pts[:, 2] == depth)
             A, b = condition_rows(self.problem, self.bounds.at_depth(float(depth)))
             if len(b):
-                ok[at] = np.all(pts[at, :2] @ A.T <= b + FEASIBILITY_TOL, axis=1)
+                ok[at] = np.all(pts[at, :2] @ A.T <= b + tol, axis=1)
         return ok
 
     def violation(self, vertices: np.ndarray) -> float:
@@ -130,7 +130,9 @@ class VolumeSet(CertifiedSet):
             for piece in self.slice(float(z)).nonempty_pieces:
                 if len(piece.vertices):
                     xy = piece.vertices.mean(axis=0)
-                    return np.array([xy[0], xy[1], float(z)])
+                    witness = np.array([xy[0], xy[1], float(z)])
+                    if self.contains_points(witness)[0]:
+                        return witness
         return None
 
     @cached_property
