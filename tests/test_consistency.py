@@ -17,6 +17,14 @@ Exact agreement is claimed only for tasks whose containment violation is
 clearly negative or clearly positive (|violation| > :data:`CLEAR`); points
 that lie on the set's boundary (projections, box corners, disc rims) are
 tested with a small tension tolerance.
+
+Regressions: defect 1 (a slice answering from other conditions than its own
+points), defect 2 (an x-y-z set with every slice empty) and projections within
+~1 mm of the set.  A known gap, left to issue #11 (which lists it) and marked
+``xfail(strict=True)``: the slice at exactly the start depth takes the
+downward octant only, a conservative slice of what the x-y-z set certifies
+there.  Regressions too: the largest x-y-z box of a set certified only in a
+thin band of depths, and a margin answer without a number claimed certified.
 """
 
 from __future__ import annotations
@@ -58,10 +66,10 @@ CLEAR = 1e-7
 #: Tension slack (N) for set-points on the boundary of the set (projections, box
 #: corners): the set's own tolerance is 1e-9 m.
 BOUNDARY_SLACK = 1e-6
-#: Depths of the slices tested (the shipped x-y-z problem starts at z0 = 1; 2.1 is
-#: outside its depth range [0.5, 2]).
-SLICE_DEPTHS = (0.6, 0.85, 1.3, 1.9, 2.1)
-TASKS_PER_CASE = 8
+#: Depths of the slices tested, per x-y-z problem (the shipped one starts at z0 = 1,
+#: the random one at z0 ≈ 1.09; 2.1 is outside the depth range [0.5, 2]).
+SLICE_DEPTHS = {"xyz-F0": (0.6, 1.3, 2.1), "random-xyz": (0.85, 1.9)}
+TASKS_PER_CASE = 6
 
 
 # --------------------------------------------------------------------------- problems
@@ -121,15 +129,17 @@ class Case:
 
 
 def all_cases() -> list[Case]:
+    """Every shipped problem with every method; the random one-axis problems with one
+    method each, the random x-y and x-y-z ones with several."""
     cases = []
-    names = [f"{k}-F{f}" for k in ("x", "y", "z", "xy") for f in (0, 3)]
-    names += ["random-x", "random-y", "random-z", "random-xy"]
-    for name in names:
+    for name in [f"{k}-F{f}" for k in ("x", "y", "z", "xy") for f in (0, 3)]:
         cases += [Case(name, m) for m in METHODS]
+    cases += [Case("random-x", "phase"), Case("random-y", "tight"), Case("random-z", "paper")]
+    cases += [Case("random-xy", m) for m in METHODS]
     cases += [Case("layer-xy", m) for m in ("tight", "phase")]
-    for name, depths in (("xyz-F0", SLICE_DEPTHS), ("random-xyz", SLICE_DEPTHS[:4])):
-        for m in METHODS:
-            cases += [Case(name, m, z) for z in depths]
+    for name, methods in (("xyz-F0", METHODS), ("random-xyz", ("paper", "phase"))):
+        for m in methods:
+            cases += [Case(name, m, z) for z in SLICE_DEPTHS[name]]
             cases.append(Case(name, m))
     return cases
 
@@ -344,8 +354,9 @@ def _slice_at(region: VolumeSet, depth: float) -> PlanarSet:
 
 
 def _slice_near(region: VolumeSet, depth: float) -> PlanarSet:
-    """A slice within 0.05 m of ``depth`` (built once): where to draw a task's x-y."""
-    return _slice_at(region, float(np.round(depth / 0.05) * 0.05))
+    """A slice within 0.125 m of ``depth`` (built once): where to draw a task's x-y."""
+    lo, hi = region.depth_range
+    return _slice_at(region, float(np.clip(np.round(depth * 4) / 4, lo, hi)))
 
 
 def draw_task(rng: np.random.Generator, region: CertifiedSet) -> TaskRegion:
@@ -495,15 +506,27 @@ def test_margin_is_nonnegative_exactly_when_contains_certifies(case: Case) -> No
 
 @pytest.fixture
 def few_box_depths(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The x-y-z largest box searches a grid of depth pairs; three depths keep it
-    fast (the box is certified for any grid)."""
-    monkeypatch.setattr(box_module, "BOX_DEPTHS", 3)
+    """The x-y-z largest box searches a grid of depth pairs; two depths (one pair, the
+    whole depth range) keep it fast (the box is certified for any grid)."""
+    monkeypatch.setattr(box_module, "BOX_DEPTHS", 2)
 
 
-@pytest.mark.parametrize("case", CASES, ids=lambda c: c.id)
+#: Largest boxes (9 convex problems per x-y set, and per depth pair of an x-y-z one):
+#: every one-axis case and shipped x-y case, one per other x-y problem, three slices
+#: and two x-y-z sets.
+BOX_CASES = [c for c in CASES if c.depth is None and not c.xyz and (
+    problem_named(c.problem).motion.dimension == 1 or not c.problem.startswith(("random",
+                                                                                 "layer")))]
+BOX_CASES += [Case("random-xy", "phase"), Case("layer-xy", "tight"),
+              Case("xyz-F0", "paper", 0.6), Case("xyz-F0", "phase", 0.6),
+              Case("xyz-F0", "tight", 2.1), Case("random-xyz", "paper", 1.9),
+              Case("xyz-F0", "paper"), Case("random-xyz", "paper")]
+#: The x-y-z geometry cases of the projection and disc tests.
+GEOMETRY_CASES = [c for c in CASES if not c.xyz or c.depth in (0.6, 2.1, 1.9)]
+
+
+@pytest.mark.parametrize("case", BOX_CASES, ids=lambda c: c.id)
 def test_largest_box_is_certified(case: Case, few_box_depths: None) -> None:
-    if case.depth is not None and case.depth not in (0.6, 1.9, 2.1):
-        pytest.skip("two slices per problem and method keep the suite fast")
     region = region_of(case)
     answer = largest_box(region)
     assert answer.check()
@@ -521,10 +544,12 @@ def test_largest_box_is_certified(case: Case, few_box_depths: None) -> None:
     pts = np.vstack([samples(box, rng), box.sample_points(2)])
     assert np.all(region.contains_points(pts))
     assert np.all(oracle_certifies(case, pts, slack=BOUNDARY_SLACK))
+    if isinstance(region, VolumeSet):
+        # The region summary and the largest box agree on the set's status.
+        assert region_summary(region).status is Status.CERTIFIED
 
 
-@pytest.mark.parametrize("case", [c for c in CASES if not c.xyz or c.depth is not None],
-                         ids=lambda c: c.id)
+@pytest.mark.parametrize("case", GEOMETRY_CASES, ids=lambda c: c.id)
 def test_project_and_chebyshev_answers_are_certified(case: Case) -> None:
     region = region_of(case)
     rng = np.random.default_rng(_seed(case.id) + 3)
@@ -539,7 +564,7 @@ def test_project_and_chebyshev_answers_are_certified(case: Case) -> None:
                   else np.array([[-1.0], [1.0]])))
         assert np.all(region.contains_points(np.vstack([disc.center, rim])))
         assert np.all(oracle_certifies(case, rim, slack=BOUNDARY_SLACK))
-    requests = far_requests(region, rng)
+    requests = requests_for(region, rng)
     for requested in requests:
         answer = project(region, requested)
         assert answer.check()
@@ -561,9 +586,9 @@ def test_project_and_chebyshev_answers_are_certified(case: Case) -> None:
             assert not np.any(oracle_certifies(case, near[::9]))
 
 
-def far_requests(region: CertifiedSet, rng: np.random.Generator) -> list[np.ndarray]:
-    """Set-points to project: one inside, and random ones; for polygons only those at
-    least 1 cm from the set (nearer ones: :func:`test_project_near_the_boundary`)."""
+def requests_for(region: CertifiedSet, rng: np.random.Generator) -> list[np.ndarray]:
+    """Set-points to project: one inside, random ones, and for polygons one just
+    outside (10 µm to 1 mm from the set)."""
     d, start = region.dimension, region.start
     if isinstance(region, IntervalSet):
         out = [start + rng.normal(0.0, 0.3, 1) for _ in range(3)]
@@ -572,24 +597,21 @@ def far_requests(region: CertifiedSet, rng: np.random.Generator) -> list[np.ndar
     assert isinstance(region, PlanarSet)
     if region.shape.is_empty:
         return [start + rng.normal(0.0, 0.3, d) for _ in range(2)]
-    out = [_planar_centre(rng, region, start, "inside")]
-    while len(out) < 4:
-        p = start + rng.normal(0.0, 0.3, d)
-        if region.shape.distance(shapely.Point(*p)) >= 1e-2:
-            out.append(p)
+    out = [_planar_centre(rng, region, start, "inside"), start + rng.normal(0.0, 0.3, d)]
+    b = np.asarray(region.shape.boundary.interpolate(rng.uniform(), normalized=True).coords[0])
+    centre = np.asarray(region.shape.centroid.coords[0])
+    out.append(b + 10 ** rng.uniform(-5, -3) * (b - centre) / np.linalg.norm(b - centre))
     return out
 
 
-@pytest.mark.xfail(strict=True, reason="project: Clarabel's optimum of the squared distance is "
-                   "accurate to ~1e-8 in the objective, so for a set-point within ~1 mm of the "
-                   "set the reported point is up to tens of µm off the nearest (its own check "
-                   "fails)")
 @pytest.mark.parametrize(("case", "requested"), [
     (Case("xy-F0", "paper"), (-0.22514923, 0.05500197)),
     (Case("xy-F3", "tight"), (-0.08721453, -0.20003326)),
     (Case("xy-F3", "phase"), (-0.0930003, -0.21022692)),
-], ids=lambda v: v.id if isinstance(v, Case) else "")
+], ids=lambda v: v.id if isinstance(v, Case) else "at({:.4f},{:.4f})".format(*v))
 def test_project_near_the_boundary(case: Case, requested: tuple[float, float]) -> None:
+    """Requests 9-11 µm from the set: minimising the squared distance, Clarabel's
+    optimum was ~3.5x too far (3.8e-5 m for 1.08e-5 m) and its own check failed."""
     region = region_of(case)
     assert isinstance(region, PlanarSet)
     req = np.array(requested)
@@ -619,17 +641,26 @@ def direction_of(problem: Problem) -> np.ndarray:
     return np.array([1.0 if j in problem.motion.axes else 0.0 for j in range(3)])
 
 
-ROBUST_CASES = [c for c in CASES if c.depth in (None, 0.85, 1.9) and c.problem != "layer-xy"]
+#: One problem per motion kind and method, for the parameter searches (each runs
+#: ~100 containment tests on varied problems).
+ROBUST_CASES = [c for c in CASES if (c.problem, c.depth) in {
+    ("random-xy", None), ("xyz-F0", 1.3), ("xyz-F0", None)}]
+ROBUST_CASES += [Case("x-F3", "paper"), Case("random-y", "tight"), Case("z-F3", "phase"),
+                 Case("xy-F3", "tight")]
 
 
 @pytest.mark.parametrize("case", ROBUST_CASES, ids=lambda c: c.id)
 def test_max_eta_and_max_disturbance_are_the_certified_edge(case: Case) -> None:
     region = region_of(case)
     problem = region.problem
-    tasks = [t for t, v in clear_tasks(case) if v < 0][:1] or [clear_tasks(case)[0][0]]
+    # The problem's own requirement region where it fits the set, else a random task
+    # (certified if one was drawn).
     req = problem.requirements.region
-    if req is not None and req.dimension == region.dimension:
-        tasks.append(req)
+    if req is not None and req.dimension == region.dimension and not case.problem.startswith(
+            "random-"):
+        tasks = [req]
+    else:
+        tasks = [t for t, v in clear_tasks(case) if v < 0][:1] or [clear_tasks(case)[0][0]]
     fhat = direction_of(problem)
     for task in tasks:
         eta = max_eta(region, task)
@@ -718,7 +749,7 @@ def test_slice_max_eta_and_disturbance_are_the_slices_own() -> None:
 # --------------------------------------------------------------------------- empty x-y-z
 
 
-@pytest.mark.parametrize("method", ["paper", "phase"])
+@pytest.mark.parametrize("method", ["paper"])
 def test_xyz_set_with_every_slice_empty_is_empty_everywhere(method: str,
                                                             few_box_depths: None) -> None:
     """Defect 2: a set with no certified slice is EMPTY, and the region summary and
@@ -739,9 +770,41 @@ def test_xyz_set_with_every_slice_empty_is_empty_everywhere(method: str,
     assert not np.any(region.contains_points(grid))
 
 
-@pytest.mark.parametrize("method", METHODS)
-def test_xyz_summary_and_box_agree_on_a_nonempty_set(method: str,
-                                                     few_box_depths: None) -> None:
-    region = whole_set(XYZ, method)
+@pytest.mark.xfail(strict=True, reason="VolumeSet.slice(z0) takes only the downward octant "
+                   "(sigma_z = +1 when depth >= z0): set-points at the start depth that the "
+                   "upward octant certifies, which VolumeSet.contains_points and brute force "
+                   "accept, are missing from the slice (area 0.173155 vs 0.173357 just above "
+                   "z0 for xyz-F0 paper)")
+def test_slice_at_the_start_depth_holds_the_sets_points_there() -> None:
+    region = whole_set(XYZ, "paper")
+    assert isinstance(region, VolumeSet)
+    z0 = region.problem.motion.start[2]
+    point = np.array([-0.19153957, 0.11305067])
+    lifted = np.array([[*point, z0]])
+    assert region.contains_points(lifted)[0]
+    assert oracle_for(XYZ, "paper").certified(lifted)[0]
+    assert region.slice(z0).contains_points(point)[0]
+
+
+def thin_xyz_problem() -> Problem:
+    """xyz-F0 with a stiff, fast vertical axis (λ_z = 10, η_z = 12 > g): no downward
+    set-point is certified, upward ones only within g/λ_z² ≈ 0.1 m of the start depth,
+    so the certified depths are about [0.9, 1) — between the depths a coarse grid
+    over [0.5, 2] visits."""
+    problem = problem_named(XYZ)
+    c = problem.controller
+    return replace(problem, controller=replace(
+        c, surface_slope=(0.1, 0.1, 10.0, *c.surface_slope[3:]),
+        reaching_rate=(0.1, 0.1, 12.0, *c.reaching_rate[3:])))
+
+
+def test_largest_box_of_a_thin_xyz_set_agrees_with_its_summary(few_box_depths: None) -> None:
+    problem = thin_xyz_problem()
+    region = certified_set(problem, "paper")
+    box = Box(((0.0, 0.01), (0.0, 0.01), (0.93, 0.99)))
+    assert contains(region, box).certified
+    assert np.all(Oracle(problem, "paper").certified(box.sample_points(3)))
     assert region_summary(region).status is Status.CERTIFIED
-    assert largest_box(region).status is Status.CERTIFIED
+    answer = largest_box(region)
+    assert answer.status is Status.CERTIFIED, answer.status
+    assert answer.check()

@@ -87,8 +87,12 @@ def as_set(region: CertifiedSet | Problem) -> CertifiedSet:
 
 def no_interior(region: CertifiedSet) -> bool:
     """Whether the set has nothing a disc, box or point could be placed in: not
-    certified, or of zero measure."""
-    return region.status is not Status.CERTIFIED or not region.measure
+    certified, or of zero measure.  A set that reports no measure (x-y-z) and is
+    certified holds a certified set-point, so it is not known to have none."""
+    if region.status is not Status.CERTIFIED:
+        return True
+    measure = region.measure
+    return measure is not None and not measure
 
 
 def as_list(a: np.ndarray | None) -> list[Any] | None:

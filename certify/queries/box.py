@@ -48,6 +48,9 @@ from certify.vocabulary import Status
 SIDES = ("below", "above", "across")
 #: Depths on the grid searched for the largest x-y-z box.
 BOX_DEPTHS = 7
+#: Offsets, relative to the depth range, of the depths added about the set's
+#: witness, so that a set certified only in a thin band of depths has a box.
+WITNESS_OFFSETS = (-0.02, -0.005, 0.0, 0.005, 0.02)
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -219,6 +222,22 @@ def _face_depths(z0: float, za: float, zb: float) -> list[float]:
     return sorted({za, zb} | ({z0} if za < z0 < zb else set()))
 
 
+def _best_over_depths(region: VolumeSet, depths: np.ndarray,
+                      ) -> tuple[list[str], tuple[float, np.ndarray, np.ndarray] | None]:
+    """The largest box over every pair of ``depths``: (raw statuses, (volume, lo, hi))."""
+    start = region.start[:2]
+    best, raws = None, []
+    for za, zb in itertools.combinations(depths, 2):
+        pattern_raws, found = largest_planar_box(slice_intersection(region, float(za),
+                                                                    float(zb)), start)
+        raws += pattern_raws
+        if found is not None:
+            volume = found[0] * float(zb - za)
+            if volume > 0 and (best is None or volume > best[0]):
+                best = (volume, np.append(found[1], za), np.append(found[2], zb))
+    return raws, best
+
+
 def slice_intersection(region: VolumeSet, za: float, zb: float) -> dict[Orthant, Polytope]:
     """Per x-y quadrant, the set-points certified at every face depth of [za, zb]."""
     z0 = region.problem.motion.start[2]
@@ -242,22 +261,22 @@ def _(region: VolumeSet) -> BoxAnswer:
     if not hi > lo:
         return BoxAnswer(status=Status.EMPTY, region=region, lower=None, upper=None,
                          how="the depth range has no length: no box of positive volume")
-    depths = (np.linspace(lo, hi, BOX_DEPTHS) if np.isfinite(hi)
-              else region.default_depths(BOX_DEPTHS))
-    how = (f"largest x-y box (nine convex problems) in the slices at the faces of each "
-           f"pair of {len(depths)} depths from {depths[0]:.4g} to {depths[-1]:.4g} m, "
-           "best volume kept: exact for those depths, a certified box in any case")
     if region.status is Status.EMPTY:
         return BoxAnswer(status=Status.EMPTY, region=region, lower=None, upper=None,
                          how="no certified set-point: no box")
-    start = region.start[:2]
-    best, raws = None, []
-    for za, zb in itertools.combinations(depths, 2):
-        pattern_raws, found = largest_planar_box(slice_intersection(region, float(za),
-                                                                    float(zb)), start)
-        raws += pattern_raws
-        if found is not None:
-            volume = found[0] * float(zb - za)
-            if volume > 0 and (best is None or volume > best[0]):
-                best = (volume, np.append(found[1], za), np.append(found[2], zb))
+    grid = (np.linspace(lo, hi, BOX_DEPTHS) if np.isfinite(hi)
+            else region.default_depths(BOX_DEPTHS))
+    how = (f"largest x-y box (nine convex problems) in the slices at the faces of each "
+           f"pair of {len(grid)} depths from {grid[0]:.4g} to {grid[-1]:.4g} m, "
+           "best volume kept: exact for those depths, a certified box in any case")
+    raws, best = _best_over_depths(region, grid)
+    if best is None and region.witness is not None:
+        # Certified only in a band between grid depths: search about the witness.
+        span = float(grid[-1] - grid[0])
+        near = np.unique(np.clip([float(region.witness[2]) + d * span
+                                  for d in WITNESS_OFFSETS], lo, hi))
+        more, best = _best_over_depths(region, near)
+        raws += more
+        how += (f"; none there, so {len(near)} depths about the certified set-point "
+                f"at depth {region.witness[2]:.4g} m")
     return _answer(region, how, raws, best)

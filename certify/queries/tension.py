@@ -81,10 +81,12 @@ class MarginAnswer(Answer):
     def check(self) -> bool:
         region = self.region
         if self.min_tension is None:
-            # No number: the task must leave the rows the method's bounds need.
-            return any(bool(np.any(v @ region.piece(q).bounds.A_extra.T
-                                   > region.piece(q).bounds.b_extra + CERTIFY_TOL))
-                       for q, v in region.split(self.task))
+            # No number: a negative answer, the task leaving the rows the method's
+            # bounds need.
+            leaves = any(bool(np.any(v @ region.piece(q).bounds.A_extra.T
+                                     > region.piece(q).bounds.b_extra + CERTIFY_TOL))
+                         for q, v in region.split(self.task))
+            return self.status is Status.NOT_CERTIFIED and leaves
         # Tensions in closed form at every state vertex of sample set-points of
         # the task must respect the certified bounds.
         points = self.task.sample_points(5)
