@@ -109,16 +109,17 @@ def cmd_check(args: argparse.Namespace) -> ExitCode:
 
         baseline = load_baseline(args.baseline)
     results = [design_check(p, baseline, tolerance) for p in problems]
-    print(format_check_table([r.check for r in results]))
-    if baseline is not None:
-        print(format_baseline_lines(results, baseline.path, tolerance))
     code = exit_for(overall_status(r.status for r in results))
     rendered = _render(results, outputs, code, baseline.path if baseline else None,
                        tolerance if baseline else None)
     from certify.report.files import atomic_write
 
+    # Outputs first: a write that fails is one error line (exit 2), no table.
     for option, path in outputs.items():
         atomic_write(path, rendered[option])
+    print(format_check_table([r.check for r in results]))
+    if baseline is not None:
+        print(format_baseline_lines(results, baseline.path, tolerance))
     return code
 
 
