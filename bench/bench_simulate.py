@@ -24,6 +24,7 @@ import numpy as np
 
 from certify.problem import Disturbance, Motion, Problem, load_problem
 from certify.simulate import (
+    SimulationSettings,
     default_policies,
     simulate,
     simulated_safe_boundary,
@@ -52,10 +53,12 @@ def timings(label: str, problem: Problem, sizes: list[int], runs: list) -> None:
         for n in sizes:
             pts = set_points(problem, n)
             wall, cpu = time.perf_counter(), time.process_time()
-            res = simulate(problem, pts, semantics=semantics, **kw)
+            res = simulate(problem, pts,
+                           SimulationSettings.from_problem(problem, semantics=semantics, **kw))
             wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
             print(f"  {res.semantics_description:45s} n={n:5d}  steps={res.n_steps:5d}  "
-                  f"wall {wall:6.2f} s  cpu {cpu:6.2f} s  safe {res.safe.mean():.3f}")
+                  f"stop <= {res.stop_time.max():6.1f} s  wall {wall:6.2f} s  "
+                  f"cpu {cpu:6.2f} s  safe {res.safe.mean():.3f}")
 
 
 def main() -> None:

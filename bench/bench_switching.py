@@ -8,7 +8,8 @@ ratio, and how many probed certified set-points (edges and vertices nudged
 1e-7 m inward) failed in simulation.
 
 Run: ``python bench/bench_switching.py [--rays 32] [--phi 0.01] [--period 0.01]``.
-Sampled switching at T = 0.01 s simulates 6000 steps per set-point: minutes.
+Sampled switching at T = 0.01 s simulates 6000 steps per set-point over the
+policy window, and as many again or more until its drift has died out: minutes.
 """
 
 from __future__ import annotations
@@ -19,8 +20,8 @@ import time
 import numpy as np
 
 from certify.problem import Switching, load_problem
+from certify.simulate import SimulationSettings, simulate, simulated_safe_boundary
 from certify.workspace import certified_set as certified_region
-from certify.simulate import simulate, simulated_safe_boundary
 
 
 def probes(region) -> np.ndarray:  # type: ignore[no-untyped-def]
@@ -48,10 +49,9 @@ def main() -> None:
         print(f"\nTable I, Fx = Fy = {force} N")
         for sw in semantics:
             problem = base.with_switching(sw)
-            kw = {"semantics": sw.kind, "layer_width": sw.layer_width,
-                  "sample_time": sw.sample_time}
+            settings = SimulationSettings.from_problem(problem)  # its switching
             t0 = time.perf_counter()
-            safe = simulated_safe_boundary(problem, n_rays=args.rays, **kw)
+            safe = simulated_safe_boundary(problem, settings, n_rays=args.rays)
             took = time.perf_counter() - t0
             print(f"  {sw.describe()}: simulated-safe area {safe.area:.5f} m^2 "
                   f"({args.rays} rays, {took:.0f} s)")
@@ -60,7 +60,7 @@ def main() -> None:
                     continue
                 region = certified_region(problem, method)
                 pts = probes(region)
-                failed = int((~simulate(problem, pts, **kw).safe).sum())
+                failed = int((~simulate(problem, pts, settings).safe).sum())
                 area = region.area or 0.0
                 print(f"    {method:<6} certified {area:.5f} m^2, ratio {area / safe.area:.3f}, "
                       f"{failed} of {len(pts)} boundary probes failed")

@@ -24,8 +24,8 @@ import numpy as np
 
 from certify.bounds import QUADRANTS, hexagon_reach
 from certify.problem import load_problem
-from certify.workspace import certified_set as certified_region
 from certify.simulate import simulate, simulated_safe_boundary
+from certify.workspace import certified_set as certified_region
 
 METHODS = ("paper", "tight", "phase")
 

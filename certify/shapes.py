@@ -16,8 +16,8 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon as ShapelyPolygon
 
-from certify.inputs import fail, number, table
 from certify.errors import ProblemError, RegionSyntaxError
+from certify.inputs import fail, number, table
 
 
 @dataclass(frozen=True)

@@ -42,10 +42,10 @@ from certify.problem import (
     TensionLimits,
     load_problem,
 )
-from certify.sets import PlanarSet as CertifiedRegion
-from certify.workspace import certified_set as certified_region
 from certify.robot import NORMALS, cable_offsets, tensions_numeric
-from certify.simulate import simulate
+from certify.sets import PlanarSet as CertifiedRegion
+from certify.simulate import SimulationSettings, simulate
+from certify.workspace import certified_set as certified_region
 
 QUADS = ((1, 1), (-1, 1), (-1, -1), (1, -1))
 
@@ -370,10 +370,12 @@ def test_integrator_agrees_with_certify_simulate(kind: str, value: float | None)
     pr = make_problem(lam=(0.5, 0.5), eta=(0.3, 0.3), switching=sw)
     pts = np.random.default_rng(1).uniform(-0.2, 0.2, size=(5, 2))
     loop = Loop(pr)
-    kw = dict(semantics=kind, layer_width=sw.layer_width, sample_time=sw.sample_time)
     for policy, signs, flip in [("corner(+,-)", (1, -1), None), ("corner(-,-)", (-1, -1), None),
                                 ("late_flip(+,-;t=0.5)", (1, -1), 30)]:
-        ref = simulate(pr, pts, policies=[policy], horizon=12.0, **kw).min_tension
+        # this file's integrator runs 12 s: so does certify.simulate
+        settings = SimulationSettings.from_problem(pr, policies=[policy], horizon=12.0,
+                                                   termination="horizon")
+        ref = simulate(pr, pts, settings).min_tension
         sig = np.broadcast_to(np.array(signs, float), (len(pts), 60, 2)).copy()
         if flip:
             sig[:, flip:] *= -1
@@ -685,8 +687,9 @@ def test_boundary_layer_tight_start_point_stays_in_tension() -> None:
     # three witnesses: this file's integrator, solve_ivp + 6x6 statics, certify.simulate
     mine = Loop(pr).run(start, _hold_then_flip(1, 160, 120), 16.0, sub=4)[0]
     ivp = _ivp_min_tension(pr, start[0], 12.0, (0, -1, 0), (0, 1, 0), 16.0)
-    sim = simulate(pr, start, semantics="boundary_layer", layer_width=0.03,
-                   policies=["late_flip(-,-;t=0.9)"]).min_tension[0]
+    sim = simulate(pr, start, SimulationSettings.from_problem(
+        pr, semantics="boundary_layer", layer_width=0.03,
+        policies=["late_flip(-,-;t=0.9)"])).min_tension[0]
     if not (abs(mine - ivp) < 2e-2 and abs(sim - ivp) < 2e-2):  # not an AssertionError
         raise RuntimeError(f"witnesses disagree: {mine}, {ivp}, {sim}")
     assert min(mine, ivp, sim) >= 0, f"certified start point: min tension {ivp:.3f} N"

@@ -423,8 +423,8 @@ def test_baseline_command_errors(tmp_path: Path, write_toml: Any,
     assert not target.exists()
     code, out, err = run(["baseline", F3], capsys)
     assert code == 2 and out == ""
-    assert err.splitlines()[-1] == ("error: certify baseline: the following arguments are "
-                                    "required: -o/--output")
+    assert err.splitlines() == ["error: certify baseline: the following arguments are "
+                                "required: -o/--output (see certify baseline --help)"]
 
 
 def test_parse_baseline_accepts_what_baseline_writes(base: Path) -> None:

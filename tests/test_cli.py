@@ -18,20 +18,20 @@ from pathlib import Path
 import numpy as np
 import pytest
 import shapely
+from factories import BASE_HALF_EDGE, ETA, GRAVITY, LAMBDA, MASS, START_DEPTH, table1_robot
+from paper_equations import printed_rows as paper_rows
 from scipy.optimize import linprog, minimize
 from shapely.geometry import Polygon as ShapelyPolygon
 
 from certify.cli import main
-from certify.problem import Robot
 from certify.robot import tensions_closed_form
 
 ROOT = Path(__file__).resolve().parents[1]
 F0 = str(ROOT / "problems" / "acc2004-table1-xy-F0.toml")
 F3 = str(ROOT / "problems" / "acc2004-table1-xy-F3.toml")
 S3 = np.sqrt(3.0)
-M, A_HALF, G, Z, LAM, ETA = 11.68, 0.4728, 9.81, 1.0, 0.1, 0.1
-TABLE1 = Robot(mass=M, inertia=(0.58, 0.58, 1.16), base_half_edge=A_HALF,
-               platform_half_edge=0.1485, gravity=G)
+M, A_HALF, G, Z, LAM, ETA = MASS, BASE_HALF_EDGE, GRAVITY, START_DEPTH, LAMBDA, ETA
+TABLE1 = table1_robot()
 
 COMMON = {"status", "method", "problem"}
 REQUIRED = {
@@ -50,16 +50,8 @@ REQUIRED = {
 
 
 def printed_rows(eta=ETA, Fx=3.0, Fy=3.0, m=M, a=A_HALF, g=G, z=Z, lam=LAM):
-    """Eqs. 36-41 (final forms) with x0 = y0 = 0, plus x_d, y_d >= 0, as A p <= b."""
-    L = lam**2
-    so = [(-S3 * z * L / g, -z * eta / g + a - z / (m * g) * (S3 * Fx + 3 * Fy)),
-          (0.0, -3 * z / (m * g) * Fy - z * eta / g + a / 2),
-          (0.0, g * a / (2 * z * L) - Fy / (m * L)),
-          (-S3, a * g / (z * L) - (S3 * Fx + Fy) / (m * L)),
-          (-S3, -(S3 + 1) / g * z * eta - 3 * z / (m * g) * (S3 * Fx + Fy) + a),
-          (-S3 * g / (z * L), -S3 * eta / L - (3 * S3 * Fx + Fy) / (m * L) + a * g / (z * L))]
-    A = np.array([[-s, 1.0] for s, _ in so] + [[-1.0, 0.0], [0.0, -1.0]])
-    return A, np.array([o for _, o in so] + [0.0, 0.0])
+    """Eqs. 36-41 with x0 = y0 = 0, plus x_d, y_d >= 0, as A p <= b."""
+    return paper_rows(m, a, g, z, lam, eta, Fx, Fy, 0.0, 0.0)
 
 
 def quadrant_one(F: float) -> ShapelyPolygon:

@@ -14,52 +14,35 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import shapely
+from factories import (
+    BASE_HALF_EDGE,
+    ETA,
+    GRAVITY,
+    LAMBDA,
+    MASS,
+    PLATFORM_HALF_EDGE,
+    START_DEPTH,
+    table1_problem,
+)
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from paper_equations import printed_rhs, printed_scale
 
 from certify.bounds import paper_bounds
 from certify.conditions import numerator_lower_bound
-from certify.problem import Controller, Disturbance, Motion, Problem, Robot, load_problem
+from certify.problem import Motion, Problem, load_problem
 from certify.robot import tensions_numeric
 from certify.workspace import certified_set as certified_region
 
 S3 = np.sqrt(3.0)
 
 
-def printed_rhs(p: Problem, xd: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Right-hand sides of Eqs. 36-41, "y_d ≤ rhs(x_d)", as printed."""
-    m, g, a = p.robot.mass, p.robot.gravity, p.robot.base_half_edge
-    lam, eta = p.controller.surface_slope[0], p.controller.reaching_rate[0]
-    x0, y0, zc = p.motion.start
-    Fx, Fy, _ = p.disturbance.force
-    L = zc * lam**2
-    return (
-        -S3 * zc * lam**2 / g * xd + S3 * (L + g) / g * x0 - zc * eta / g + a
-        - zc / (m * g) * (S3 * Fx + 3 * Fy),                                         # (36)
-        np.full_like(xd, -3 * zc / (m * g) * Fy - zc * eta / g + a / 2),           # (37)
-        np.full_like(xd, (L + g) / L * y0 + g * a / (2 * L) - Fy / (m * lam**2)),  # (38)
-        -S3 * xd + S3 * (L + g) / L * x0 + (L + g) / L * y0 + a * g / L
-        - (S3 * Fx + Fy) / (m * lam**2),                                             # (39)
-        -S3 * xd - (S3 + 1) / g * zc * eta - 3 * zc / (m * g) * (S3 * Fx + Fy) + a,  # (40)
-        -S3 * g / L * xd + (L + g) / L * y0 - S3 * eta / lam**2
-        - (3 * S3 * Fx + Fy) / (m * lam**2) + a * g / L,                             # (41)
-    )
-
-
-def printed_scale(p: Problem) -> np.ndarray:
-    """The positive factor dividing min(u_xy,i) ≥ 0 into "y_d ≤ rhs" in each equation."""
-    g = p.robot.gravity
-    L = p.motion.depth * p.controller.surface_slope[0] ** 2
-    return np.array([g, 2 * g, 2 * L, L, g, L])
-
-
-def make_problem(a: float = 0.4728, b: float = 0.1485, m: float = 11.68, g: float = 9.81,
-                 lam: float = 0.1, eta: float = 0.1, F: tuple[float, float] = (3.0, 3.0),
-                 start: tuple[float, float, float] = (0.0, 0.0, 1.0)) -> Problem:
-    return Problem(
-        name="test", source="test", robot=Robot(m, (0.58, 0.58, 1.16), a, b, g),
-        controller=Controller((lam,) * 6, (eta,) * 6), disturbance=Disturbance((*F, 0.0)),
-        motion=Motion("xy", start), method="paper")
+def make_problem(a: float = BASE_HALF_EDGE, b: float = PLATFORM_HALF_EDGE, m: float = MASS,
+                 g: float = GRAVITY, lam: float = LAMBDA, eta: float = ETA,
+                 F: tuple[float, float] = (3.0, 3.0),
+                 start: tuple[float, float, float] = (0.0, 0.0, START_DEPTH)) -> Problem:
+    return table1_problem(a=a, b=b, m=m, g=g, lam=lam, eta=eta, force=(*F, 0.0), start=start,
+                          name="test")
 
 
 def first_quadrant_points(p: Problem, n: int, seed: int) -> np.ndarray:

@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from factories import edit, table1
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -37,7 +38,6 @@ LISTED_METHODS = ", ".join(repr(m) for m in METHODS)
 PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
 SHIPPED = sorted(PROBLEMS.glob("*.toml"))
 
-_DELETE = object()
 
 ALLOWED = {
     "": "name, source, description, robot, controller, disturbance, motion, certify, "
@@ -50,43 +50,6 @@ ALLOWED = {
     "requirements": "region, min_tension, disturbance_scale, reaching_rate, area",
     "requirements.region": "box, polygon, depth",
 }
-
-
-def table1() -> dict[str, Any]:
-    """A fresh, valid problem document with the values of Table I of the paper."""
-    return {
-        "name": "Table I",
-        "source": "unit test",
-        "robot": {
-            "mass": 11.68,
-            "inertia": [0.58, 0.58, 1.16],
-            "base_half_edge": 0.4728,
-            "platform_half_edge": 0.1485,
-            "gravity": 9.81,
-        },
-        "controller": {"lambda": 0.1, "eta": 0.1},
-        "disturbance": {"force": [0.0, 0.0, 0.0]},
-        "motion": {"kind": "xy", "start": [0.0, 0.0, 1.0]},
-        "certify": {"method": "paper"},
-        "requirements": {
-            "region": {"box": [[0.0, 0.05], [0.0, 0.05]]},
-            "min_tension": 0.0,
-            "disturbance_scale": 1.0,
-        },
-    }
-
-
-def edit(doc: dict[str, Any], dotted: str, value: Any = _DELETE) -> dict[str, Any]:
-    """Set (or, without ``value``, delete) the field ``dotted`` of ``doc``; return ``doc``."""
-    *parents, last = dotted.split(".")
-    target = doc
-    for key in parents:
-        target = target[key]
-    if value is _DELETE:
-        del target[last]
-    else:
-        target[last] = value
-    return doc
 
 
 def exactly(path: Path | str, message: str) -> str:

@@ -22,6 +22,8 @@ import numpy as np
 import pytest
 import shapely
 import shapely.ops
+from factories import BASE_HALF_EDGE, ETA, GRAVITY, MASS, START_DEPTH
+from paper_equations import printed_rows
 from scipy.optimize import linprog, minimize
 from shapely.geometry import Polygon as ShapelyPolygon
 
@@ -229,25 +231,6 @@ def oracle_task_certified(P: dict, method: str, task) -> bool:
 # --------------------------------------------------------------------------- the paper's Eqs. 36-41
 
 
-def printed_rows(m, a, g, z, lam, eta, Fx, Fy, x0, y0) -> tuple[np.ndarray, np.ndarray]:
-    """Eqs. 36-41, final forms, as rows A (xd, yd) <= b, plus x_d >= x0, y_d >= y0."""
-    L = lam**2
-    slopes_offsets = [
-        (-S3 * z * L / g, S3 * (z * L + g) / g * x0 - z * eta / g + a
-         - z / (m * g) * (S3 * Fx + 3 * Fy)),                                           # (36)
-        (0.0, -3 * z / (m * g) * Fy - z * eta / g + a / 2),                              # (37)
-        (0.0, (z * L + g) / (z * L) * y0 + g * a / (2 * z * L) - Fy / (m * L)),           # (38)
-        (-S3, S3 * (z * L + g) / (z * L) * x0 + (z * L + g) / (z * L) * y0 + a * g / (z * L)
-         - (S3 * Fx + Fy) / (m * L)),                                                    # (39)
-        (-S3, -(S3 + 1) / g * z * eta - 3 * z / (m * g) * (S3 * Fx + Fy) + a),           # (40)
-        (-S3 * g / (z * L), (z * L + g) / (z * L) * y0 - S3 * eta / L
-         - (3 * S3 * Fx + Fy) / (m * L) + a * g / (z * L)),                              # (41)
-    ]
-    A = [[-alpha, 1.0] for alpha, _ in slopes_offsets] + [[-1.0, 0.0], [0.0, -1.0]]
-    b = [beta for _, beta in slopes_offsets] + [-x0, -y0]
-    return np.array(A), np.array(b)
-
-
 def printed_args(pr: Problem, method: str = "paper", eta: float | None = None,
                  force: tuple[float, float] | None = None) -> dict:
     """Arguments of :func:`printed_rows` for a problem with one lambda and one eta.
@@ -326,7 +309,7 @@ def test_first_quadrant_piece_is_eqs_36_to_41(key, method):
 
 def test_table1_first_quadrant_vertices_by_hand():
     """F3, paper: the piece is bounded by Eq. 37 (y), Eq. 40 (x + y/sqrt3) and the axes."""
-    m, a, g, z, eta, F = 11.68, 0.4728, 9.81, 1.0, 0.1, 3.0
+    m, a, g, z, eta, F = MASS, BASE_HALF_EDGE, GRAVITY, START_DEPTH, ETA, 3.0
     y37 = -3 * z * F / (m * g) - z * eta / g + a / 2
     c40 = -(S3 + 1) / g * z * eta - 3 * z / (m * g) * (S3 * F + F) + a   # y <= -sqrt3 x + c40
     expected = np.array([[0, 0], [c40 / S3, 0], [(c40 - y37) / S3, y37], [0, y37]])

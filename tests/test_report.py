@@ -36,7 +36,6 @@ from certify.cli import main
 from certify.errors import ProblemError
 from certify.problem import METHODS, load_problem
 from certify.queries import chebyshev, contains, largest_box, margin, max_disturbance, max_eta
-from certify.workspace import certified_set as certified_region
 from certify.report import facts as facts_module
 from certify.report.axis import axis_window
 from certify.report.progress import StatusLine
@@ -48,7 +47,9 @@ from certify.report.validation import (
     validate,
 )
 from certify.shapes import Box
+from certify.simulate import SimulationSettings
 from certify.workspace import certified_set
+from certify.workspace import certified_set as certified_region
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = tuple(sorted(f"problems/{p.name}" for p in (ROOT / "problems").glob("*.toml")))
@@ -846,12 +847,14 @@ def test_failed_build_leaves_previous_reports_intact(write_toml: Any, tmp_path: 
 
 def test_interrupted_write_leaves_previous_folder_intact(write_toml: Any, tmp_path: Path,
                                                          quick: None,
+                                                         capsys: pytest.CaptureFixture[str],
                                                          monkeypatch: pytest.MonkeyPatch
                                                          ) -> None:
     path = write_toml((ROOT / XY_F3).read_text(), "one.toml")
     out = tmp_path / "out"
     (out / "one").mkdir(parents=True)
     (out / "one" / "index.md").write_text("previous report\n")
+    (out / "one" / "certificate.json").write_text("{}\n")
     written = []
     real = Path.write_bytes
 
@@ -862,8 +865,10 @@ def test_interrupted_write_leaves_previous_folder_intact(write_toml: Any, tmp_pa
         return real(self, data)
 
     monkeypatch.setattr(Path, "write_bytes", flaky)
-    with pytest.raises(OSError):
-        main(["report", str(path), "-o", str(out)])
+    code, stdout, err = run(["report", str(path), "-o", str(out)], capsys)
+    assert (code, stdout) == (2, "")
+    assert err.startswith(f"error: {out / 'one'}: cannot be written (No space left on device)")
+    assert len(err.splitlines()) == 1
     assert [p.name for p in out.iterdir()] == ["one"]
     assert (out / "one" / "index.md").read_text() == "previous report\n"
 
@@ -874,13 +879,28 @@ def test_replaced_folder_holds_only_the_new_files(write_toml: Any, tmp_path: Pat
     path = write_toml((ROOT / XY_F3).read_text(), "one.toml")
     out = tmp_path / "out"
     (out / "one").mkdir(parents=True)
-    (out / "one" / "stale.txt").write_text("old")
+    (out / "one" / "certificate.json").write_text("{}")
+    (out / "one" / "old-figure.png").write_text("old")
     code, stdout, _ = run(["report", str(path), "-o", str(out)], capsys)
     assert code == 0
     assert stdout.splitlines() == [str(out / "one" / "index.html")]
     assert {p.name for p in (out / "one").iterdir()} == FILES - {"validation.png",
                                                                  "validation.svg"}
     assert [p.name for p in out.iterdir()] == ["one"]
+
+
+def test_a_folder_certify_did_not_write_is_never_replaced(write_toml: Any, tmp_path: Path,
+                                                          capsys: pytest.CaptureFixture[str]
+                                                          ) -> None:
+    path = write_toml((ROOT / XY_F3).read_text(), "one.toml")
+    out = tmp_path / "out"
+    (out / "one").mkdir(parents=True)
+    (out / "one" / "notes.txt").write_text("mine")
+    code, stdout, err = run(["report", str(path), "-o", str(out)], capsys)
+    assert (code, stdout) == (2, "")
+    assert err == (f"error: {out / 'one'}: holds files a report does not write (notes.txt); "
+                   "move it away or choose another -o\n")
+    assert [p.name for p in (out / "one").iterdir()] == ["notes.txt"]
 
 
 # --------------------------------------------------------------------------- errors
@@ -973,42 +993,45 @@ def test_report_is_silent_on_stderr_when_not_a_terminal(tmp_path: Path, quick: N
 # --------------------------------------------------------------------------- validation
 
 
-def test_validation_is_unavailable_without_the_simulator(monkeypatch: pytest.MonkeyPatch
-                                                         ) -> None:
+def test_validation_fails_loudly_without_the_simulator(monkeypatch: pytest.MonkeyPatch
+                                                       ) -> None:
+    """The report calls the simulator directly: without it, an error, never 'validation
+    not available'."""
     monkeypatch.setitem(sys.modules, "certify.simulate", None)
     p = load_problem(ROOT / XY_F3)
-    v = validate(p, [certified_region(p)])
-    assert not v.available and v.reason.startswith("certify.simulate cannot be imported")
+    with pytest.raises(ImportError):
+        validate(p, [certified_region(p)])
 
 
-def test_validation_is_unavailable_when_the_interface_differs(monkeypatch: pytest.MonkeyPatch
-                                                              ) -> None:
-    def simulate(problem: Any, set_points: Any) -> None:  # no semantics keyword
-        raise AssertionError("not reached")
+def test_validation_fails_loudly_when_the_simulator_fails(monkeypatch: pytest.MonkeyPatch
+                                                          ) -> None:
+    """A bug in the simulator propagates out of the report."""
+    def simulate(problem: Any, set_points: Any, settings: Any) -> None:
+        raise TypeError("a bug in the simulator")
 
-    monkeypatch.setitem(sys.modules, "certify.simulate", SimpleNamespace(simulate=simulate))
+    monkeypatch.setitem(sys.modules, "certify.simulate", SimpleNamespace(
+        simulate=simulate, SimulationSettings=SimulationSettings,
+        simulated_safe_boundary=simulate))
     p = load_problem(ROOT / XY_F3)
-    v = validate(p, [certified_region(p)])
-    assert not v.available
-    assert v.reason.startswith("certify.simulate does not offer the interface this report "
-                               "uses (TypeError:")
+    with pytest.raises(TypeError, match="a bug in the simulator"):
+        validate(p, [certified_region(p)])
 
 
 @pytest.mark.parametrize("problem", [VERTICAL[0], VOLUME[0]])
-def test_validation_is_unavailable_when_the_kind_is_not_simulated(
+def test_validation_fails_loudly_when_the_kind_is_not_simulated(
         problem: str, monkeypatch: pytest.MonkeyPatch) -> None:
-    """A simulator without the one-axis or x-y-z interface: said, not guessed."""
-    def simulate(problem: Any, set_points: Any, **kw: Any) -> SimpleNamespace:
+    """A simulator without the one-axis or x-y-z interface: an error, not a guess."""
+    def simulate(problem: Any, set_points: Any, settings: Any) -> SimpleNamespace:
         n = len(np.asarray(set_points))
         return SimpleNamespace(min_tension=np.ones(n), safe=np.ones(n, bool),
                                max_tension=np.ones(n), policies=("corner(+,+)",), horizon=1.0)
 
-    monkeypatch.setitem(sys.modules, "certify.simulate", SimpleNamespace(simulate=simulate))
+    monkeypatch.setitem(sys.modules, "certify.simulate", SimpleNamespace(
+        simulate=simulate, SimulationSettings=SimulationSettings))
     p = load_problem(ROOT / problem)
-    v = validate(p, [certified_set(p)])
-    assert not v.available
-    assert v.reason.startswith(f"certify.simulate does not offer the interface this report "
-                               f"uses for {p.motion.kind!r} motion (AttributeError:")
+    missing = "simulated_safe_interval" if p.motion.dimension == 1 else "simulated_safe_boundary"
+    with pytest.raises(ImportError, match=missing):
+        validate(p, [certified_set(p)])
 
 
 def test_sample_points_lie_inside_and_reach_the_boundary() -> None:
@@ -1025,12 +1048,73 @@ def test_sample_points_lie_inside_and_reach_the_boundary() -> None:
 
 
 def test_import_loads_no_plotting() -> None:
-    """matplotlib is loaded only when a figure is drawn (no import-time backend choice)."""
+    """matplotlib is loaded only when a figure is drawn (no import-time backend choice),
+    Jinja2 only when a report is rendered."""
     import subprocess
 
     code = ("import sys, certify.report, certify.report.writer, certify.report.plots, "
-            "certify.cli; sys.exit(1 if 'matplotlib' in sys.modules else 0)")
+            "certify.report.plots.planar, certify.report.plots.axis, "
+            "certify.report.plots.volume, certify.report.plots.output, "
+            "certify.report.render, certify.cli; "
+            "sys.exit(1 if {'matplotlib', 'jinja2'} & set(sys.modules) else 0)")
     assert subprocess.run([sys.executable, "-c", code], check=False).returncode == 0
+
+
+def report_imports() -> dict[str, set[tuple[str, str | None]]]:
+    """Every certify.report module's imports (``(module, name)``; ``name`` None for
+    ``import module``), anywhere in the module, read from its source."""
+    import ast
+
+    package = ROOT / "certify" / "report"
+    out: dict[str, set[tuple[str, str | None]]] = {}
+    for path in sorted(package.rglob("*.py")):
+        parts = path.relative_to(ROOT).with_suffix("").parts
+        name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+        found: set[tuple[str, str | None]] = set()
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Import):
+                found |= {(a.name, None) for a in node.names}
+            elif isinstance(node, ast.ImportFrom):
+                assert node.level == 0, f"{name}: relative import"
+                found |= {(node.module or "", a.name) for a in node.names}
+        out[name] = found
+    return out
+
+
+def test_report_modules_import_no_cycle_and_no_private_name() -> None:
+    """The report package is layered: no import cycle among its modules, no private
+    (``_name``) name taken from another certify module, matplotlib only in the
+    plots and Jinja2 only in render."""
+    imports = report_imports()
+    graph: dict[str, set[str]] = {}
+    for module, found in imports.items():
+        graph[module] = set()
+        for source, name in found:
+            target = f"{source}.{name}" if f"{source}.{name}" in imports else source
+            if target in imports and target != module:
+                graph[module].add(target)
+            if name and source.startswith("certify"):
+                assert not (name.startswith("_") and not name.startswith("__")), \
+                    f"{module} imports the private {source}.{name}"
+            top = source.split(".")[0]
+            if top in ("matplotlib", "mpl_toolkits"):
+                assert module.startswith("certify.report.plots."), f"{module}: {source}"
+            if top == "jinja2":
+                assert module == "certify.report.render", f"{module}: {source}"
+    done: set[str] = set()
+
+    def visit(module: str, path: tuple[str, ...]) -> None:
+        assert module not in path, "import cycle: " + " -> ".join((*path, module))
+        if module in done:
+            return
+        for target in sorted(graph[module]):
+            visit(target, (*path, module))
+        done.add(module)
+
+    for module in sorted(graph):
+        visit(module, ())
+    assert {"certify.report.view", "certify.report.view_xy", "certify.report.view_axis",
+            "certify.report.view_volume", "certify.report.plots.style"} <= set(graph)
 
 
 def test_failing_requirement_is_reported_as_fail(write_toml: Any, tmp_path: Path, quick: None,
@@ -1073,31 +1157,32 @@ def test_validation_uses_the_problem_semantics_and_tension_limits(
         "min_tension = 1.0\nmax_tension = 150.0")
     p = load_problem(write_toml(text, "sampled.toml"))
     assert p.switching.kind == "sampled" and p.tension_limits.maximum == 150.0
-    seen: list[dict[str, Any]] = []
+    seen: list[tuple[SimulationSettings, dict[str, Any]]] = []
 
-    def simulate(problem: Any, set_points: Any, **kw: Any) -> SimpleNamespace:
-        seen.append(kw)
+    def simulate(problem: Any, set_points: Any, settings: SimulationSettings) -> SimpleNamespace:
+        seen.append((settings, {}))
         pts = np.asarray(set_points)
         high = np.where(pts[:, 0] > 0.05, 200.0, 100.0)      # too taut right of x = 0.05
         return SimpleNamespace(min_tension=np.full(len(pts), 5.0),
                                safe=np.ones(len(pts), bool), max_tension=high,
                                policies=("corner(+,+)",), horizon=1.0)
 
-    def simulated_safe_boundary(problem: Any, **kw: Any) -> SimpleNamespace:
-        seen.append(kw)
+    def simulated_safe_boundary(problem: Any, settings: SimulationSettings,
+                                **kw: Any) -> SimpleNamespace:
+        seen.append((settings, kw))
         square = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])
         empty = SimpleNamespace(set_points=np.zeros((0, 2)), safe=np.zeros(0, bool))
         return SimpleNamespace(vertices=square, area=2.0, method="fake", fail_side=empty,
                                safe_side=empty, star_shaped_assumption="")
 
     monkeypatch.setitem(sys.modules, "certify.simulate",
-                        SimpleNamespace(simulate=simulate,
+                        SimpleNamespace(simulate=simulate, SimulationSettings=SimulationSettings,
                                         simulated_safe_boundary=simulated_safe_boundary))
     regions = [certified_region(p, m) for m in ("tight", "phase")]
     v = validate(p, regions)
     assert v.available and v.semantics == "sampled"
-    assert seen[0] == {"semantics": "sampled", "threshold": 1.0, "sample_time": 0.01}
-    assert seen[1]["semantics"] == "sampled" and seen[1]["n_rays"] == 48
+    assert seen[0][0] == SimulationSettings(semantics="sampled", threshold=1.0, sample_time=0.01)
+    assert seen[1][0].semantics == "sampled" and seen[1][1]["n_rays"] == 48
     for region, m in zip(regions, v.per_method, strict=True):
         pts = sample_points(region)
         assert m.n_failed == int(np.count_nonzero(pts[:, 0] > 0.05))

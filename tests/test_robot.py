@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from factories import table1_robot
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -79,10 +80,7 @@ def statics_tensions(robot: Robot, p: np.ndarray, e: np.ndarray, G: float) -> np
     return np.linalg.solve(W, w)
 
 
-def make_robot(a: float = 0.4728, b: float = 0.1485, m: float = 11.68,
-               g: float = 9.81) -> Robot:
-    return Robot(mass=m, inertia=(0.58, 0.58, 1.16), base_half_edge=a, platform_half_edge=b,
-                 gravity=g)
+make_robot = table1_robot
 
 
 TABLE1 = make_robot()

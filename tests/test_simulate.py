@@ -21,11 +21,13 @@ from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 from shapely.geometry import Polygon
 
-from certify.problem import Disturbance, Motion, load_problem
+from certify.errors import CertifyError, SimulationError
+from certify.problem import Disturbance, Motion, Switching, TensionLimits, load_problem
 from certify.robot import tensions_closed_form, tensions_numeric
 from certify.simulate import (
     ASSUMPTIONS,
     SEMANTICS,
+    SimulationSettings,
     default_policies,
     simulate,
     simulated_safe_boundary,
@@ -42,6 +44,8 @@ BENT = replace(F3, controller=replace(F3.controller,
                                       reaching_rate=(0.5,) * 6))
 
 CORNERS = ("corner(+,+)", "corner(+,-)", "corner(-,+)", "corner(-,-)")
+#: Settings from a problem's own switching and minimum tension, with overrides.
+S = SimulationSettings.from_problem
 
 
 # ----------------------------------------------------------------- independent reference
@@ -199,7 +203,8 @@ def _min_of_reference(ref, dt=0.02, zoom=0.05, fine=2e-4):
 ])
 def test_ideal_matches_solve_ivp_table1(point, policy):
     ref = Reference(F3, point, "ideal", values=_signs(policy) * 3.0)
-    res = simulate(F3, [point], policies=[policy])
+    # the reference stops at the horizon: so does this run
+    res = simulate(F3, [point], S(F3, policies=[policy], termination="horizon"))
     val, cable, t = _min_of_reference(ref)
     assert res.min_tension[0] == pytest.approx(val, abs=1e-8)
     assert res.cable[0] == cable
@@ -221,7 +226,7 @@ def test_ideal_matches_solve_ivp_table1(point, policy):
 def test_ideal_interior_minimum_matches_solve_ivp(point, policy):
     """λ_x ≠ λ_y: the minimum is inside the horizon and must be found between grid points."""
     ref = Reference(BENT, point, "ideal", values=_signs(policy) * 3.0)
-    res = simulate(BENT, [point], policies=[policy])
+    res = simulate(BENT, [point], S(BENT, policies=[policy]))
     val, cable, t = _min_of_reference(ref)
     assert 0.5 < t < res.horizon - 0.5
     assert res.min_tension[0] == pytest.approx(val, abs=1e-7)
@@ -246,15 +251,15 @@ def test_boundary_layer_matches_solve_ivp(phi, point, policy):
                         phi=phi)
     else:
         ref = Reference(problem, point, "boundary_layer", values=signs * 3.0, phi=phi)
-    res = simulate(problem, [point], semantics="boundary_layer", layer_width=phi,
-                   policies=[policy])
+    res = simulate(problem, [point], S(problem, semantics="boundary_layer", layer_width=phi,
+                                       policies=[policy], termination="horizon"))
     val, cable, _ = _min_of_reference(ref, zoom=0.2, fine=5e-4)
     assert res.min_tension[0] == pytest.approx(val, abs=1e-6)
     assert res.cable[0] == cable
     assert res.semantics == "boundary_layer" and res.layer_width == phi
     times = np.array([0.0, 0.3, 2.0, 29.9, 30.4, 54.5, 59.5, 60.0])
-    tr = trajectory(problem, point, policy, semantics="boundary_layer", layer_width=phi,
-                    times=times)
+    tr = trajectory(problem, point, policy, S(problem, semantics="boundary_layer",
+                                              layer_width=phi), times=times)
     for j in range(2):
         want = np.array([ref.state(tt, j) for tt in times])
         np.testing.assert_allclose(tr.position[:, j], want[:, 0], atol=1e-9)
@@ -273,8 +278,8 @@ def test_sampled_matches_solve_ivp(T, point, policy):
         ref = Reference(F3, point, "sampled", [0.5 * H], [signs * 3, -signs * 3], T=T, horizon=H)
     else:
         ref = Reference(F3, point, "sampled", values=signs * 3.0, T=T, horizon=H)
-    res = simulate(F3, [point], semantics="sampled", sample_time=T, horizon=H,
-                   policies=[policy])
+    res = simulate(F3, [point], S(F3, semantics="sampled", sample_time=T, horizon=H,
+                                  policies=[policy], termination="horizon"))
     n = round(H / T)
     instants = np.arange(n + 1) * T
     val, cable, _ = ref.min_tension(instants)
@@ -284,7 +289,7 @@ def test_sampled_matches_solve_ivp(T, point, policy):
     assert res.min_tension[0] <= val + 1e-9
     assert res.cable[0] == cable
     assert res.sample_time == T and res.semantics == "sampled"
-    tr = trajectory(F3, point, policy, semantics="sampled", sample_time=T, horizon=H,
+    tr = trajectory(F3, point, policy, S(F3, semantics="sampled", sample_time=T, horizon=H),
                     times=instants[:-1] + 0.5 * T)
     for j in range(2):
         want = np.array([ref.state(tt, j) for tt in instants[:-1] + 0.5 * T])
@@ -295,7 +300,7 @@ def test_sampled_matches_solve_ivp(T, point, policy):
 def test_random_policy_matches_solve_ivp_with_the_same_signal():
     """random(i) is the seeded signal default_rng([seed, i]) redrawn every decision interval."""
     point, seed, di = (0.12, -0.08), 7, 0.5
-    res = simulate(F3, [point], policies=["random(1)"], seed=seed, decision_interval=di)
+    res = simulate(F3, [point], S(F3, policies=["random(1)"], seed=seed, decision_interval=di))
     H = res.horizon
     n_dec = round(H / di)
     signs = np.random.default_rng([seed, 1]).choice([-1.0, 1.0], size=(n_dec + 1, 2))
@@ -303,7 +308,7 @@ def test_random_policy_matches_solve_ivp_with_the_same_signal():
     val, cable, _ = _min_of_reference(ref)
     assert res.min_tension[0] == pytest.approx(val, abs=1e-8)
     assert res.cable[0] == cable
-    tr = trajectory(F3, point, "random(1)", seed=seed, decision_interval=di,
+    tr = trajectory(F3, point, "random(1)", S(F3, seed=seed, decision_interval=di),
                     times=np.arange(n_dec) * di + 0.25)
     np.testing.assert_array_equal(tr.disturbance, signs[:n_dec] * 3.0)
 
@@ -342,7 +347,7 @@ def test_ideal_reaching_and_sliding_follow_eqs_24_and_26(policy):
 @given(x=st.floats(-0.3, 0.3), y=st.floats(-0.3, 0.3),
        policy=st.sampled_from([*CORNERS, "late_flip(+,-;t=0.5)", "random(0)", "greedy"]))
 def test_ideal_never_overshoots(x, y, policy):
-    tr = trajectory(F3, (x, y), policy, n_steps=60, times=np.linspace(0.0, 60.0, 241))
+    tr = trajectory(F3, (x, y), policy, S(F3, n_steps=60), times=np.linspace(0.0, 60.0, 241))
     for j, xd in enumerate((x, y)):
         e = tr.position[:, j] - xd
         assert np.all(e * np.sign(0.0 - xd) >= -1e-13)  # same side as the start, or on x_d
@@ -362,7 +367,7 @@ def test_tensions_match_the_6x6_statics():
 
 
 def test_result_extreme_is_a_real_tension_of_the_trajectory():
-    res = simulate(BENT, [(0.022, 0.218), (0.1, 0.05)], policies=["corner(+,-)"])
+    res = simulate(BENT, [(0.022, 0.218), (0.1, 0.05)], S(BENT, policies=["corner(+,-)"]))
     for i, point in enumerate(res.set_points):
         tr = trajectory(BENT, point, "corner(+,-)", times=[res.time[i]])
         p = np.array([*tr.position[0], BENT.motion.depth])
@@ -373,7 +378,8 @@ def test_result_extreme_is_a_real_tension_of_the_trajectory():
 
 
 def test_f0_inside_is_safe_and_far_outside_fails():
-    res = simulate(F0, [(0.01, 0.01), (0.4, 0.4)])
+    # compared with a reference over [0, horizon]: so is this run (the limit is tested below)
+    res = simulate(F0, [(0.01, 0.01), (0.4, 0.4)], S(F0, termination="horizon"))
     assert res.safe.tolist() == [True, False]
     assert res.min_tension[0] > 0 > res.min_tension[1]
     # the failing verdict against an independent solve_ivp trajectory
@@ -395,8 +401,11 @@ def test_f0_inside_is_safe_and_far_outside_fails():
 
 
 def test_threshold_and_max_tension():
-    res = simulate(F3, [(0.05, 0.05)], policies=CORNERS, threshold=0.0)
-    hi = simulate(F3, [(0.05, 0.05)], policies=CORNERS, threshold=res.min_tension[0] + 1e-6)
+    # the maximum is compared with a reference over [0, horizon]
+    res = simulate(F3, [(0.05, 0.05)], S(F3, policies=CORNERS, threshold=0.0,
+                                         termination="horizon"))
+    hi = simulate(F3, [(0.05, 0.05)], S(F3, policies=CORNERS, termination="horizon",
+                                        threshold=res.min_tension[0] + 1e-6))
     assert res.safe[0] and not hi.safe[0]
     assert res.max_tension[0] > res.min_tension[0]
     ref = Reference(F3, (0.05, 0.05), "ideal",
@@ -409,14 +418,14 @@ def test_threshold_and_max_tension():
 def test_greedy_no_larger_than_every_constant_corner_in_ideal_sliding():
     rng = np.random.default_rng(3)
     points = rng.uniform(-0.25, 0.25, (40, 2))
-    res = simulate(F3, points, policies=[*CORNERS, "greedy"])
+    res = simulate(F3, points, S(F3, policies=[*CORNERS, "greedy"]))
     corners = res.policy_min_tension[:, :4]
     greedy = res.policy_min_tension[:, 4]
     # in ideal sliding d enters e = -λẋ - d/m directly, so the one-step look-ahead picks
     # the pointwise worst corner; only the short reaching phase can make it lag (< 1 µN)
     assert np.all(greedy <= corners.min(axis=1) + 1e-6)
     assert np.mean(greedy <= corners.min(axis=1) + 1e-12) > 0.5
-    bent = simulate(BENT, points, policies=[*CORNERS, "greedy"])
+    bent = simulate(BENT, points, S(BENT, policies=[*CORNERS, "greedy"]))
     assert np.all(bent.policy_min_tension[:, 4] <= bent.policy_min_tension[:, :4].min(1) + 1e-6)
 
 
@@ -426,8 +435,8 @@ def test_greedy_no_larger_than_every_constant_corner_in_ideal_sliding():
 def test_sampled_chatters_about_the_sliding_surface():
     T = 0.01
     times = np.arange(1000, 1200) * T + 0.5 * T  # mid-sample, seconds 10-12
-    tr = trajectory(F3, (0.1, 0.05), "corner(+,-)", semantics="sampled", sample_time=T,
-                    horizon=12.0, times=times)
+    tr = trajectory(F3, (0.1, 0.05), "corner(+,-)", S(F3, semantics="sampled", sample_time=T,
+                                                      horizon=12.0), times=times)
     lam = 0.1
     for j in range(2):
         switching = tr.command[:, j] + lam * tr.velocity[:, j]  # -k sgn(s_k) ± O(T)
@@ -440,12 +449,12 @@ def test_sampled_chatters_about_the_sliding_surface():
 def test_sampled_converges_to_ideal_as_the_sample_time_shrinks():
     H = 10.0
     times = np.linspace(0.0, H, 201)
-    ideal = trajectory(F3, (0.1, 0.05), "corner(+,+)", horizon=H, times=times)
+    ideal = trajectory(F3, (0.1, 0.05), "corner(+,+)", S(F3, horizon=H), times=times)
     steps = np.array([0.04, 0.01, 0.0025])
     errors = []
     for T in steps:
-        tr = trajectory(F3, (0.1, 0.05), "corner(+,+)", semantics="sampled", sample_time=T,
-                        horizon=H, times=times)
+        tr = trajectory(F3, (0.1, 0.05), "corner(+,+)", S(F3, semantics="sampled", sample_time=T,
+                                                          horizon=H), times=times)
         errors.append(np.abs(tr.position - ideal.position).max())
     # first order in T: the chattering band |s| ~ kT shifts x by about kT/(2λ)
     ratio = np.array(errors) / steps
@@ -455,9 +464,10 @@ def test_sampled_converges_to_ideal_as_the_sample_time_shrinks():
 
 def test_boundary_layer_converges_to_ideal_as_phi_shrinks():
     points = [(0.1, 0.05), (-0.1, 0.15)]
-    ideal = simulate(F3, points, policies=CORNERS)
-    gaps = [np.abs(simulate(F3, points, semantics="boundary_layer", layer_width=phi,
-                            policies=CORNERS).min_tension - ideal.min_tension).max()
+    ideal = simulate(F3, points, S(F3, policies=CORNERS))
+    gaps = [np.abs(simulate(F3, points, S(F3, semantics="boundary_layer", layer_width=phi,
+                                          policies=CORNERS)).min_tension
+                   - ideal.min_tension).max()
             for phi in (1e-3, 1e-4, 1e-5)]
     # first order in φ: inside the layer s settles at φd/(mk), which offsets x by φd/(mkλ)
     assert gaps[1] < 0.15 * gaps[0] and gaps[2] < 0.15 * gaps[1]
@@ -468,8 +478,8 @@ def test_boundary_layer_converges_to_ideal_as_phi_shrinks():
 
 
 def test_result_records_semantics_policies_and_assumptions():
-    res = simulate(F3, np.zeros((3, 2)) + 0.05, semantics="sampled", sample_time=0.1,
-                   horizon=5.0, seed=4)
+    res = simulate(F3, np.zeros((3, 2)) + 0.05, S(F3, semantics="sampled", sample_time=0.1,
+                                                  horizon=5.0, seed=4))
     names = default_policies()
     assert res.policies == names and len(res.policy) == 3
     assert set(res.policy) <= set(names) and set(res.max_policy) <= set(names)
@@ -491,29 +501,27 @@ def test_exact_integration_does_not_depend_on_the_step_or_the_batch():
     """Exact steps: the grid only affects where tensions are looked at, not the motion."""
     pts = np.random.default_rng(8).uniform(-0.25, 0.25, (30, 2))
     pol = [*CORNERS, "late_flip(+,-;t=0.9)", "random(0)"]
-    a = simulate(BENT, pts, policies=pol, n_steps=40)
-    b = simulate(BENT, pts, policies=pol, n_steps=400, chunk_size=7)
+    a = simulate(BENT, pts, S(BENT, policies=pol, n_steps=40))
+    b = simulate(BENT, pts, S(BENT, policies=pol, n_steps=400, chunk_size=7))
     np.testing.assert_allclose(a.policy_min_tension, b.policy_min_tension, atol=1e-7)
     np.testing.assert_allclose(a.policy_max_tension, b.policy_max_tension, atol=1e-7)
     t = np.linspace(0.0, 60.0, 13)
-    ta = trajectory(BENT, pts[0], "random(0)", n_steps=7, times=t)
-    tb = trajectory(BENT, pts[0], "random(0)", n_steps=700, times=t)
+    ta = trajectory(BENT, pts[0], "random(0)", S(BENT, n_steps=7), times=t)
+    tb = trajectory(BENT, pts[0], "random(0)", S(BENT, n_steps=700), times=t)
     np.testing.assert_allclose(ta.position, tb.position, atol=1e-12)
 
 
 def test_seed_reproducibility():
     pts = [(0.1, 0.1), (0.2, -0.05)]
-    a = simulate(F3, pts, semantics="boundary_layer", layer_width=0.001,
-                 policies=["random(0)", "random(1)"], seed=11)
-    b = simulate(F3, pts, semantics="boundary_layer", layer_width=0.001,
-                 policies=["random(0)", "random(1)"], seed=11)
-    c = simulate(F3, pts, semantics="boundary_layer", layer_width=0.001,
-                 policies=["random(0)", "random(1)"], seed=12)
+    layer = {"semantics": "boundary_layer", "layer_width": 0.001,
+             "policies": ["random(0)", "random(1)"]}
+    a = simulate(F3, pts, S(F3, **layer, seed=11))
+    b = simulate(F3, pts, S(F3, **layer, seed=11))
+    c = simulate(F3, pts, S(F3, **layer, seed=12))
     np.testing.assert_array_equal(a.policy_min_tension, b.policy_min_tension)
     assert not np.array_equal(a.policy_min_tension, c.policy_min_tension)
     # a set-point's result does not depend on the rest of the batch
-    alone = simulate(F3, pts[1:], semantics="boundary_layer", layer_width=0.001,
-                     policies=["random(0)", "random(1)"], seed=11)
+    alone = simulate(F3, pts[1:], S(F3, **layer, seed=11))
     np.testing.assert_allclose(alone.policy_min_tension[0], a.policy_min_tension[1], atol=1e-12)
 
 
@@ -530,7 +538,7 @@ def test_seed_reproducibility():
 ])
 def test_bad_arguments(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        simulate(F3, [(0.1, 0.1)], **kwargs)
+        simulate(F3, [(0.1, 0.1)], S(F3, **kwargs))
 
 
 def test_semantics_names():
@@ -541,7 +549,7 @@ def test_semantics_names():
 
 
 def test_safe_boundary_brackets_and_area():
-    b = simulated_safe_boundary(F3, n_rays=8, tolerance=1e-3, policies=CORNERS)
+    b = simulated_safe_boundary(F3, S(F3, policies=CORNERS), n_rays=8, tolerance=1e-3)
     assert b.safe_side.safe.all() and not b.fail_side.safe.any()
     assert not b.never_fails.any() and not b.start_fails
     np.testing.assert_allclose(b.safe_side.set_points, b.vertices, atol=1e-15)
@@ -552,17 +560,174 @@ def test_safe_boundary_brackets_and_area():
         assert word in b.method
     # an independent sweep along the first ray (θ = 0) finds the same first failure
     r = np.arange(0.0, 0.4, 0.002)
-    sweep = simulate(F3, np.c_[r, np.zeros_like(r)], policies=CORNERS)
+    sweep = simulate(F3, np.c_[r, np.zeros_like(r)], S(F3, policies=CORNERS))
     first = r[np.argmax(~sweep.safe)]
     assert first - 0.002 - 1e-3 <= b.radii[0] <= first + 1e-12
 
 
 def test_safe_boundary_reports_rays_that_never_fail():
-    b = simulated_safe_boundary(F0, n_rays=6, tolerance=1e-3, policies=CORNERS[:1], r_max=0.05)
+    b = simulated_safe_boundary(F0, S(F0, policies=CORNERS[:1]), n_rays=6, tolerance=1e-3,
+                                r_max=0.05)
     assert b.never_fails.all()
     np.testing.assert_allclose(b.radii, 0.05)
     # a regular hexagon of circumradius r_max
     assert b.area == pytest.approx(1.5 * math.sqrt(3) * 0.05**2, rel=1e-12)
+
+
+# ----------------------------------------------------------------- settings from the problem
+
+
+def test_simulate_defaults_to_the_problem_switching_and_minimum_tension():
+    """Issue #8, defect 4: simulate(problem, points) simulated ideal sliding whatever the
+    problem's [certify] switching said; now the settings come from the problem."""
+    layer = F3.with_switching(Switching("boundary_layer", layer_width=0.05))
+    pts = [(0.1, 0.05), (-0.12, 0.15)]
+    res = simulate(layer, pts)
+    assert res.semantics == "boundary_layer" and res.layer_width == 0.05
+    explicit = simulate(layer, pts, SimulationSettings(semantics="boundary_layer",
+                                                       layer_width=0.05))
+    np.testing.assert_array_equal(res.policy_min_tension, explicit.policy_min_tension)
+    ideal = simulate(layer, pts, S(layer, semantics="ideal"))
+    assert ideal.semantics == "ideal" and ideal.layer_width is None
+    assert np.all(np.abs(res.min_tension - ideal.min_tension) > 1e-3)
+    sampled = F3.with_switching(Switching("sampled", sample_time=0.1))
+    assert simulate(sampled, pts[:1], S(sampled, horizon=5.0)).sample_time == 0.1
+    # the threshold is the problem's minimum tension
+    floor = float(np.mean(ideal.min_tension))
+    strict = replace(F3, tension_limits=TensionLimits(minimum=floor))
+    verdict = simulate(strict, pts)
+    assert verdict.threshold == floor
+    np.testing.assert_array_equal(verdict.safe, ideal.min_tension >= floor)
+    assert verdict.safe.tolist() == [True, False] or verdict.safe.tolist() == [False, True]
+
+
+def test_settings_are_checked_with_package_errors():
+    with pytest.raises(SimulationError, match="unknown simulation setting 'horizn'"):
+        S(F3, horizn=3.0)
+    for bad in ({"termination": "never"}, {"tension_tolerance": 0.0}, {"time_cap": -1.0},
+                {"n_steps": 0}, {"refine": -1}, {"chunk_size": 0}, {"seed": 1.5},
+                {"threshold": math.nan}, {"decision_interval": math.inf}):
+        with pytest.raises(SimulationError) as err:
+            S(F3, **bad)
+        assert isinstance(err.value, CertifyError) and isinstance(err.value, ValueError)
+        assert next(iter(bad)) in str(err.value)
+    with pytest.raises(SimulationError, match="time_cap"):
+        simulate(F3, [(0.1, 0.1)], S(F3, horizon=60.0, time_cap=30.0))
+    with pytest.raises(SimulationError, match="settings must be a SimulationSettings"):
+        simulate(F3, [(0.1, 0.1)], {"semantics": "ideal"})
+    # a semantics override keeps the problem's parameter only for the same kind
+    layer = F3.with_switching(Switching("boundary_layer", layer_width=0.05))
+    assert S(layer, semantics="ideal").layer_width is None
+    assert S(layer, semantics="sampled", sample_time=0.1).layer_width is None
+    assert S(layer).replace(seed=3) == SimulationSettings(
+        semantics="boundary_layer", layer_width=0.05, seed=3)
+    with pytest.raises(AttributeError):
+        S(F3).seed = 2  # frozen
+
+
+# ----------------------------------------------------------------- the limit t -> inf
+
+#: Issue #8: y_d 0.3 mm beyond the true boundary of Table I (F = 3 N), x_d = x_0.
+JUST_OUTSIDE = (0.0, 0.2102176 + 0.0003)
+
+
+def test_a_set_point_failing_only_near_rest_is_unsafe():
+    """Issue #8, defect 5: under the constant corner (+F, -F) this set-point's cable 2 goes
+    slack at t = 65.7 s, after the 6/lambda = 60 s horizon at which the simulator used to
+    stop (it reported +0.022 N, safe); at rest it carries -0.0295 N."""
+    res = simulate(F3, [JUST_OUTSIDE])
+    assert not res.safe[0]
+    assert res.policy == ("corner(+,-)",) and res.cable[0] == 2
+    assert res.min_tension[0] == pytest.approx(-0.0294546, abs=1e-6)
+    assert res.time[0] == math.inf and res.settled.all()
+    # the trajectory does go slack, after the horizon
+    tr = trajectory(F3, JUST_OUTSIDE, "corner(+,-)", times=np.linspace(60.0, 70.0, 1001))
+    first = tr.times[np.argmax(tr.tension[:, 1] < 0)]
+    assert tr.tension[0, 1] > 0 and 65.0 < first < 67.0
+    # judged over the window alone it looks safe
+    assert simulate(F3, [JUST_OUTSIDE], S(F3, termination="horizon")).safe[0]
+
+
+def test_settled_minimum_matches_a_long_solve_ivp_reference():
+    """The settled minimum is the minimum over all time: a solve_ivp reference over 300 s
+    (by then at rest to 1e-13 m), the static tensions at rest included."""
+    for point, policy in (((0.1, 0.05), "corner(+,+)"), (JUST_OUTSIDE, "corner(+,-)")):
+        res = simulate(F3, [point], S(F3, policies=[policy]))
+        ref = Reference(F3, point, "ideal", values=_signs(policy) * 3.0, horizon=300.0)
+        val, _, _ = _min_of_reference(ref, dt=0.25)
+        d = np.r_[_signs(policy) * 3.0, 0.0]
+        rest = tensions_numeric(F3.robot, np.r_[point, 1.0],
+                                -d - [0.0, 0.0, F3.robot.mass * F3.robot.gravity]).min()
+        assert res.min_tension[0] == pytest.approx(min(val, rest), abs=1e-8)
+        assert res.min_tension[0] <= min(val, rest) + 1e-9
+
+
+@pytest.mark.parametrize("semantics, phi", [("ideal", None), ("boundary_layer", 0.05)])
+def test_the_limit_is_the_statics_at_rest(semantics, phi):
+    """The limit t -> inf under a constant corner: rest at the set-point (ideal) or at the
+    boundary layer's steady offset u = d phi/(m k lambda) per simulated axis, the cables
+    carrying the disturbance: the 6x6 statics W t = -d - m g e_z (robot.tensions_numeric)."""
+    kw = {} if phi is None else {"layer_width": phi}
+    rng = np.random.default_rng(4)
+    cases = ((BENT, CORNERS, rng.uniform(-0.2, 0.2, (3, 2))),
+             (XYZ, CORNERS3, np.c_[rng.uniform(-0.2, 0.2, (3, 2)), rng.uniform(0.6, 1.6, 3)]),
+             (Z3, CORNERS3, rng.uniform(0.6, 1.6, (3, 1))))
+    for problem, corners, pts in cases:
+        settings = S(problem, semantics=semantics, policies=corners, **kw)
+        res = simulate(problem, pts, settings)
+        m, g = problem.robot.mass, problem.robot.gravity
+        force = np.array(problem.disturbance.force)
+        lam = np.array(problem.controller.surface_slope[:3])
+        k = force / m + np.array(problem.controller.reaching_rate[:3])
+        for i, point in enumerate(pts):
+            for j, corner in enumerate(corners):
+                signs = _signs(corner)
+                d = np.r_[signs, np.zeros(3 - len(signs))] * force
+                rest = _full(problem, point) + (0.0 if phi is None else d / m * phi / (k * lam))
+                want = tensions_numeric(problem.robot, rest, -d - [0.0, 0.0, m * g])
+                assert res.terminal_min_tension[i, j] == pytest.approx(want.min(), abs=1e-9)
+                assert res.policy_min_tension[i, j] <= want.min() + 1e-12
+                assert res.policy_max_tension[i, j] >= want.max() - 1e-12
+        tr = trajectory(problem, pts[0], corners[-1], settings, times=[0.0])
+        d = np.r_[_signs(corners[-1]), 0.0][:3] * force
+        rest = _full(problem, pts[0]) + (0.0 if phi is None else d / m * phi / (k * lam))
+        np.testing.assert_allclose(tr.terminal_tension, tensions_numeric(
+            problem.robot, rest, -d - [0.0, 0.0, m * g]), rtol=1e-10, atol=1e-9)
+        np.testing.assert_allclose(tr.terminal_position_xyz, rest, atol=1e-15)
+        np.testing.assert_allclose(tr.terminal_command_xyz, -d / m, atol=1e-15)
+
+
+@pytest.mark.parametrize("semantics, phi", [("ideal", None), ("boundary_layer", 0.01)])
+def test_nothing_after_the_stop_goes_beyond_the_extremes(semantics, phi):
+    """A run stops only when its remaining transient provably cannot move a tension extreme
+    by more than the tolerance: a dense look far beyond the stop finds nothing beyond."""
+    kw = {} if phi is None else {"layer_width": phi}
+    pts = [(0.022, 0.218), (0.115, -0.162), (-0.082, -0.175), JUST_OUTSIDE]
+    settings = S(BENT, semantics=semantics, policies=CORNERS, **kw)
+    res = simulate(BENT, pts, settings)
+    assert res.settled.all() and np.all(res.stop_time < res.time_cap)
+    assert np.all(res.stop_time >= res.horizon)
+    tol = settings.tension_tolerance
+    for i, point in enumerate(pts):
+        for j, corner in enumerate(CORNERS):
+            stop = res.stop_time[i, j]
+            tr = trajectory(BENT, point, corner, settings, times=np.linspace(stop, 3 * stop, 801))
+            assert tr.tension.min() >= res.policy_min_tension[i, j] - tol
+            assert tr.tension.max() <= res.policy_max_tension[i, j] + tol
+
+
+def test_sampled_runs_on_until_the_drift_has_died_out():
+    """Sampled switching chatters for ever: after the window the run goes on, under the
+    held disturbance, until the decaying drift can no longer move a tension by the
+    tolerance; what it finds beyond the window only lowers the minimum."""
+    settings = S(F3, semantics="sampled", sample_time=0.05, policies=CORNERS)
+    pts = [(0.0, 0.2), (0.1, 0.05), JUST_OUTSIDE]
+    res = simulate(F3, pts, settings)
+    window = simulate(F3, pts, settings.replace(termination="horizon"))
+    assert np.all(res.stop_time > res.horizon + 10.0) and res.settled.all()
+    assert np.all(res.policy_min_tension <= window.policy_min_tension + 1e-12)
+    assert np.isnan(res.terminal_min_tension).all()  # no closed form
+    assert (res.min_tension < window.min_tension - 1e-3).any()
 
 
 # ================================================================= other motion kinds
@@ -660,8 +825,9 @@ def test_z_and_xyz_motion_match_solve_ivp(problem, point, policy, semantics, par
     ref = _reference(problem, point, policy, semantics, phi=par if semantics ==
                      "boundary_layer" else None, T=par if semantics == "sampled" else None,
                      horizon=horizon)
-    res = simulate(problem, [point], semantics=semantics, policies=[policy], horizon=horizon,
-                   **kw)
+    # the reference stops at its horizon: so does this run
+    res = simulate(problem, [point], S(problem, semantics=semantics, policies=[policy],
+                                       horizon=horizon, termination="horizon", **kw))
     dt = par / 4 if semantics == "sampled" else 0.02
     val, cable, _ = _min_of_reference(ref, dt=dt, zoom=0.2, fine=5e-4)
     assert res.min_tension[0] == pytest.approx(val, abs=1e-6)
@@ -674,8 +840,8 @@ def test_z_and_xyz_motion_match_solve_ivp(problem, point, policy, semantics, par
     if problem is not ZF:
         assert res.cable[0] == cable
     times = np.linspace(0.0, ref.H, 9)[:-1] + 0.013
-    tr = trajectory(problem, point, policy, semantics=semantics, horizon=horizon, times=times,
-                    **kw)
+    tr = trajectory(problem, point, policy, S(problem, semantics=semantics, horizon=horizon,
+                                              **kw), times=times)
     for j in range(3):
         want = np.array([ref.state(t, j) for t in times])
         np.testing.assert_allclose(tr.position_xyz[:, j], want[:, 0], atol=1e-9)
@@ -694,7 +860,8 @@ def test_xyz_tensions_match_the_6x6_statics_and_the_closed_form(x, y, z, policy,
     G = g − a_z; ideal sliding never overshoots on any axis."""
     kw = {"ideal": {}, "boundary_layer": {"layer_width": 0.01},
           "sampled": {"sample_time": 0.1}}[semantics]
-    tr = trajectory(XYZ, (x, y, z), policy, n_steps=40, times=np.linspace(0.0, 60.0, 13), **kw)
+    tr = trajectory(XYZ, (x, y, z), policy, S(XYZ, n_steps=40, **kw),
+                    times=np.linspace(0.0, 60.0, 13))
     m, g = XYZ.robot.mass, XYZ.robot.gravity
     for i in range(len(tr.times)):
         p, a = tr.position_xyz[i], tr.command_xyz[i]
@@ -723,10 +890,10 @@ def test_vertical_disturbance_lowers_the_minimum_tension():
     rng = np.random.default_rng(5)
     angle, radius = rng.uniform(0, 2 * np.pi, 12), 0.9 * F3.robot.base_half_edge / 2
     pts = radius * np.sqrt(rng.uniform(0, 1, 12))[:, None] * np.c_[np.cos(angle), np.sin(angle)]
-    two = simulate(p, pts, policies=CORNERS)
-    three = simulate(p, pts, policies=[c.replace(")", ",+)") for c in CORNERS]
-                     + [c.replace(")", ",-)") for c in CORNERS])
-    planar = simulate(F3, pts, policies=CORNERS)  # F_z = 0
+    two = simulate(p, pts, S(p, policies=CORNERS))
+    three = simulate(p, pts, S(p, policies=[c.replace(")", ",+)") for c in CORNERS]
+                     + [c.replace(")", ",-)") for c in CORNERS]))
+    planar = simulate(F3, pts, S(F3, policies=CORNERS))  # F_z = 0
     np.testing.assert_allclose(two.policy_min_tension, planar.policy_min_tension, atol=1e-12)
     up, down = three.policy_min_tension[:, :4], three.policy_min_tension[:, 4:]
     assert np.all(down < two.policy_min_tension - 1e-3)
@@ -735,7 +902,7 @@ def test_vertical_disturbance_lowers_the_minimum_tension():
     assert np.all(default.min_tension <= three.min_tension + 1e-12)
     assert np.all(default.min_tension < planar.min_tension - 1e-3)
     # at the start every axis is held: constant tensions, d = corner, the 6x6 statics
-    at = simulate(p, [(0.0, 0.0)], policies=CORNERS3)
+    at = simulate(p, [(0.0, 0.0)], S(p, policies=CORNERS3))
     m, g = p.robot.mass, p.robot.gravity
     want = [tensions_numeric(p.robot, np.array([0.0, 0.0, 1.0]),
                              -_signs(c) * 3.0 - [0.0, 0.0, m * g]).min() for c in CORNERS3]
@@ -757,14 +924,14 @@ def test_paper_eq33_pure_z_motion_down(semantics, kw):
     for eta, safe in ((0.1, True), (0.98 * paper, True), (0.5 * (paper + exact), True),
                       (exact + 0.1, False)):
         p = _problem("z", force=(0.0, 0.0, F), eta=(0.1, 0.1, eta))
-        res = simulate(p, depths, semantics=semantics, horizon=30.0, **kw)
+        res = simulate(p, depths, S(p, semantics=semantics, horizon=30.0, **kw))
         assert res.safe.all() == safe and (~res.safe).all() == (not safe), (eta, res.min_tension)
         if not safe:  # it fails at t = 0+ already: a_cmd,z = k, G = g − k < 0
             assert np.all(res.policy_min_tension < 0)
             k = F / m + eta
             for depth in depths:
-                t0 = trajectory(p, depth, semantics=semantics, horizon=30.0, times=[0.0],
-                                **kw).tension[0]
+                t0 = trajectory(p, depth, None, S(p, semantics=semantics, horizon=30.0, **kw),
+                                times=[0.0]).tension[0]
                 np.testing.assert_allclose(t0, tensions_numeric(
                     p.robot, np.array([0.0, 0.0, 1.0]), m * np.array([0.0, 0.0, k - g])),
                     rtol=1e-12)
@@ -783,15 +950,14 @@ def test_one_axis_motions_agree_with_xy_motion_on_the_axis(force, semantics, kw)
     xy = _problem("xy", force, lam=lam, eta=eta)
     H = 40.0 if semantics == "sampled" else 60.0
     vals = np.array([-0.25, -0.1, 0.05, 0.2])
-    base = simulate(xy, np.r_[np.c_[vals, np.zeros(4)], np.c_[np.zeros(4), vals]],
-                    semantics=semantics, horizon=H, **kw)
+    pts = np.r_[np.c_[vals, np.zeros(4)], np.c_[np.zeros(4), vals]]
+    base = simulate(xy, pts, S(xy, semantics=semantics, horizon=H, **kw))
     for kind, rows in (("x", slice(0, 4)), ("y", slice(4, 8))):
         problem = _problem(kind, force, lam=lam, eta=eta)
         names = default_policies(problem=problem)
         if len(names) != len(base.policies):  # F_y = F_z = 0: the x-y names repeat corners
-            base = simulate(xy, np.r_[np.c_[vals, np.zeros(4)], np.c_[np.zeros(4), vals]],
-                            semantics=semantics, horizon=H, policies=names, **kw)
-        one = simulate(problem, vals, semantics=semantics, horizon=H, **kw)
+            base = simulate(xy, pts, S(xy, semantics=semantics, horizon=H, policies=names, **kw))
+        one = simulate(problem, vals, S(problem, semantics=semantics, horizon=H, **kw))
         assert one.set_points.shape == (4, 1) and one.kind == kind and one.policies == names
         np.testing.assert_allclose(one.policy_min_tension, base.policy_min_tension[rows],
                                    atol=1e-9)
@@ -803,12 +969,13 @@ def test_one_axis_motions_agree_with_xy_motion_on_the_axis(force, semantics, kw)
 def test_xyz_slice_at_the_start_depth_is_the_xy_boundary():
     xy = F3
     xyz = _problem("xyz", force=(3.0, 3.0, 0.0))
-    a = simulated_safe_boundary(xy, n_rays=8, tolerance=1e-3, policies=CORNERS)
+    a = simulated_safe_boundary(xy, S(xy, policies=CORNERS), n_rays=8, tolerance=1e-3)
     b = simulated_safe_boundary(xyz, n_rays=8, tolerance=1e-3)
     np.testing.assert_allclose(b.radii, a.radii, atol=1e-12)
     assert b.depth == 1.0 and a.depth == 1.0 and b.safe_side.set_points.shape == (8, 3)
-    deep = simulated_safe_boundary(_problem("xyz"), n_rays=6, tolerance=1e-3, depth=1.8,
-                                   policies=CORNERS3)
+    xyz3 = _problem("xyz")
+    deep = simulated_safe_boundary(xyz3, S(xyz3, policies=CORNERS3), n_rays=6, tolerance=1e-3,
+                                   depth=1.8)
     assert deep.safe_side.safe.all() and not deep.fail_side.safe.any()
     np.testing.assert_allclose(deep.safe_side.set_points[:, 2], 1.8)
     assert "z_d = 1.8" in deep.method and deep.area > 0
@@ -834,12 +1001,13 @@ def test_safe_interval_of_z_motion():
     assert iv.lower == pytest.approx(1e-3) and iv.upper == pytest.approx(11.0)
     assert "Eq. 33" in iv.method and "never failed" in iv.method and "it holds" in iv.method
     # F_x = F_y = 3 N push the held x, y: as t grows N_i -> -z_d n_i·d/m + a(g + d_z/m),
-    # zero at z* = a (g − F_z/m) m / (√3 F_x + F_y) for the worst cable; the finite horizon
-    # leaves z a little short of z_d, so the first failing set-point is a little deeper
+    # zero at z* = a (g − F_z/m) m / (√3 F_x + F_y) for the worst cable; the limit t -> inf
+    # is part of every run, so the first failing set-point is z* itself (a finite horizon
+    # used to leave z a little short of z_d and put it a little deeper)
     iv = simulated_safe_interval(Z3, tolerance=1e-3)
     m, g, a = Z3.robot.mass, Z3.robot.gravity, Z3.robot.base_half_edge
     z_star = a * (g - 3.0 / m) * m / (math.sqrt(3) * 3.0 + 3.0)
-    assert z_star <= iv.upper <= z_star + 0.05 and not iv.upper_never_fails
+    assert z_star - 1e-3 <= iv.upper <= z_star <= iv.upper_fail and not iv.upper_never_fails
     assert iv.lower_never_fails and iv.lower == pytest.approx(1e-3)
     assert not simulate(Z3, [iv.upper_fail]).safe[0] and simulate(Z3, [iv.upper]).safe[0]
     capped = simulated_safe_interval(Z3, tolerance=1e-2, max_distance=(0.5, 2.0))
@@ -847,7 +1015,7 @@ def test_safe_interval_of_z_motion():
 
 
 def test_api_of_the_other_kinds():
-    r = simulate(ZF, np.array([1.5, 2.5]), policies=["corner(+,+,-)"])
+    r = simulate(ZF, np.array([1.5, 2.5]), S(ZF, policies=["corner(+,+,-)"]))
     assert r.set_points.shape == (2, 1) and r.axes == (2,) and r.kind == "z"
     assert default_policies(problem=ZF)[:2] == ("corner(+,+,+)", "corner(+,+,-)")
     tr = trajectory(ZF, 1.5, times=[0.0, 30.0])
@@ -855,9 +1023,9 @@ def test_api_of_the_other_kinds():
     assert tr.policy == "corner(+,+,+)" and tr.axes == (2,)
     assert tr.reaching_time.shape == (1,) and tr.reaching_time_xyz[:2].tolist() == [0.0, 0.0]
     with pytest.raises(ValueError, match="three signs"):
-        simulate(ZF, [1.5], policies=["corner(+,-)"])
+        simulate(ZF, [1.5], S(ZF, policies=["corner(+,-)"]))
     with pytest.raises(ValueError, match="three signs"):
-        simulate(F3, [(0.1, 0.1)], policies=["corner(+,-,+,-)"])
+        simulate(F3, [(0.1, 0.1)], S(F3, policies=["corner(+,-,+,-)"]))
     with pytest.raises(ValueError, match=r"shape \(n, 3\)"):
         simulate(XYZ, [(0.1, 0.1)])
     with pytest.raises(ValueError, match="> 0"):

@@ -26,8 +26,8 @@ from certify.problem import (
     load_problem,
 )
 from certify.sets import PlanarSet as CertifiedRegion
+from certify.simulate import SimulationSettings, simulate
 from certify.workspace import certified_set as certified_region
-from certify.simulate import simulate
 
 METHODS = ("paper", "tight", "phase")
 
@@ -53,10 +53,9 @@ def probe_points(region: CertifiedRegion, per_edge: int = 4, interior: int = 20,
 
 
 def simulate_like(region: CertifiedRegion, pts: np.ndarray, **kw):
-    sw = region.problem.switching
-    return simulate(region.problem, pts, semantics=sw.kind, layer_width=sw.layer_width,
-                    sample_time=sw.sample_time, threshold=region.problem.tension_limits.minimum,
-                    **kw)
+    """Simulate under the region's problem's own switching and minimum tension."""
+    problem = region.problem
+    return simulate(problem, pts, SimulationSettings.from_problem(problem, **kw))
 
 
 def assert_sound(region: CertifiedRegion, pts: np.ndarray, **kw) -> None:
@@ -182,9 +181,7 @@ def line_probes(region, per_side: int = 6) -> np.ndarray:
 
 
 def simulate_kind(problem: Problem, pts: np.ndarray):
-    sw = problem.switching
-    return simulate(problem, pts, semantics=sw.kind, layer_width=sw.layer_width,
-                    sample_time=sw.sample_time, threshold=problem.tension_limits.minimum)
+    return simulate(problem, pts, SimulationSettings.from_problem(problem))
 
 
 @pytest.mark.parametrize("kind", ["x", "y", "z"])

@@ -21,6 +21,7 @@ conditions, so every method, orthant and motion share one mechanism.
 
 from __future__ import annotations
 
+from certify.bounds.band import Band, axis_band
 from certify.bounds.core import (
     QUADRANTS,
     STATE,
@@ -34,7 +35,6 @@ from certify.bounds.core import (
     orthants,
     reach_rows,
 )
-from certify.bounds.band import Band, axis_band
 from certify.bounds.methods import paper_bounds, phase_bounds, tight_bounds
 from certify.vocabulary import MethodName
 

@@ -30,6 +30,7 @@ import itertools
 
 import numpy as np
 
+from certify.bounds.band import Band, axis_band
 from certify.bounds.core import (
     Affine,
     AxisFrame,
@@ -45,7 +46,6 @@ from certify.bounds.core import (
     reach_rows,
     state_box,
 )
-from certify.bounds.band import Band, axis_band
 from certify.errors import ProblemError
 from certify.problem import Problem
 

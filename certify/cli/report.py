@@ -6,7 +6,8 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from certify.cli.common import ExitCode
+from certify.check import overall_status
+from certify.cli.common import ExitCode, exit_for
 from certify.problem import METHODS, load_problem
 
 
@@ -22,9 +23,10 @@ def cmd_report(args: argparse.Namespace) -> ExitCode:
     prov = provenance()
     written = write_reports(problems, Path(args.output), status=StatusLine(quiet=args.quiet),
                             prov=prov)
-    for path in written:
+    for path, _ in written:
         print(path / "index.html")
-    return ExitCode.OK
+    # The verdict, as certify check gives it: a report of a failing design fails.
+    return exit_for(overall_status(verdict for _, verdict in written))
 
 
 def add_parser(sub: Any) -> None:

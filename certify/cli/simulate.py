@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from typing import Any
 
 import numpy as np
@@ -13,7 +14,12 @@ from certify.bounds.core import hexagon_axis_reach
 from certify.cli.common import ExitCode
 from certify.errors import CertifyError
 from certify.problem import METHODS, SWITCHING, Problem, Switching, load_problem
-from certify.simulate import simulate, simulated_safe_boundary, simulated_safe_interval
+from certify.simulate import (
+    SimulationSettings,
+    simulate,
+    simulated_safe_boundary,
+    simulated_safe_interval,
+)
 from certify.workspace import certified_set
 
 
@@ -72,17 +78,16 @@ def cmd_simulate(args: argparse.Namespace) -> ExitCode:
     switching = _switching(args, problem)
     problem = problem.with_switching(switching)
     points = _set_points(args, problem)
-    kw: dict[str, Any] = {"semantics": switching.kind, "layer_width": switching.layer_width,
-                          "sample_time": switching.sample_time, "seed": args.seed,
-                          "threshold": problem.tension_limits.minimum}
     region = certified_set(problem)
-    result = simulate(problem, points, **kw)
+    # the problem's (possibly overridden) switching and its minimum tension
+    settings = SimulationSettings.from_problem(problem, seed=args.seed)
+    result = simulate(problem, points, settings)
     certified = region.contains_points(points)
     failed = ~result.safe
     if problem.tension_limits.maximum is not None:
         failed |= result.max_tension > problem.tension_limits.maximum
     unsound = certified & failed
-    boundary = _safe_set(problem, args.rays, kw)
+    boundary = _safe_set(problem, args.rays, settings)
     out: dict[str, Any] = {
         "problem": problem.name, "method": region.method.name,
         "semantics": switching.kind, "layer_width": switching.layer_width,
@@ -94,7 +99,9 @@ def cmd_simulate(args: argparse.Namespace) -> ExitCode:
         "simulated_safe_area": None if boundary is None else _measure(boundary),
         "simulated_safe_method": None if boundary is None else boundary.method,
         "set_points": points.tolist(), "min_tension": result.min_tension.tolist(),
-        "cable": result.cable.tolist(), "time": result.time.tolist(),
+        "cable": result.cable.tolist(),
+        # a minimum reached only in the limit t -> inf (at rest) has no finite time: null
+        "time": [t if math.isfinite(t) else None for t in result.time.tolist()],
         "policy": list(result.policy), "is_certified": certified.tolist(),
         "is_safe": (~failed).tolist(),
     }
@@ -113,14 +120,14 @@ def cmd_simulate(args: argparse.Namespace) -> ExitCode:
     return ExitCode.FAILED if unsound.any() else ExitCode.OK
 
 
-def _safe_set(problem: Problem, rays: int, kw: dict[str, Any]) -> Any:
+def _safe_set(problem: Problem, rays: int, settings: SimulationSettings) -> Any:
     """The simulated-safe set: an interval (one-axis motions), or a boundary along
     ``rays`` rays (x-y; the start depth's slice for x-y-z); None when rays = 0."""
     if not rays:
         return None
     if problem.motion.dimension == 1:
-        return simulated_safe_interval(problem, **kw)
-    return simulated_safe_boundary(problem, n_rays=rays, **kw)
+        return simulated_safe_interval(problem, settings)
+    return simulated_safe_boundary(problem, settings, n_rays=rays)
 
 
 def _measure(safe: Any) -> float | None:

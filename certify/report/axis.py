@@ -131,16 +131,3 @@ def tension_profile(region: Any, window: AxisWindow,
             cable.append(answer.cable)
     return TensionProfile(np.array(lower), np.array(upper), np.array(bound), tuple(cable))
 
-
-def interval_text(lo: float, hi: float) -> str:
-    """``[lo, hi]`` with an infinite end as ∞ (and an open bracket)."""
-    from certify.report.markup import number
-
-    left = "(−∞" if not np.isfinite(lo) else f"[{number(lo)}"
-    right = "∞)" if not np.isfinite(hi) else f"{number(hi)}]"
-    return f"{left}, {right}"
-
-
-def intervals_text(intervals: Sequence[tuple[float, float]]) -> str:
-    """The union of ``intervals`` as text, ``empty`` when there are none."""
-    return " ∪ ".join(interval_text(lo, hi) for lo, hi in intervals) or "empty"

@@ -8,48 +8,24 @@ baseline for ``certify check --baseline``.  Field by field in ``docs/reports.md`
 
 from __future__ import annotations
 
-import json
 from typing import Any
 
 import numpy as np
 
+from certify import jsonout
 from certify.baseline import KIND_CERTIFICATE, SCHEMA_VERSION, problem_identity, result_word
 from certify.check import ProblemCheck, RequirementResult
 from certify.metrics import metrics_dict
-from certify.polytope import FEASIBILITY_TOL
 from certify.problem import METHODS, Problem
 from certify.queries import Answer
-from certify.queries.robustness import CEILING, RELATIVE_RESOLUTION
-from certify.queries.solver import SOLVER
 from certify.report.axis import TensionProfile
 from certify.report.facts import NOT_IN_3D, DisturbanceLevel, MethodFacts, ReportFacts, SliceSeries
 from certify.report.provenance import Provenance
+from certify.report.settings import solver_settings
 from certify.report.validation import Validation
-from certify.sets.planar import CONVEXITY_TOL
 
 #: Keys of an answer's dict that the certificate states once, not per answer.
 _SHARED = ("problem", "problem_file", "assumptions", "method")
-
-
-def solver_settings() -> dict[str, Any]:
-    """The solver and every tolerance the numbers depend on."""
-    try:
-        import clarabel
-
-        s = clarabel.DefaultSettings()
-        clarabel_tol = {"tol_gap_abs": s.tol_gap_abs, "tol_gap_rel": s.tol_gap_rel,
-                        "tol_feas": s.tol_feas, "max_iter": s.max_iter}
-    except (ImportError, AttributeError):  # pragma: no cover - clarabel is a dependency
-        clarabel_tol = {}
-    return {
-        "name": f"{SOLVER} (cvxpy)",
-        "solver_defaults": clarabel_tol,
-        "feasibility_tolerance_m": FEASIBILITY_TOL,
-        "bisection_relative_resolution": RELATIVE_RESOLUTION,
-        "bisection_ceiling": CEILING,
-        "convexity_tolerance": CONVEXITY_TOL,
-        "accepted_solver_status": "optimal (anything else is inconclusive)",
-    }
 
 
 def _motion(problem: Problem) -> dict[str, Any]:
@@ -270,5 +246,6 @@ def certificate(facts: ReportFacts, prov: Provenance) -> dict[str, Any]:
 
 
 def dumps(document: dict[str, Any]) -> bytes:
-    """The JSON text certify writes: indented, key order kept, no NaN, newline-terminated."""
-    return (json.dumps(document, indent=2, ensure_ascii=False, allow_nan=False) + "\n").encode()
+    """The JSON text certify writes: indented, key order kept, newline-terminated, a
+    non-finite number written as null (:mod:`certify.jsonout`)."""
+    return (jsonout.dumps(document, indent=2, ensure_ascii=False) + "\n").encode()

@@ -36,7 +36,7 @@ REPORT_FILES = frozenset({"index.md", "index.html", "certificate.json"})
 REPORT_SUFFIXES = (".png", ".svg")
 
 
-class OutputError(CertifyError):
+class OutputError(CertifyError, OSError):
     """An output path cannot be written (a folder where a file goes, a FIFO, a
     read-only file system, a name that is not a plain folder name, ...)."""
 

@@ -1,10 +1,11 @@
-"""Text formatting shared by every human-readable output: numbers, and escaping
-for Markdown (HTML escaping is Jinja2's and markupsafe's)."""
+"""Text formatting shared by every human-readable output: numbers, points,
+intervals, and escaping for Markdown (HTML escaping is Jinja2's and markupsafe's)."""
 
 from __future__ import annotations
 
 import math
 import re
+from collections.abc import Sequence
 from typing import Any
 
 #: Characters with a meaning in Markdown inline text or tables, backslash-escaped.
@@ -28,6 +29,23 @@ def text(value: Any, digits: int = 6) -> str:
     if isinstance(value, (int, float)):
         return number(float(value), digits)
     return str(value)
+
+
+def point(p: Sequence[float], digits: int = 4) -> str:
+    """A set-point as ``(x, y)`` (or ``(x, y, z)``), each to ``digits`` significant digits."""
+    return "(" + ", ".join(number(float(v), digits) for v in p) + ")"
+
+
+def interval_text(lo: float, hi: float) -> str:
+    """``[lo, hi]`` with an infinite end as ∞ (and an open bracket)."""
+    left = "(−∞" if not math.isfinite(lo) else f"[{number(lo)}"
+    right = "∞)" if not math.isfinite(hi) else f"{number(hi)}]"
+    return f"{left}, {right}"
+
+
+def intervals_text(intervals: Sequence[tuple[float, float]]) -> str:
+    """The union of ``intervals`` as text, ``empty`` when there are none."""
+    return " ∪ ".join(interval_text(lo, hi) for lo, hi in intervals) or "empty"
 
 
 def md_escape(value: str) -> str:

@@ -2,8 +2,9 @@
 
 It is written in the blocks of a dialect ``d`` (:mod:`certify.report.dialects`),
 so the two files hold the same sections, sentences and tables.  The context is
-built by :func:`certify.report.render.context`.  Literal text in the template
-must be plain (no Markdown or HTML specials): every value goes through ``d``.
+built by the report's view (:meth:`certify.report.view.ReportView.context`).
+Literal text in the template must be plain (no Markdown or HTML specials):
+every value goes through ``d``.
 """
 
 REPORT_TEMPLATE = """\

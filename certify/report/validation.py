@@ -20,24 +20,26 @@ what simulation finds safe the certificate covers.  Per motion:
   simulated-safe boundary of the slices at the shallowest, the start and the
   deepest listed depth.
 
-Simulation can only find failures; its "safe" is not a proof.  When
-:mod:`certify.simulate` is missing, or does not offer the interface used here
-(for this motion), the validation is reported as not available rather than
-guessed.
+Simulation can only find failures; its "safe" is not a proof.  The simulator
+is called directly (imported when a validation runs, so that importing the
+report layer stays light): an error in it propagates, it is never turned into
+"validation not available".
 """
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from certify.problem import Problem
-from certify.sets import PlanarSet
 from certify.report.axis import AxisWindow, axis_window
+from certify.sets import PlanarSet
+
+if TYPE_CHECKING:
+    from certify.simulate import SimulationResult, SimulationSettings
 
 #: Grid points per axis over each region's bounding box.
 GRID = 13
@@ -239,50 +241,37 @@ def validate(problem: Problem, regions: Sequence[Any], n_rays: int = N_RAYS, *,
     ``window`` (one-axis motion) is where intervals are sampled (default
     :func:`certify.report.axis.axis_window` of ``regions``); ``depths`` (x-y-z
     motion) the slices sampled (default the first region's default depths).
-    Returns a :class:`Validation` that is not ``available`` when
-    :mod:`certify.simulate` cannot be imported or its interface differs.
+    Every simulation runs under :func:`settings_of` the problem; errors of the
+    simulator propagate.
     """
-    try:
-        sim = importlib.import_module("certify.simulate")
-    except ImportError as exc:
-        return unavailable(f"certify.simulate cannot be imported ({exc})")
+    settings = settings_of(problem)
     dimension = problem.motion.dimension
-    try:
-        if dimension == 1:
-            return _run_line(sim, problem, regions,
-                             window or axis_window(problem, regions))
-        if dimension == 3:
-            chosen = regions[0].default_depths() if depths is None else depths
-            return _run_volume(sim, problem, regions, [float(z) for z in chosen])
-        return _run(sim, problem, regions, n_rays)
-    except (AttributeError, TypeError, ValueError, KeyError, IndexError) as exc:
-        return unavailable("certify.simulate does not offer the interface this report uses "
-                           f"for {problem.motion.kind!r} motion ({type(exc).__name__}: {exc})"
-                           if dimension != 2 else
-                           "certify.simulate does not offer the interface this report uses "
-                           f"({type(exc).__name__}: {exc})")
+    if dimension == 1:
+        return _run_line(problem, regions, window or axis_window(problem, regions), settings)
+    if dimension == 3:
+        chosen = regions[0].default_depths() if depths is None else depths
+        return _run_volume(problem, regions, [float(z) for z in chosen], settings)
+    return _run(problem, regions, n_rays, settings)
 
 
-def semantics_of(problem: Problem) -> dict[str, object]:
-    """The simulator's keywords for the problem's switching semantics and tension minimum."""
-    sw = problem.switching
-    kw: dict[str, object] = {"semantics": sw.kind, "threshold": problem.tension_limits.minimum}
-    if sw.kind == "boundary_layer":
-        kw["layer_width"] = sw.layer_width
-    if sw.kind == "sampled":
-        kw["sample_time"] = sw.sample_time
-    return kw
+def settings_of(problem: Problem) -> SimulationSettings:
+    """The simulation settings of a validation: the problem's own switching semantics
+    and minimum tension (``SimulationSettings.from_problem``), everything else default."""
+    from certify.simulate import SimulationSettings
+
+    return SimulationSettings.from_problem(problem)
 
 
-def _run(sim: object, problem: Problem, regions: Sequence[PlanarSet],
-         n_rays: int) -> Validation:
-    kw = semantics_of(problem)
+def _run(problem: Problem, regions: Sequence[PlanarSet], n_rays: int,
+         settings: SimulationSettings) -> Validation:
+    from certify.simulate import simulated_safe_boundary
+
     maximum = problem.tension_limits.maximum
     samples = [sample_points(r) for r in regions]
     result, per_method, failed_points = _simulate_samples(
-        sim, problem, regions, samples, [float(r.area or 0.0) for r in regions], kw)
+        problem, regions, samples, [float(r.area or 0.0) for r in regions], settings)
     allpts = np.vstack([*samples, np.zeros((0, 2))])
-    boundary = sim.simulated_safe_boundary(problem, n_rays=n_rays, **kw)  # type: ignore[attr-defined]
+    boundary = simulated_safe_boundary(problem, settings, n_rays=n_rays)
     vertices = np.asarray(boundary.vertices, dtype=float).reshape(-1, 2)
     fail_side = boundary.fail_side
     beyond = np.asarray(fail_side.set_points, dtype=float)[~np.asarray(fail_side.safe, bool)]
@@ -300,18 +289,20 @@ def _run(sim: object, problem: Problem, regions: Sequence[PlanarSet],
         boundary_assumption=str(getattr(boundary, "star_shaped_assumption", "")))
 
 
-def _tensions(result: Any, n: int) -> np.ndarray:
+def _tensions(result: SimulationResult | None, n: int) -> np.ndarray:
     return np.zeros(0) if result is None else np.asarray(result.min_tension[:n], dtype=float)
 
 
-def _simulate_samples(sim: Any, problem: Problem, regions: Sequence[Any],
-                      samples: list[np.ndarray], measures: Sequence[float | None],
-                      kw: dict[str, object]) -> tuple[Any, list[MethodValidation], np.ndarray]:
+def _simulate_samples(problem: Problem, regions: Sequence[Any], samples: list[np.ndarray],
+                      measures: Sequence[float | None], settings: SimulationSettings
+                      ) -> tuple[SimulationResult | None, list[MethodValidation], np.ndarray]:
     """Simulate every method's samples at once; per-method counts and the failures."""
+    from certify.simulate import simulate
+
     d = problem.motion.dimension
     maximum = problem.tension_limits.maximum
     allpts = np.vstack([*samples, np.zeros((0, d))])
-    result = sim.simulate(problem, allpts, **kw) if len(allpts) else None
+    result = simulate(problem, allpts, settings) if len(allpts) else None
     per_method, failed = [], [np.zeros((0, d))]
     offset = 0
     for region, pts, measure in zip(regions, samples, measures, strict=True):
@@ -337,13 +328,14 @@ def _maximum_note(problem: Problem) -> str:
             "; the search stops at the minimum tension only, the maximum is not part of it")
 
 
-def _run_line(sim: Any, problem: Problem, regions: Sequence[Any],
-              window: AxisWindow) -> Validation:
-    kw = semantics_of(problem)
+def _run_line(problem: Problem, regions: Sequence[Any], window: AxisWindow,
+              settings: SimulationSettings) -> Validation:
+    from certify.simulate import simulated_safe_interval
+
     samples = [line_sample_points(r, window) for r in regions]
     result, per_method, failed = _simulate_samples(
-        sim, problem, regions, samples, [r.length for r in regions], kw)
-    found = sim.simulated_safe_interval(problem, **kw)
+        problem, regions, samples, [r.length for r in regions], settings)
+    found = simulated_safe_interval(problem, settings)
     beyond = np.asarray(found.fail_side.set_points, dtype=float).reshape(-1, 1)[
         ~np.asarray(found.fail_side.safe, dtype=bool)]
     interval = SimulatedInterval(
@@ -366,17 +358,18 @@ def _run_line(sim: Any, problem: Problem, regions: Sequence[Any],
         tensions=_tensions(result, len(allpts)), interval=interval)
 
 
-def _run_volume(sim: Any, problem: Problem, regions: Sequence[Any],
-                depths: Sequence[float]) -> Validation:
-    kw = semantics_of(problem)
+def _run_volume(problem: Problem, regions: Sequence[Any], depths: Sequence[float],
+                settings: SimulationSettings) -> Validation:
+    from certify.simulate import simulated_safe_boundary
+
     samples = [volume_sample_points(r, depths) for r in regions]
     result, per_method, failed = _simulate_samples(
-        sim, problem, regions, samples, [None] * len(regions), kw)
+        problem, regions, samples, [None] * len(regions), settings)
     slices = []
-    source = result
+    source: Any = result
     for z in boundary_depths(problem, depths):
-        found = sim.simulated_safe_boundary(problem, n_rays=VOLUME_RAYS, depth=z,
-                                            tolerance=VOLUME_TOLERANCE, **kw)
+        found = simulated_safe_boundary(problem, settings, n_rays=VOLUME_RAYS, depth=z,
+                                        tolerance=VOLUME_TOLERANCE)
         source = source or found.safe_side
         fail_side = found.fail_side
         pts = np.asarray(fail_side.set_points, dtype=float)

@@ -15,12 +15,33 @@ from pathlib import Path
 from certify.errors import CertifyError
 from certify.problem import Problem
 from certify.report.certificate import certificate, dumps
-from certify.report.facts import gather
-from certify.report.files import atomic_folder, check_folder_target
-from certify.report.plots import figures
+from certify.report.facts import ReportFacts, gather
+from certify.report.files import (
+    atomic_folder,
+    check_folder_name,
+    check_folder_target,
+    check_replaceable,
+    recover_folder,
+)
+from certify.report.plots.output import draw_figures
 from certify.report.progress import StatusLine
 from certify.report.provenance import Provenance, provenance
 from certify.report.render import render
+from certify.report.view import ReportView
+from certify.report.view_axis import AxisView
+from certify.report.view_volume import VolumeView
+from certify.report.view_xy import PlaneView
+from certify.sets import CertifiedSet, IntervalSet, PlanarSet, VolumeSet
+from certify.vocabulary import Status
+
+#: The report view of each kind of certified set.
+VIEWS: dict[type[CertifiedSet], type[ReportView]] = {
+    IntervalSet: AxisView, PlanarSet: PlaneView, VolumeSet: VolumeView}
+
+
+def report_view(facts: ReportFacts) -> ReportView:
+    """The view of ``facts`` for the kind of its certified set."""
+    return VIEWS[type(facts.region)](facts)
 
 
 def folder_name(problem: Problem) -> str:
@@ -28,45 +49,53 @@ def folder_name(problem: Problem) -> str:
     return Path(problem.path).stem
 
 
-def build_report(problem: Problem, prov: Provenance,
-                 status: StatusLine | None = None, label: str = "") -> dict[str, bytes]:
-    """Every file of ``problem``'s report: ``{file name: bytes}``."""
+def build_report(problem: Problem, prov: Provenance, status: StatusLine | None = None,
+                 label: str = "") -> tuple[dict[str, bytes], Status]:
+    """Every file of ``problem``'s report, ``{file name: bytes}``, and its verdict
+    (the status of its requirements, as ``certify check`` gives it)."""
     line = status or StatusLine(quiet=True)
 
     def stage(name: str) -> None:
         line.update(f"certify report {label}{problem.path}: {name}")
 
     facts = gather(problem, progress=stage)
+    view = report_view(facts)
     stage("plots")
-    images = figures(facts)
+    images = draw_figures({spec.name: spec.draw for spec in view.figures()})
     stage("writing")
+    context = view.context(prov)
     files = {
-        "index.md": render(facts, prov, images, "md").encode(),
-        "index.html": render(facts, prov, images, "html").encode(),
+        "index.md": render(context, images, "md").encode(),
+        "index.html": render(context, images, "html").encode(),
         "certificate.json": dumps(certificate(facts, prov)),
     }
     for name, formats in images.items():
         for fmt, data in formats.items():
             files[f"{name}.{fmt}"] = data
-    return files
+    return files, facts.main.check.status
 
 
 def write_reports(problems: Sequence[Problem], output: Path, *,
                   status: StatusLine | None = None,
-                  prov: Provenance | None = None) -> list[Path]:
-    """Write one report folder per problem under ``output``; return the folders.
+                  prov: Provenance | None = None) -> list[tuple[Path, Status]]:
+    """Write one report folder per problem under ``output``; return each folder
+    with its problem's verdict.
 
     Raises
     ------
     CertifyError
-        Before anything is computed, when two problems would share a folder or
-        ``output`` cannot be a folder.
+        Before anything is computed, when two problems would share a folder, a
+        folder name is not a plain name, an existing folder is not a certify
+        report, or ``output`` cannot be a folder.
     """
     output = Path(output)
     check_folder_target("-o", output)
     seen: dict[str, str] = {}
     for problem in problems:
         name = folder_name(problem)
+        check_folder_name(name, problem.path)
+        recover_folder(output / name)
+        check_replaceable(output / name)
         if name in seen:
             raise CertifyError(f"{seen[name]} and {problem.path} would both write "
                                f"{output / name}; rename one of them")
@@ -80,6 +109,6 @@ def write_reports(problems: Sequence[Problem], output: Path, *,
             built.append((output / folder_name(problem), build_report(problem, run, line, label)))
     finally:
         line.clear()
-    for folder, files in built:
+    for folder, (files, _) in built:
         atomic_folder(folder, files)
-    return [folder for folder, _ in built]
+    return [(folder, verdict) for folder, (_, verdict) in built]

@@ -66,7 +66,13 @@ class PolygonPiece(LinearPiece):
         return self.area
 
     def contains(self, points: np.ndarray, tol: float = CERTIFY_TOL) -> np.ndarray:
-        return self.polytope.contains(np.asarray(points, dtype=float).reshape(-1, 2), tol)
+        # The unpruned rows, as every other decision uses: a point on the boundary
+        # gets the same answer here as from the x-y-z set this may be a slice of.
+        A, b = self.rows
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        if self.vacuous:
+            return np.zeros(len(pts), dtype=bool)
+        return np.all(pts @ A.T <= b + tol, axis=1)
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,0 +1,48 @@
+"""Figures to PNG and SVG bytes, reproducibly (Agg canvas, no dates or versions)."""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING, Any
+
+from certify.report.plots.style import DPI, RC
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+
+def figure_of(drawn: Any) -> Figure:
+    """The figure a plotting function drew on, from what it returned (a figure, an
+    axes, or a sequence of axes)."""
+    from matplotlib.figure import Figure
+
+    if isinstance(drawn, Figure):
+        return drawn
+    if isinstance(drawn, tuple | list):
+        drawn = drawn[0]
+    return drawn.figure
+
+
+def figure_bytes(fig: Figure) -> dict[str, bytes]:
+    """``{"png": ..., "svg": ...}`` of ``fig``, reproducibly."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    FigureCanvasAgg(fig)
+    out = {}
+    for fmt, meta in (("png", {"Software": "certify"}),
+                      ("svg", {"Date": None, "Creator": "certify"})):
+        buf = io.BytesIO()
+        fig.savefig(buf, format=fmt, metadata=meta, dpi=DPI)
+        out[fmt] = buf.getvalue()
+    return out
+
+
+def draw_figures(makers: Mapping[str, Callable[[], Any]]) -> dict[str, dict[str, bytes]]:
+    """Draw each figure under the report's rcParams: ``{name: {"png": bytes, "svg": bytes}}``,
+    in the order of ``makers`` (each a callable drawing one figure and returning what
+    it drew on)."""
+    import matplotlib
+
+    with matplotlib.rc_context(RC):
+        return {name: figure_bytes(figure_of(draw())) for name, draw in makers.items()}

@@ -1,0 +1,270 @@
+"""Disturbance policies: their names, the standard set, and the signs they apply.
+
+A policy is named by a string (:data:`POLICY_FORMS`).  A corner names one sign
+per axis (x, y, z), e.g. ``corner(+,-,+)``: the constant disturbance
+d = (+F_x, −F_y, +F_z); the two-sign names of x-y motion, ``corner(+,-)``, are
+kept and mean d_z = 0 (the planar disturbance they always meant).  Every policy
+acts over the window [0, horizon]; after it, each holds the disturbance it applies
+at the horizon (see :mod:`certify.simulate.integrate`).
+
+:class:`PolicySigns` evaluates every policy for every set-point at once: the
+signs σ ∈ {−1, 0, +1} of d_j = σ_j F_j, as an array (n_points, n_policies, n_axes).
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from certify.errors import SimulationError
+from certify.problem import Problem
+from certify.simulate.model import ClosedLoopModel
+
+#: Accepted policy names (regular-expression forms), for messages and docs.
+POLICY_FORMS: tuple[str, ...] = (
+    "corner(±,±,±)        constant d = (±F_x, ±F_y, ±F_z); for x-y motion also "
+    "corner(±,±): d = (±F_x, ±F_y, 0)",
+    "late_flip(±,±,±;t=f) that corner, flipped to the opposite corner at the first step start "
+    "at or after f × horizon (0 <= f <= 1); late_flip(±,±;t=f) for x-y motion",
+    "late_flip(±,±,±;r=ρ) that corner, flipped to the opposite corner at the first step start "
+    "where |p − p_d| <= ρ |p0 − p_d| (0 <= ρ <= 1); late_flip(±,±;r=ρ) for x-y motion",
+    "random(i)            bang-bang: each axis's sign redrawn uniformly at every decision "
+    "instant; realization i: (x, y) signs from numpy.random.default_rng([seed, i]), z signs "
+    "from default_rng([seed, i, 2]), the same signal for every set-point",
+    "greedy               at every step start, the corner whose exact one-step look-ahead "
+    "gives the smallest tension over that step",
+)
+
+#: The four corners of the x-y names, in their historical order.
+XY_CORNERS: tuple[tuple[float, float], ...] = (
+    (1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0))
+
+_SIGNS = r"([+-](?:,[+-])*)"
+_CORNER_RE = re.compile(rf"^corner\({_SIGNS}\)$")
+_FLIP_RE = re.compile(rf"^late_flip\({_SIGNS};([tr])=([0-9.eE+-]+)\)$")
+_RANDOM_RE = re.compile(r"^random\((\d+)\)$")
+
+
+@dataclass(frozen=True)
+class ParsedPolicy:
+    """A policy name taken apart.
+
+    Attributes
+    ----------
+    kind : str
+        ``"corner"``, ``"flip_time"``, ``"flip_distance"``, ``"random"`` or ``"greedy"``.
+    signs : tuple of float
+        The signs written in the name (two or three; (x, y, z) once checked against a
+        motion kind by :func:`parse_policies`); empty for random and greedy.
+    value : float
+        The flip fraction f or ρ, or the realization index i of ``random(i)``.
+    """
+
+    kind: str
+    signs: tuple[float, ...]
+    value: float
+
+
+def _sign_text(v: float) -> str:
+    return "+" if v > 0 else "-"
+
+
+def corner_name(signs: Sequence[float]) -> str:
+    """The policy name of the constant corner with these signs (two or three of them),
+    e.g. ``"corner(+,-)"`` or ``"corner(+,-,+)"``."""
+    return f"corner({','.join(_sign_text(v) for v in signs)})"
+
+
+def default_corners(problem: Problem | None) -> list[tuple[float, ...]]:
+    """The two-sign corners for x-y motion without F_z (and without a problem), else the
+    three-sign corners over the axes with F_j > 0 ('+' on the others)."""
+    if problem is None or (problem.motion.kind == "xy" and problem.disturbance.force[2] == 0):
+        return list(XY_CORNERS)
+    choices = [(1.0, -1.0) if f > 0 else (1.0,) for f in problem.disturbance.force]
+    return list(itertools.product(*choices))
+
+
+def default_policies(n_random: int = 2, flip_times: Sequence[float] = (0.5, 0.9, 0.99),
+                     flip_distances: Sequence[float] = (), *,
+                     problem: Problem | None = None) -> tuple[str, ...]:
+    """The standard adversarial policy set.
+
+    Parameters
+    ----------
+    n_random : int
+        Number of seeded random bang-bang realizations.
+    flip_times : sequence of float
+        Fractions f of the horizon at which each corner is flipped to its opposite.
+    flip_distances : sequence of float
+        Fractions ρ of the initial distance at which each corner is flipped.
+    problem : Problem, optional
+        The problem the set is for.  Without one, or for x-y motion with F_z = 0, the
+        corners are the four two-sign x-y names ``corner(±,±)``; otherwise the
+        three-sign corners ``corner(±,±,±)`` of the axes with F_j > 0 (the sign of an
+        undisturbed axis is '+': it would not matter), up to eight.
+
+    Returns
+    -------
+    tuple of str
+        The corners, the late flips, the random realizations and ``"greedy"``.
+    """
+    corners = default_corners(problem)
+    names = [corner_name(c) for c in corners]
+    for key, values in (("t", flip_times), ("r", flip_distances)):
+        names += [f"late_flip({','.join(_sign_text(v) for v in c)};{key}={f:g})"
+                  for f in values for c in corners]
+    names += [f"random({i})" for i in range(n_random)]
+    names.append("greedy")
+    return tuple(names)
+
+
+def _signs_of(name: str, text: str) -> tuple[float, ...]:
+    signs = tuple(float(c + "1") for c in text.split(","))
+    if len(signs) not in (2, 3):
+        raise SimulationError(f"policy {name!r}: a corner has three signs (x, y, z), or two "
+                              "(x, y) for x-y motion")
+    return signs
+
+
+def parse_policy(name: str) -> ParsedPolicy:
+    """Take a policy name apart (syntax only; see :func:`parse_policies` for the signs).
+
+    Raises
+    ------
+    SimulationError
+        If the name is not one of :data:`POLICY_FORMS` or a flip fraction is outside
+        [0, 1].
+    """
+    text = str(name).replace(" ", "")
+    if text == "greedy":
+        return ParsedPolicy("greedy", (), 0.0)
+    if mt := _CORNER_RE.match(text):
+        return ParsedPolicy("corner", _signs_of(name, mt[1]), 0.0)
+    if mt := _FLIP_RE.match(text):
+        try:
+            value = float(mt[3])
+        except ValueError:
+            value = -1.0
+        if not 0.0 <= value <= 1.0:
+            raise SimulationError(f"policy {name!r}: the flip fraction must be in [0, 1]")
+        kind = "flip_time" if mt[2] == "t" else "flip_distance"
+        return ParsedPolicy(kind, _signs_of(name, mt[1]), value)
+    if mt := _RANDOM_RE.match(text):
+        return ParsedPolicy("random", (), float(int(mt[1])))
+    forms = "; ".join(f.split()[0] for f in POLICY_FORMS)
+    raise SimulationError(f"unknown disturbance policy {name!r}; expected one of: {forms}")
+
+
+def _signs_xyz(name: str, signs: tuple[float, ...], kind: str) -> tuple[float, float, float]:
+    """The (x, y, z) signs of a corner name: two-sign names (x-y motion only) have d_z = 0."""
+    if len(signs) == 3:
+        return signs  # type: ignore[return-value]
+    if len(signs) == 2 and kind == "xy":
+        return (signs[0], signs[1], 0.0)
+    raise SimulationError(f"policy {name!r}: a {kind!r} motion needs three signs (x, y, z), "
+                          f"e.g. {corner_name((1.0, -1.0, 1.0))}; two-sign names are for x-y "
+                          "motion")
+
+
+def parse_policies(names: Sequence[str], kind: str | None = None) -> list[ParsedPolicy]:
+    """Parse and check a list of names; with a motion ``kind``, signs become (x, y, z).
+
+    Raises
+    ------
+    SimulationError
+        On an unknown name, an empty list, 'greedy' listed twice, or (with ``kind``) a
+        corner whose sign count does not fit the motion.
+    """
+    if not names:
+        raise SimulationError("at least one policy is needed")
+    out = []
+    for nm in names:
+        parsed = parse_policy(nm)
+        if kind is not None and parsed.kind in ("corner", "flip_time", "flip_distance"):
+            parsed = ParsedPolicy(parsed.kind, _signs_xyz(nm, parsed.signs, kind), parsed.value)
+        out.append(parsed)
+    if sum(p.kind == "greedy" for p in out) > 1:
+        raise SimulationError("'greedy' is listed more than once")
+    return out
+
+
+class PolicySigns:
+    """Signs of the disturbance of every (set-point, policy) column, per step.
+
+    Parameters
+    ----------
+    names : tuple of str
+        The policies, one column each.
+    model : ClosedLoopModel
+    u0 : ndarray (n, A)
+        Initial errors x_0 − x_d of the active axes (the distance flips use |u0|).
+    seed : int
+        Seed of the random policies.
+    n_decisions : int
+        Number of decision instants of the random policies.
+    grid : ndarray (K + 1,)
+        Step boundaries of the policy window (the time flips pick a step start).
+    """
+
+    def __init__(self, names: tuple[str, ...], model: ClosedLoopModel, u0: np.ndarray,
+                 seed: int, n_decisions: int, grid: np.ndarray) -> None:
+        self.names = names
+        parsed = parse_policies(names, model.kind)
+        act = list(model.active)
+        A = len(act)
+        n = u0.shape[0]
+        P = len(names)
+        self.fm = model.F / model.m
+        self.signs = np.array([p.signs if p.signs else (0.0, 0.0, 0.0) for p in parsed],
+                              dtype=float).reshape(P, 3)[:, act]
+        kinds = [p.kind for p in parsed]
+        self.flip_cols = np.array([i for i, kd in enumerate(kinds) if kd.startswith("flip")], int)
+        by_time = np.array([kinds[i] == "flip_time" for i in self.flip_cols], dtype=bool)
+        value = np.array([parsed[i].value for i in self.flip_cols], dtype=float)
+        # flip_time: the step index of the flip; flip_distance: the squared trigger radius
+        self.flip_by_time = by_time
+        self.flip_step = np.where(by_time, np.searchsorted(grid, (value - 1e-9) * grid[-1]),
+                                  len(grid))
+        radius = np.where(by_time, -1.0, value)[None, :] * np.linalg.norm(u0, axis=-1)[:, None]
+        self.flip_radius2 = np.where(by_time[None, :], -1.0, radius**2)
+        self.flipped = np.zeros((n, len(self.flip_cols)), dtype=bool)
+        self.random_cols = np.array([i for i, p in enumerate(parsed) if p.kind == "random"], int)
+        self.random_signs = np.empty((n_decisions, len(self.random_cols), A))
+        for j, col in enumerate(self.random_cols):
+            i = int(parsed[col].value)
+            draws = np.empty((n_decisions, 3))
+            # the (x, y) signal is the one of the x-y simulator; z comes from its own stream
+            draws[:, :2] = np.random.default_rng([int(seed), i]).choice(
+                [-1.0, 1.0], size=(n_decisions, 2))
+            draws[:, 2] = np.random.default_rng([int(seed), i, 2]).choice(
+                [-1.0, 1.0], size=n_decisions)
+            self.random_signs[:, j, :] = draws[:, act]
+        greedy = [i for i, p in enumerate(parsed) if p.kind == "greedy"]
+        self.greedy_col = greedy[0] if greedy else None
+        self.current = np.broadcast_to(self.signs, (n, P, A)).copy()
+
+    def signs_at(self, step: int, u: np.ndarray, decision: int,
+                 greedy: Callable[[], np.ndarray] | None,
+                 track: bool) -> tuple[np.ndarray, np.ndarray]:
+        """Signs (n, P, A) at a step start from the errors u (n, P, A), and (if ``track``)
+        the columns (indices into P) in which some set-point's signs changed."""
+        cur = self.current
+        old = cur.copy() if track else cur
+        fc = self.flip_cols
+        if fc.size and not self.flipped.all():
+            self.flipped |= (step >= self.flip_step)[None, :]
+            if not self.flip_by_time.all():
+                uf = u[:, fc, :]
+                self.flipped |= (uf * uf).sum(axis=-1) <= self.flip_radius2
+            base = self.signs[fc]
+            cur[:, fc, :] = np.where(self.flipped[..., None], -base, base)
+        if self.random_cols.size and decision >= 0:
+            cur[:, self.random_cols, :] = self.random_signs[decision]
+        if self.greedy_col is not None and greedy is not None:
+            cur[:, self.greedy_col, :] = greedy()
+        changed = np.flatnonzero(np.any(cur != old, axis=(0, 2))) if track else np.zeros(0, int)
+        return cur, changed

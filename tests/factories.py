@@ -1,0 +1,83 @@
+"""Shared factories: the seed's Table I and problems built from it, in one place.
+
+Every test that needs the paper's robot, controller or a problem document
+takes it from here, so the values of Table I are written once.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from certify.problem import Controller, Disturbance, Motion, Problem, Robot
+
+ROOT = Path(__file__).resolve().parents[1]
+PROBLEMS = ROOT / "problems"
+
+#: Table I of the seed paper.
+MASS, INERTIA, BASE_HALF_EDGE, PLATFORM_HALF_EDGE, GRAVITY = (
+    11.68, (0.58, 0.58, 1.16), 0.4728, 0.1485, 9.81)
+LAMBDA, ETA, START_DEPTH = 0.1, 0.1, 1.0
+
+_DELETE = object()
+
+
+def shipped(stem: str) -> Path:
+    """A shipped problem file, e.g. ``shipped("acc2004-table1-xy-F3")``."""
+    return PROBLEMS / f"{stem}.toml"
+
+
+def table1_robot(a: float = BASE_HALF_EDGE, b: float = PLATFORM_HALF_EDGE,
+                 m: float = MASS, g: float = GRAVITY) -> Robot:
+    """The robot of Table I, optionally with other half-edges, mass or gravity."""
+    return Robot(mass=m, inertia=INERTIA, base_half_edge=a, platform_half_edge=b, gravity=g)
+
+
+def table1_problem(*, a: float = BASE_HALF_EDGE, b: float = PLATFORM_HALF_EDGE,
+                   m: float = MASS, g: float = GRAVITY, lam: float = LAMBDA, eta: float = ETA,
+                   force: tuple[float, float, float] = (0.0, 0.0, 0.0), kind: str = "xy",
+                   start: tuple[float, float, float] = (0.0, 0.0, START_DEPTH),
+                   name: str = "Table I") -> Problem:
+    """A Table I problem with the given changes (the ``paper`` method)."""
+    return Problem(name=name, source="tests/factories.py", robot=table1_robot(a, b, m, g),
+                   controller=Controller((lam,) * 6, (eta,) * 6),
+                   disturbance=Disturbance(tuple(float(f) for f in force)),  # type: ignore[arg-type]
+                   motion=Motion(kind, tuple(float(v) for v in start)),  # type: ignore[arg-type]
+                   method="paper")
+
+
+def table1() -> dict[str, Any]:
+    """A fresh, valid problem document with the values of Table I of the paper."""
+    return {
+        "name": "Table I",
+        "source": "unit test",
+        "robot": {
+            "mass": MASS,
+            "inertia": list(INERTIA),
+            "base_half_edge": BASE_HALF_EDGE,
+            "platform_half_edge": PLATFORM_HALF_EDGE,
+            "gravity": GRAVITY,
+        },
+        "controller": {"lambda": LAMBDA, "eta": ETA},
+        "disturbance": {"force": [0.0, 0.0, 0.0]},
+        "motion": {"kind": "xy", "start": [0.0, 0.0, START_DEPTH]},
+        "certify": {"method": "paper"},
+        "requirements": {
+            "region": {"box": [[0.0, 0.05], [0.0, 0.05]]},
+            "min_tension": 0.0,
+            "disturbance_scale": 1.0,
+        },
+    }
+
+
+def edit(doc: dict[str, Any], dotted: str, value: Any = _DELETE) -> dict[str, Any]:
+    """Set (or, without ``value``, delete) the field ``dotted`` of ``doc``; return ``doc``."""
+    *parents, last = dotted.split(".")
+    target = doc
+    for key in parents:
+        target = target[key]
+    if value is _DELETE:
+        del target[last]
+    else:
+        target[last] = value
+    return doc
