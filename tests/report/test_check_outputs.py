@@ -27,7 +27,7 @@ from certify.report.junit import junit_xml
 from certify.vocabulary import Status
 from certify.workspace import certified_set as certified_region
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 F0 = ROOT / "problems" / "acc2004-table1-xy-F0.toml"
 F3 = ROOT / "problems" / "acc2004-table1-xy-F3.toml"
 

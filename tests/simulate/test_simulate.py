@@ -35,7 +35,7 @@ from certify.simulate import (
     trajectory,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 F0 = load_problem(ROOT / "problems" / "acc2004-table1-xy-F0.toml")
 F3 = load_problem(ROOT / "problems" / "acc2004-table1-xy-F3.toml")
 #: λ_x ≠ λ_y bends the sliding path, so tension minima fall inside the horizon.

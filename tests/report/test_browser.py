@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ROOT / "test-artifacts"
 REPORTS = sorted((ROOT / "reports").glob("*/index.html"))
 CHROMIUM = next((c for c in ("/usr/bin/chromium", shutil.which("chromium"),

@@ -51,7 +51,7 @@ from certify.simulate import SimulationSettings
 from certify.workspace import certified_set
 from certify.workspace import certified_set as certified_region
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = tuple(sorted(f"problems/{p.name}" for p in (ROOT / "problems").glob("*.toml")))
 XY_F0 = "problems/acc2004-table1-xy-F0.toml"
 XY_F3 = "problems/acc2004-table1-xy-F3.toml"

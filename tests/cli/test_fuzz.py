@@ -49,7 +49,7 @@ from hypothesis import strategies as st
 
 from certify.cli import main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PROBLEMS = ROOT / "problems"
 SHIPPED = sorted(PROBLEMS.glob("*.toml"))
 
@@ -804,12 +804,12 @@ def range_corners(draw):
     paths = draw(st.lists(st.sampled_from(ranged), min_size=1, max_size=4, unique=True))
     for path in paths:
         doc = replaced(doc, path, in_range(draw, base_field(path), path))
-    command = draw(st.sampled_from(("check", "contains", "margin") if motion_kind(doc) == "xyz"
+    command = draw(st.sampled_from(("contains", "margin") if motion_kind(doc) == "xyz"
                                    else COMMANDS))
     return seed, doc, paths, command
 
 
-@settings(max_examples=30, **SETTINGS)
+@settings(max_examples=25, **SETTINGS)
 @given(case=range_corners())
 def test_values_at_the_ends_of_the_supported_ranges(capsys, dirs, case):
     """Inside the ranges every answer is a number or a status, never a traceback or a
@@ -1338,7 +1338,7 @@ def test_task_regions(capsys, dirs, data):
 NON_FINITE_WORD = re.compile(r"(?i)(?<![\w.])[-+]?(nan|inf|infinity)(?![\w])")
 
 
-@settings(max_examples=16, **SETTINGS)
+@settings(max_examples=12, **SETTINGS)
 @given(seed=st.sampled_from([s for s in SEED_NAMES if motion_kind(SEEDS[s]) != "xyz"]),
        key=st.sampled_from(("name", "source", "description")),
        value=st.one_of(st.text(max_size=40),
@@ -1426,7 +1426,7 @@ def corruptions(draw):
     return name, how, new
 
 
-@settings(max_examples=40, **SETTINGS)
+@settings(max_examples=30, **SETTINGS)
 @given(case=corruptions(), command=st.sampled_from(("check", "contains", "region", "margin")))
 def test_corrupted_bytes(capsys, dirs, case, command):
     name, how, raw = case

@@ -59,7 +59,7 @@ from certify.shapes import Box, Polygon, Prism, TaskRegion
 from certify.vocabulary import Status
 from certify.workspace import certified_set
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 METHODS = ("paper", "tight", "phase")
 #: Agreement is claimed exactly only for tasks with |violation| above this (m).
 CLEAR = 1e-7

@@ -44,7 +44,7 @@ from certify.vocabulary import Status
 from certify.workspace import certified_set as certified_region
 
 S3 = np.sqrt(3.0)
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 QUADS = ((1, 1), (-1, 1), (-1, -1), (1, -1))
 METHODS = ("paper", "tight")
 #: n_i of the reference page: N_i = z n_i.e + (n_i.(x, y) + a) G.

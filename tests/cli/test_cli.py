@@ -26,7 +26,7 @@ from shapely.geometry import Polygon as ShapelyPolygon
 from certify.cli import main
 from certify.robot import tensions_closed_form
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 F0 = str(ROOT / "problems" / "acc2004-table1-xy-F0.toml")
 F3 = str(ROOT / "problems" / "acc2004-table1-xy-F3.toml")
 S3 = np.sqrt(3.0)

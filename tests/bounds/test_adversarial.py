@@ -1,6 +1,6 @@
 """Adversarial soundness of the x-y certificates, with an integrator and an optimiser of our own.
 
-``tests/test_soundness.py`` asks :mod:`certify.simulate` (fixed policies) whether
+``tests/bounds/test_soundness.py`` asks :mod:`certify.simulate` (fixed policies) whether
 certified set-points fail.  This file does not rely on it:
 
 * :class:`Loop` integrates the closed loop (paper Eq. 15, zero orientation, the z
@@ -322,7 +322,7 @@ def table1(force: int) -> Problem:
 def make_problem(*, a=0.4728, b=0.1485, m=11.68, lam=(0.1, 0.1), eta=(0.1, 0.1),
                  F=(3.0, 3.0, 0.0), start=(0.0, 0.0, 1.0), limits=None,
                  switching=None) -> Problem:
-    pr = Problem(name="adversarial", source="tests/test_adversarial.py",
+    pr = Problem(name="adversarial", source="tests/bounds/test_adversarial.py",
                  robot=Robot(m, (0.58, 0.58, 1.16), a, b, 9.81),
                  controller=Controller((lam[0], lam[1], lam[0], lam[0], lam[0], lam[0]),
                                        (eta[0], eta[1], eta[0], 0.1, 0.1, 0.1)),

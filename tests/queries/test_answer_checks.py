@@ -34,7 +34,7 @@ from certify.shapes import Box, Polygon, TaskRegion
 from certify.vocabulary import Status
 from certify.workspace import certified_set
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 #: kind -> (problem, method, slice depth or None).  Methods vary across kinds.
 SETS = {

@@ -25,7 +25,7 @@ from certify.shapes import Box
 from certify.vocabulary import Status
 from certify.workspace import certified_set
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PROBLEMS = ROOT / "problems"
 
 
