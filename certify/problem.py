@@ -351,8 +351,9 @@ def problem_from_dict(data: dict[str, Any], where: str = "<memory>", sha256: str
                required=("kind", "start"))
     kind = text(where, "motion.kind", mo["kind"], choices=tuple(MOTIONS))
     start = vector(where, "motion.start", mo["start"], 3)
-    if not start[2] > 0:
-        raise fail(where, "motion.start[2]", "> 0 (the start depth z0; z points down)", start[2])
+    if not start[2] >= MIN_DEPTH:
+        raise fail(where, "motion.start[2]", f">= {MIN_DEPTH:g} (the start depth z0, below "
+                   "the base; z points down)", start[2])
     motion = Motion(kind, start, read_depth_range(where, mo, kind, start[2]))  # type: ignore[arg-type]
 
     ce = table(where, "certify", data.get("certify", {}),

@@ -265,9 +265,11 @@ NON_POSITIVE = [
     ("disturbance.force", [-3.0, 3.0, 0.0], "disturbance.force[0] must be >= 0, got -3.0"),
     ("disturbance.force", [3.0, 3.0, -0.5], "disturbance.force[2] must be >= 0, got -0.5"),
     ("motion.start", [0.0, 0.0, 0.0],
-     "motion.start[2] must be > 0 (the start depth z0; z points down), got 0.0"),
+     "motion.start[2] must be >= 0.001 (the start depth z0, below the base; z points down), "
+     "got 0.0"),
     ("motion.start", [0.0, 0.0, -1.0],
-     "motion.start[2] must be > 0 (the start depth z0; z points down), got -1.0"),
+     "motion.start[2] must be >= 0.001 (the start depth z0, below the base; z points down), "
+     "got -1.0"),
     ("requirements.min_tension", -1.0, "requirements.min_tension must be >= 0, got -1.0"),
     ("requirements.disturbance_scale", -0.5,
      "requirements.disturbance_scale must be >= 0, got -0.5"),

@@ -33,8 +33,10 @@ from certify.vocabulary import Status
 
 #: Bisection stops when the bracket is this small relative to its upper end.
 RELATIVE_RESOLUTION = 1e-10
-#: A parameter certified beyond this is reported unbounded.
-CEILING = 1e6
+#: The disturbance scale searched up to (N): the largest supported force.  A
+#: scale certified there is reported as that value, a lower bound (the search's
+#: ceiling), never as unbounded: nothing beyond it was tested.
+CEILING = 1e7
 
 
 @dataclass(frozen=True)
@@ -44,6 +46,8 @@ class Search:
     status: Status
     value: float | None
     iterations: int
+    #: The value is the ceiling of the search, certified: a lower bound only.
+    at_ceiling: bool = False
 
 
 #: The logarithmic grid of η scanned before bisecting (8 values a decade).
@@ -58,7 +62,9 @@ def largest_certified(holds: Callable[[float], bool], smallest: float) -> Search
     while holds(hi):
         lo, hi, n = hi, 2 * hi, n + 1
         if hi > CEILING:
-            return Search(Status.UNBOUNDED, None, n)
+            if holds(CEILING):
+                return Search(Status.CERTIFIED, CEILING, n + 1, at_ceiling=True)
+            return _bisect(holds, lo, CEILING, n + 1)
     return _bisect(holds, lo, hi, n)
 
 
@@ -71,7 +77,7 @@ def largest_on_grid(holds: Callable[[float], bool], grid: np.ndarray) -> Search:
         return Search(Status.NOT_CERTIFIED, None, n)
     last = max(i for i, good in enumerate(ok) if good)
     if last == len(grid) - 1:
-        return Search(Status.UNBOUNDED, None, n)
+        return Search(Status.CERTIFIED, float(grid[-1]), n, at_ceiling=True)
     return _bisect(holds, float(grid[last]), float(grid[last + 1]), n)
 
 
@@ -109,9 +115,11 @@ class MaxEtaAnswer(Answer):
     kind: ClassVar[str] = "max-eta"
     task: TaskRegion
     eta: float | None
+    at_ceiling: bool = False
 
     def payload(self) -> dict[str, Any]:
-        return {"eta": self.eta, "region_tested": self.task.as_dict()}
+        return {"eta": self.eta, "at_search_ceiling": self.at_ceiling,
+                "region_tested": self.task.as_dict()}
 
     def certifies_at(self, eta: float) -> bool:
         return certifies(self.region, self.region.problem.with_reaching_rate(eta), self.task)
@@ -123,12 +131,17 @@ class MaxEtaAnswer(Answer):
             if self.status is Status.NOT_CERTIFIED:
                 return not any(self.certifies_at(float(e)) for e in ETA_GRID[::8])
             return self.status is Status.INCONCLUSIVE
+        if self.at_ceiling:
+            return self.certifies_at(self.eta)
         return self.certifies_at(self.eta) and not self.certifies_at(self.eta * (1 + BEYOND))
 
     def summary(self) -> str:
         if self.eta is None:
             return f"max-eta: {self.status.value}"
-        return f"largest reaching rate keeping {self.task.describe()} certified: η = {self.eta:.6g}"
+        bound = "≥" if self.at_ceiling else "="
+        return (f"largest reaching rate keeping {self.task.describe()} certified: "
+                f"η {bound} {self.eta:.6g}" + (" (the search's ceiling)" if self.at_ceiling
+                                                else ""))
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -139,6 +152,7 @@ class MaxDisturbanceAnswer(Answer):
     task: TaskRegion
     scale: float | None
     direction: tuple[float, float, float]
+    at_ceiling: bool = False
 
     @property
     def force(self) -> list[float] | None:
@@ -146,7 +160,7 @@ class MaxDisturbanceAnswer(Answer):
 
     def payload(self) -> dict[str, Any]:
         return {"scale": self.scale, "force": self.force, "direction": list(self.direction),
-                "region_tested": self.task.as_dict()}
+                "at_search_ceiling": self.at_ceiling, "region_tested": self.task.as_dict()}
 
     def certifies_at(self, scale: float) -> bool:
         force = tuple(scale * f for f in self.direction)
@@ -159,6 +173,8 @@ class MaxDisturbanceAnswer(Answer):
             if self.status is Status.NOT_CERTIFIED:
                 return not self.certifies_at(0.0)
             return self.status is Status.INCONCLUSIVE
+        if self.at_ceiling:
+            return self.certifies_at(self.scale)
         beyond = max(self.scale * (1 + BEYOND), self.scale + 1e-300)
         return self.certifies_at(self.scale) and not self.certifies_at(beyond)
 
@@ -166,8 +182,9 @@ class MaxDisturbanceAnswer(Answer):
         if self.scale is None:
             return f"max-disturbance: {self.status.value}"
         f = ", ".join(f"{v:.6g}" for v in self.force or ())
+        bound = "≥ " if self.at_ceiling else ""
         return (f"largest disturbance keeping {self.task.describe()} certified: scale "
-                f"{self.scale:.6g} (force bound [{f}] N)")
+                f"{bound}{self.scale:.6g} (force bound [{f}] N)")
 
 
 def max_eta(region: CertifiedSet | Problem, task: TaskRegion) -> MaxEtaAnswer:
@@ -178,6 +195,7 @@ def max_eta(region: CertifiedSet | Problem, task: TaskRegion) -> MaxEtaAnswer:
         lambda eta: certifies(region, problem.with_reaching_rate(eta), task), ETA_GRID)
     return MaxEtaAnswer(
         status=search.status, region=region, task=task, eta=search.value,
+        at_ceiling=search.at_ceiling,
         how=f"η scanned on a logarithmic grid from {ETA_GRID[0]:g} to {ETA_GRID[-1]:g}, then "
             f"bisection above the largest certified grid value, over exact containment tests "
             f"({search.iterations} tests, relative resolution {RELATIVE_RESOLUTION:g})")
@@ -201,5 +219,6 @@ def max_disturbance(region: CertifiedSet | Problem, task: TaskRegion) -> MaxDist
         lambda s: certifies(region, problem.with_force(tuple(s * fhat)), task), smallest=0.0)
     return MaxDisturbanceAnswer(
         status=search.status, region=region, task=task, scale=search.value, direction=direction,
+        at_ceiling=search.at_ceiling,
         how=f"doubling then bisection on the disturbance scale over exact containment tests "
             f"({search.iterations} tests, relative resolution {RELATIVE_RESOLUTION:g})")

@@ -844,9 +844,6 @@ def _with(seed: str, **changes: Any) -> dict[str, Any]:
     return doc
 
 
-@pytest.mark.xfail(strict=True, reason="max-eta scans η only up to 1e3 and answers 'unbounded' "
-                   "(exit 0) when 1e3 is certified, though controller.eta is supported to 1e6 "
-                   "and Eq. 33 caps η at g - 3F/m = 1000 here")
 def test_an_unbounded_max_eta_holds_for_every_supported_eta(capsys, dirs):
     doc = _with("z-F0", **{"robot.gravity": 1000.0})      # both within the supported ranges
     out = run_command(capsys, "max-eta", doc, dirs)[1]
@@ -862,10 +859,6 @@ def test_an_unbounded_max_eta_holds_for_every_supported_eta(capsys, dirs):
     assert passed != 0
 
 
-@pytest.mark.xfail(strict=True, reason="max-disturbance doubles s and answers 'unbounded' "
-                   "(exit 0) once the bracket passes 1e6 without testing it, though the "
-                   "largest certified s is 6.96e5 here and disturbance.force is supported "
-                   "to 1e7")
 def test_an_unbounded_max_disturbance_holds_for_every_supported_force(capsys, dirs):
     doc = _with("x-F3", **{"robot.mass": 1e6})
     out = run_command(capsys, "max-disturbance", doc, dirs)[1]
@@ -880,11 +873,6 @@ def test_an_unbounded_max_disturbance_holds_for_every_supported_force(capsys, di
 # --------------------------------------------------------------------------- a start at z = 0
 
 
-@pytest.mark.xfail(strict=True, reason="motion.start[2] is accepted down to 5e-324 for motions "
-                   "without z (depth_range, 1e-3 at least, does not apply); below ~1e-154 the "
-                   "tensions overflow: check --json crashes with a traceback (ValueError: Out "
-                   "of range float values are not JSON compliant: inf), plain check passes with "
-                   "'inf N', instead of refusing (2) or answering inconclusive (3)")
 @pytest.mark.parametrize("depth", ["1e-300", "5e-324"])
 def test_a_start_at_the_base_plane_is_not_certified_from_overflow(capsys, dirs, depth):
     doc = replaced(SEEDS["xy-F3"], ("motion", "start", 2), Raw(depth))
