@@ -8,7 +8,7 @@ from typing import Any
 
 from certify import jsonout
 from certify.cli.common import ExitCode, exit_for
-from certify.errors import CertifyError
+from certify.errors import CertifyError, NumericalError
 from certify.problem import METHODS, Problem, load_problem
 from certify.queries import (
     Answer,
@@ -64,7 +64,16 @@ def cmd_query(args: argparse.Namespace) -> ExitCode:
     if args.method:
         problem = problem.with_method(args.method)
     region = certified_set(problem)
-    answer = _answer(args, problem, region)
+    try:
+        answer = _answer(args, problem, region)
+    except NumericalError as exc:
+        if not args.json:
+            raise
+        # A JSON answer still: nothing is claimed, and it says why.
+        print(jsonout.dumps({"kind": args.kind, "status": Status.INCONCLUSIVE.value,
+                             "method": region.method.name, "problem": problem.name,
+                             "problem_file": problem.path, "reason": str(exc)}, indent=2))
+        return ExitCode.INCONCLUSIVE
     if args.json:
         print(jsonout.dumps(answer.to_dict(), indent=2))
     else:

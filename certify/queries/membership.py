@@ -105,7 +105,9 @@ def contains(region: CertifiedSet | Problem, task: TaskRegion) -> ContainsAnswer
     region = as_set(region)
     gap = region.violation(task)
     ok = bool(gap <= CERTIFY_TOL)
-    measured = float(gap) if np.isfinite(gap) else None
+    # A distance to the rows of a piece that holds nothing is no distance.
+    empty_part = not ok and any(region.piece(q).is_empty for q, _ in region.split(task))
+    measured = float(gap) if np.isfinite(gap) and not empty_part else None
     return ContainsAnswer(
         status=Status.CERTIFIED if ok else Status.NOT_CERTIFIED, region=region,
         how="vertices of the task region clipped to each orthant, tested against that "

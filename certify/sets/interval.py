@@ -44,7 +44,8 @@ class Segment(LinearPiece):
     @property
     def is_empty(self) -> bool:
         lo, hi = self.interval
-        return lo > hi + GEOMETRY_TOL * max(1.0, abs(lo), abs(hi))
+        # Exact: an interval whose ends crossed by rounding holds no set-point.
+        return lo > hi
 
     @property
     def is_bounded(self) -> bool:

@@ -920,9 +920,6 @@ def test_the_region_margin_is_a_distance_to_the_boundary(capsys, dirs, seed):
     assert certified(capsys, "contains", grown, dirs) == 0, (margin, grown["requirements"])
 
 
-@pytest.mark.xfail(strict=True, reason="for a certified set that is empty the region margin "
-                   "(contains' violation, check's margin) is a made-up -102.5 m ('pokes out "
-                   "by'), not null (no boundary to measure to)")
 def test_no_margin_is_measured_to_an_empty_set(capsys, dirs):
     # The start outside the static workspace: nothing is certified.
     doc = replaced(replaced(SEEDS["xy-F3"], ("motion", "start"), [-0.3, 0.0, 1.0]),
@@ -953,10 +950,6 @@ def test_the_degenerate_z_problem_is_empty_where_it_is_exact(capsys, dirs):
         assert_statically_held(s, [[1000.0]], s["force"], "the start")
 
 
-@pytest.mark.xfail(strict=True, reason="an empty z set whose rounded rows cross "
-                   "(interval [1000.0000000024686, 1000]) is reported 'certified' (exit 0) by "
-                   "query region and project certifies z = 1000 at distance 0, while exact "
-                   "membership, chebyshev and box say empty and the statics forbid it")
 @pytest.mark.parametrize("command", ["region", "project"])
 def test_an_empty_set_is_not_certified_by_rounding(capsys, dirs, command):
     doc = _degenerate_z()
@@ -972,8 +965,6 @@ def test_an_empty_set_is_not_certified_by_rounding(capsys, dirs, command):
 # --------------------------------------------------------------------------- --json and exit 3
 
 
-@pytest.mark.xfail(strict=True, reason="--json prints no JSON when the answer is inconclusive "
-                   "from a NumericalError: stdout is empty, only 'inconclusive: ...' on stderr")
 @pytest.mark.parametrize("region", ["box:0,0.05,0,0.05,1.0,1e300",
                                     "polygon:0,0;0.05,0;0,0.05:1.0,1e300"])
 def test_an_inconclusive_answer_is_json_too(capsys, region):
