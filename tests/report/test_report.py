@@ -828,6 +828,7 @@ def test_failed_build_leaves_previous_reports_intact(write_toml: Any, tmp_path: 
     out = tmp_path / "out"
     (out / "one").mkdir(parents=True)
     (out / "one" / "index.md").write_text("previous report\n")
+    (out / "one" / "certificate.json").write_text("{}\n")
     calls = []
     real = facts_module.gather
 
