@@ -842,7 +842,7 @@ def test_failed_build_leaves_previous_reports_intact(write_toml: Any, tmp_path: 
     with pytest.raises(KeyboardInterrupt):
         main(["report", str(first), str(second), "-o", str(out)])
     assert [p.name for p in out.iterdir()] == ["one"]
-    assert [p.name for p in (out / "one").iterdir()] == ["index.md"]
+    assert sorted(p.name for p in (out / "one").iterdir()) == ["certificate.json", "index.md"]
     assert (out / "one" / "index.md").read_text() == "previous report\n"
 
 
