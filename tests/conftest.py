@@ -62,3 +62,17 @@ def write_toml(tmp_path: Path) -> Callable[..., Path]:
         return path
 
     return write
+
+
+@pytest.fixture
+def inaccurate_solver(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every solve reports cvxpy's "optimal_inaccurate" (after really solving)."""
+    import certify.queries.solver as solver
+
+    real = solver.solve
+
+    def fake(prob: Any) -> str:
+        real(prob)
+        return "optimal_inaccurate"
+
+    monkeypatch.setattr(solver, "solve", fake)

@@ -359,21 +359,8 @@ def test_query_needing_a_region_without_one(capsys, write_toml, kind):
 # --------------------------------------------------------------------------- exit 3: inconclusive
 
 
-def _inaccurate(monkeypatch):
-    import certify.queries.solver as geometry
-
-    real = geometry.solve
-
-    def fake(prob):
-        real(prob)
-        return "optimal_inaccurate"
-
-    monkeypatch.setattr(geometry, "solve", fake)
-
-
 @pytest.mark.parametrize("argv", [["chebyshev"], ["box"], ["project", "--point", "1,1"]])
-def test_inaccurate_solver_is_inconclusive(capsys, monkeypatch, argv):
-    _inaccurate(monkeypatch)
+def test_inaccurate_solver_is_inconclusive(capsys, inaccurate_solver, argv):
     code, out, _ = run(capsys, "query", argv[0], F3, *argv[1:], "--json")
     assert code == 3
     d = json.loads(out)

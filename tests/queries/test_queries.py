@@ -969,20 +969,7 @@ def test_nothing_certified_gives_empty_and_no_numbers(change, method):
     assert sampled_tensions(pr, method, corners_of(task)).min() < 0
 
 
-def _inaccurate(monkeypatch):
-    import certify.queries.solver as geometry
-
-    real = geometry.solve
-
-    def fake(prob):
-        real(prob)
-        return "optimal_inaccurate"
-
-    monkeypatch.setattr(geometry, "solve", fake)
-
-
-def test_inaccurate_solves_are_inconclusive(monkeypatch):
-    _inaccurate(monkeypatch)
+def test_inaccurate_solves_are_inconclusive(inaccurate_solver):
     reg = certified_region(problem("F3"))
     for ans in (chebyshev(reg), largest_box(reg), project(reg, np.array([1.0, 1.0]))):
         d = ans.to_dict()
