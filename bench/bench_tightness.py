@@ -22,7 +22,7 @@ import time
 
 import numpy as np
 
-from certify.bounds import QUADRANTS, hexagon_reach
+from certify.bounds import QUADRANTS, static_reach
 from certify.problem import load_problem
 from certify.simulate import simulate, simulated_safe_boundary
 from certify.workspace import certified_set as certified_region
@@ -44,7 +44,7 @@ def main() -> None:
         start = problem.motion.start_set_point
         lo, hi = start.copy(), start.copy()
         for q in QUADRANTS:
-            far = start + np.asarray(q) * hexagon_reach(problem, q)
+            far = start + np.asarray(q) * static_reach(problem, q)
             lo, hi = np.minimum(lo, far), np.maximum(hi, far)
         gx, gy = np.meshgrid(np.linspace(lo[0], hi[0], args.grid),
                              np.linspace(lo[1], hi[1], args.grid))

@@ -132,7 +132,7 @@ def check_problem(problem: Problem, region: CertifiedSet | None = None) -> Probl
         ans = contains(region, task)
         results.append(RequirementResult(
             "region", "certified", "certified" if ans.certified else "not certified",
-            None if ans.violation is None else -ans.violation, ans.status, "m",
+            ans.margin, ans.status, "m",
             task.describe()))
     if req.min_tension is not None and task is not None:
         m = margin(region, task)

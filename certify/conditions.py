@@ -1,15 +1,18 @@
 """Tension conditions: the linear inequalities in the set-point that keep every
 cable in tension, derived from any bound method's state description.
 
-At zero orientation and fixed depth z_c (x-y motion, G = g),
+For any layout the exact conditions cover (:mod:`certify.robot`), at zero
+orientation, t_i ≥ 0 iff
 
-.. math::  t_i ≥ 0 \\iff N_i(v) = z_c\\, n_i \\cdot e + g\\,(n_i \\cdot (x, y) + a) ≥ 0,
+.. math::  N_i(v) = d\\, (g_i \\cdot e) + (ν_i \\cdot (x, y) + a_i)\\, G ≥ 0,
+           \\qquad d = z + δ,
 
-linear in (x, y, e) at a fixed depth (reference page; the paper's u_xy,i of
-Eq. 35).  In general N_i = z n_i·e + (n_i·(x, y) + a) G is bilinear: linear in
-(x, y, e) for fixed (z, G) and in (z, G) for fixed (x, y, e), so over a
-product of a (z, G) box and an (x, y, e) polytope, and in particular over a
-phase's vertex set conv{M_j p + c_j}, it is smallest at a vertex:
+the seed's N_i = z n_i·e + (n_i·(x, y) + a) G being the case g_i = ν_i = n_i,
+a_i = a, δ = 0 (at fixed depth z_c and G = g: the paper's u_xy,i of Eq. 35).
+N_i is bilinear: linear in (x, y, e) for fixed (z, G) and in (z, G) for fixed
+(x, y, e), so over a product of a (z, G) box and an (x, y, e) polytope, and in
+particular over a phase's vertex set conv{M_j p + c_j}, it is smallest at a
+vertex:
 
 .. math::  \\min_v N_i = \\min_j N_i(M_j p + c_j),
 
@@ -21,16 +24,16 @@ For the paper's box this is the substitution "each state at its minimum or
 maximum value" that yields Eqs. 36–41.
 
 Tension limits t_min ≤ t_i ≤ t_max (``[certify]``) tighten this.  With
-t_i = m (q_i/z) N_i/(6 a) and q_i/z between its extremes ρ_i^- and ρ_i^+ over
-the box of positions the motion can visit (:func:`length_over_depth`),
-sufficient conditions linear in p are
+t_i = m (L_i/d) N_i/s and L_i/d between its extremes ρ_i^- and ρ_i^+ over the
+box of positions the motion can visit (:func:`length_over_depth`), sufficient
+conditions linear in p are
 
 .. math::
 
-    N_i ≥ τ_i^- = \\frac{6 a\\, t_{min}}{m ρ_i^-}, \\qquad
-    N_i ≤ τ_i^+ = \\frac{6 a\\, t_{max}}{m ρ_i^+}
+    N_i ≥ τ_i^- = \\frac{s\\, t_{min}}{m ρ_i^-}, \\qquad
+    N_i ≤ τ_i^+ = \\frac{s\\, t_{max}}{m ρ_i^+}
 
-at every vertex.
+at every vertex (s = 6a for the seed).
 """
 
 from __future__ import annotations
@@ -42,16 +45,14 @@ import numpy as np
 from certify.bounds import Phase, QuadrantBounds
 from certify.polytope import normalise_rows
 from certify.problem import Problem, Robot
-from certify.robot import NORMALS, cable_offsets
+from certify.robot import cable_offsets, tension_model
 
 
 def numerator_at(problem: Problem, states: np.ndarray) -> np.ndarray:
-    """N_i = z n_i·e + (n_i·(x, y) + a) G at states (..., 6) in :data:`STATE` order;
-    returns (..., 6), one value per cable."""
+    """N_i = d (g_i·e) + (ν_i·(x, y) + a_i) G at states (..., 6) in :data:`STATE`
+    order; returns (..., 6), one value per cable."""
     v = np.asarray(states, dtype=float)
-    z, e, xy, G = v[..., 2:3], v[..., 3:5], v[..., 0:2], v[..., 5:6]
-    a = problem.robot.base_half_edge
-    return z * (e @ NORMALS.T) + (xy @ NORMALS.T + a) * G
+    return tension_model(problem.robot).numerators(v[..., 0:3], v[..., 3:5], v[..., 5])
 
 
 def vertex_numerators(problem: Problem, phase: Phase) -> tuple[np.ndarray, np.ndarray]:
@@ -63,23 +64,23 @@ def vertex_numerators(problem: Problem, phase: Phase) -> tuple[np.ndarray, np.nd
     position (x, y) or G is fixed.  Every method builds its vertices so; a
     vertex that breaks this is a bug and raises.
     """
+    model = tension_model(problem.robot)
     M, c = phase.M, phase.c
-    a = problem.robot.base_half_edge
-    Mz, cz = M[:, 2, :], c[:, 2]
+    Mz, cz = M[:, 2, :], c[:, 2] + model.depth_offset      # d = z + δ
     Me, ce = M[:, 3:5, :], c[:, 3:5]
     Mxy, cxy = M[:, 0:2, :], c[:, 0:2]
     MG, cG = M[:, 5, :], c[:, 5]
-    nMe = np.einsum("ik,vkd->ivd", NORMALS, Me)          # n_i · (e's rows)
-    nce = ce @ NORMALS.T                                  # (V, 6)
-    nMxy = np.einsum("ik,vkd->ivd", NORMALS, Mxy)
-    ncxy = cxy @ NORMALS.T + a
-    cross = (np.abs(Mz).sum(axis=1)[None, :] * np.abs(nMe).sum(axis=2)
+    gMe = np.einsum("ik,vkd->ivd", model.force_gain, Me)     # g_i · (e's rows)
+    gce = ce @ model.force_gain.T                            # (V, 6)
+    nMxy = np.einsum("ik,vkd->ivd", model.position_gain, Mxy)
+    ncxy = cxy @ model.position_gain.T + model.offset
+    cross = (np.abs(Mz).sum(axis=1)[None, :] * np.abs(gMe).sum(axis=2)
              + np.abs(MG).sum(axis=1)[None, :] * np.abs(nMxy).sum(axis=2))
-    if np.any(cross > 1e-12):
+    if np.any(cross > 1e-12 * max(1.0, float(np.abs(model.force_gain).max()))):
         raise ValueError(f"phase {phase.name!r}: N is not affine in the set-point at a vertex")
-    alpha = (cz[None, :, None] * nMe + nce.T[:, :, None] * Mz[None]
+    alpha = (cz[None, :, None] * gMe + gce.T[:, :, None] * Mz[None]
              + cG[None, :, None] * nMxy + ncxy.T[:, :, None] * MG[None])
-    beta = cz[None, :] * nce.T + ncxy.T * cG[None, :]
+    beta = cz[None, :] * gce.T + ncxy.T * cG[None, :]
     return alpha, beta
 
 
@@ -96,35 +97,37 @@ def numerator_lower_bound(problem: Problem, bounds: QuadrantBounds,
 
 def length_over_depth(robot: Robot, lo: np.ndarray,
                       hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Smallest and largest q_i/z of each cable over the box [lo, hi] in (x, y, z).
+    """Smallest and largest L_i/d of each cable over the box [lo, hi] in (x, y, z).
 
-    The anchors lie in the plane z = 0, so q_i = sqrt(h_i² + z²) with h_i the
-    horizontal distance from A_i − B_i to (x, y), and q_i/z = sqrt(1 + (h_i/z)²)
-    grows with h_i and falls with z: its extremes pair the nearest (farthest)
-    point of the x-y box with the deepest (shallowest) z.  An unbounded depth
-    gives a smallest ratio of 1.
+    The base points share one height and the platform points another, so
+    L_i = sqrt(h_i² + d²) with d = z + δ the depth of the platform's plane below
+    the base's and h_i the horizontal distance from A_i − B_i to (x, y); L_i/d =
+    sqrt(1 + (h_i/d)²) grows with h_i and falls with d: its extremes pair the
+    nearest (farthest) point of the x-y box with the deepest (shallowest) z.
+    An unbounded depth gives a smallest ratio of 1.
     """
+    delta = tension_model(robot).depth_offset
     offsets = cable_offsets(robot)[:, :2]
     near = np.clip(offsets, lo[:2], hi[:2])
     h_min = np.linalg.norm(offsets - near, axis=1)
     corners = np.array(list(itertools.product(*zip(lo[:2], hi[:2], strict=True))))
     h_max = np.max(np.linalg.norm(offsets[:, None, :] - corners[None], axis=2), axis=1)
     with np.errstate(divide="ignore"):
-        low = np.sqrt(1.0 + (h_min / hi[2]) ** 2)
-        high = np.sqrt(1.0 + (h_max / lo[2]) ** 2)
+        low = np.sqrt(1.0 + (h_min / (hi[2] + delta)) ** 2)
+        high = np.sqrt(1.0 + (h_max / (lo[2] + delta)) ** 2)
     return low, high
 
 
 def numerator_limits(problem: Problem, bounds: QuadrantBounds) -> tuple[np.ndarray, np.ndarray]:
     """(τ^-, τ^+) per cable: the bounds N_i must respect for the tension limits.
 
-    t_i = m (q_i/z) N_i/(6 a), so N_i ≥ 6 a t_min/(m min q_i/z) and
-    N_i ≤ 6 a t_max/(m max q_i/z) suffice over the box of visited positions.
+    t_i = m (L_i/d) N_i/s, so N_i ≥ s t_min/(m min L_i/d) and
+    N_i ≤ s t_max/(m max L_i/d) suffice over the box of visited positions.
     """
     limits = problem.tension_limits
     robot = problem.robot
     ratio_lo, ratio_hi = length_over_depth(robot, *bounds.position_box())
-    per_newton = 6 * robot.base_half_edge / robot.mass
+    per_newton = tension_model(robot).scale / robot.mass
     lower = per_newton * limits.minimum / ratio_lo
     upper = (np.full(6, np.inf) if limits.maximum is None
              else per_newton * limits.maximum / ratio_hi)
@@ -150,8 +153,14 @@ def tension_rows(problem: Problem, bounds: QuadrantBounds) -> tuple[np.ndarray, 
 
 def raw_condition_rows(problem: Problem,
                        bounds: QuadrantBounds) -> tuple[np.ndarray, np.ndarray]:
-    """The method's own rows and the tension rows, as computed (not normalised)."""
-    A_t, b_t = tension_rows(problem, bounds)
+    """The method's own rows and the tension rows, as computed (not normalised).
+
+    Extreme inputs may overflow to ±inf or nan here; no warning is raised,
+    because :func:`~certify.polytope.normalise_rows` refuses every non-finite
+    row (the answer is then inconclusive).
+    """
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+        A_t, b_t = tension_rows(problem, bounds)
     return np.vstack([bounds.A_extra, A_t]), np.concatenate([bounds.b_extra, b_t])
 
 

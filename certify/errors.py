@@ -32,3 +32,10 @@ class SimulationError(CertifyError, ValueError):
 class NumericalError(CertifyError, ArithmeticError):
     """A computed coefficient overflowed or is NaN: nothing can be certified from it
     (the answer is inconclusive)."""
+
+
+class GeometryError(CertifyError, ValueError):
+    """A cable layout the exact conditions do not cover (points off one plane, a
+    centre of mass off the platform's plane, no unique tensions, no static
+    workspace).  The problem reader turns it into a :class:`ProblemError` naming
+    the file and the field."""

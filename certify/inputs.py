@@ -44,6 +44,9 @@ SUPPORTED: dict[str, tuple[float, float]] = {
     "robot.base_half_edge": (1e-3, 1e3),
     "robot.platform_half_edge": (1e-4, 1e3),
     "robot.gravity": (1e-2, 1e3),
+    "robot.base": (-1e3, 1e3),
+    "robot.platform": (-1e2, 1e2),
+    "robot.center_of_mass": (-1e2, 1e2),
     "controller.lambda": (1e-4, 1e4),
     "controller.eta": (1e-6, 1e6),
     "disturbance.force": (0.0, 1e7),
@@ -55,7 +58,7 @@ SUPPORTED: dict[str, tuple[float, float]] = {
     "certify.sample_time": (1e-6, 1e3),
     "requirements.min_tension": (0.0, 1e7),
     "requirements.disturbance_scale": (0.0, 1e7),
-    "requirements.reaching_rate": (0.0, 1e6),
+    "requirements.reaching_rate": (1e-6, 1e6),
     "requirements.area": (0.0, 1e7),
 }
 
@@ -71,20 +74,24 @@ def number(where: str, field: str, value: Any, *, positive: bool = False,
     range (:data:`SUPPORTED`) when it has one."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise fail(where, field, "a number", value)
+    span = supported_range(field)
+    # A field with a supported range names it for every refused value (zero, negative
+    # and infinite ones included), so the message says what would be accepted.
+    within = ("" if span is None else
+              f"within the supported range [{span[0]:g}, {span[1]:g}] (docs/numerics.md)")
+    finite = f"a finite number {within}".rstrip()
     try:
         x = float(value)
     except OverflowError:
-        raise fail(where, field, "a finite number", value) from None
+        raise fail(where, field, finite, value) from None
     if not math.isfinite(x):
-        raise fail(where, field, "a finite number", value)
+        raise fail(where, field, finite, value)
+    if span is not None and not span[0] <= x <= span[1]:
+        raise fail(where, field, within, value)
     if positive and not x > 0:
         raise fail(where, field, "> 0", value)
     if nonnegative and not x >= 0:
         raise fail(where, field, ">= 0", value)
-    span = supported_range(field)
-    if span is not None and not span[0] <= x <= span[1]:
-        raise fail(where, field, f"within the supported range [{span[0]:g}, {span[1]:g}] "
-                   "(docs/numerics.md)", value)
     return x
 
 

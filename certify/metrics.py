@@ -55,14 +55,18 @@ class Metric:
     name: str
     value: float | None
     status: str
+    #: The set's own measure unit, for ``area`` ("m": a one-axis set's length).
+    measure_unit: str | None = None
 
     @property
     def label(self) -> str:
+        if self.name == "area" and self.measure_unit == "m":
+            return "certified length"
         return METRIC_LABELS[self.name]
 
     @property
     def unit(self) -> str:
-        return METRIC_UNITS[self.name]
+        return self.measure_unit or METRIC_UNITS[self.name]
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready: ``{"value", "status", "unit"}``."""
@@ -72,12 +76,13 @@ class Metric:
 def design_metrics(region: CertifiedSet) -> tuple[Metric, ...]:
     """The headline numbers of ``region``, in :data:`METRIC_NAMES` order."""
     summary = region_summary(region)
+    unit = region.measure_unit if region.dimension == 1 else None
     if summary.status is Status.UNBOUNDED:
-        area = Metric("area", None, "unbounded")
+        area = Metric("area", None, "unbounded", unit)
     elif summary.area is None:
         area = Metric("area", None, NOT_APPLICABLE)   # x-y-z: slices have areas, not the set
     else:
-        area = Metric("area", summary.area, summary.status.value)
+        area = Metric("area", summary.area, summary.status.value, unit)
     task = region.problem.requirements.region
     if task is None:
         rest = tuple(Metric(name, None, NOT_APPLICABLE) for name in METRIC_NAMES[1:])

@@ -16,8 +16,10 @@ from typing import Any
 
 import numpy as np
 
-from certify.errors import ProblemError
+from certify.errors import GeometryError, ProblemError
 from certify.inputs import fail, number, read_bytes, scalar_or_vector, table, text, vector
+from certify.layout import seed_cable_points
+from certify.robot import tension_model
 from certify.shapes import TaskRegion, region_from_table
 from certify.vocabulary import (
     DEFAULT_METHOD,
@@ -36,27 +38,66 @@ MIN_DEPTH = 1e-3
 
 @dataclass(frozen=True)
 class Robot:
-    """The cable-suspended robot of the seed paper (Fig. 1, Table I).
+    """A six-cable suspended robot: its platform's mass and inertia, and where the
+    cables attach (the seed paper's Fig. 1 and Table I by default).
+
+    The layout is given in one of two forms: the seed's two half-edges
+    (``base_half_edge``, ``platform_half_edge``, :mod:`certify.layout`), or the
+    six base points and six platform points themselves (``base``, ``platform``;
+    cable i joins ``base[i]`` to ``platform[i]``).
 
     Attributes
     ----------
     mass : float
-        End-effector mass m (kg).
+        Platform mass m (kg).
     inertia : tuple of 3 floats
         Body-frame principal moments of inertia I1, I2, I3 (kg m^2).
-    base_half_edge : float
-        a: the base triangle's edge is 2a (m).
-    platform_half_edge : float
-        b: the end-effector triangle's edge is 2b (m).
+    base_half_edge : float or None
+        a: the seed's base triangle has edge 2a (m).
+    platform_half_edge : float or None
+        b: the seed's platform triangle has edge 2b (m).
     gravity : float
         g (m/s^2), acting along +z (z points down).
+    base : tuple of 6 points or None
+        Base attachment points A_i (m, world frame, z down), one per cable.
+    platform : tuple of 6 points or None
+        Platform attachment points B_i (m, platform frame), one per cable.
+    center_of_mass : point
+        The platform's centre of mass in the platform frame (m).
     """
 
     mass: float
     inertia: tuple[float, float, float]
-    base_half_edge: float
-    platform_half_edge: float
+    base_half_edge: float | None = None
+    platform_half_edge: float | None = None
     gravity: float = 9.81
+    base: tuple[tuple[float, float, float], ...] | None = None
+    platform: tuple[tuple[float, float, float], ...] | None = None
+    center_of_mass: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        shortcut = (self.base_half_edge, self.platform_half_edge)
+        points = (self.base, self.platform)
+        if not ((None not in shortcut and points == (None, None))
+                or (None not in points and shortcut == (None, None))):
+            raise ValueError("a robot's layout is either base_half_edge and "
+                             "platform_half_edge, or base and platform points")
+
+    @property
+    def cable_points(self) -> tuple[tuple[tuple[float, float, float], ...],
+                                    tuple[tuple[float, float, float], ...]]:
+        """(base point, platform point) of each cable, in cable order."""
+        if self.base is not None and self.platform is not None:
+            return self.base, self.platform
+        return seed_cable_points(float(self.base_half_edge),  # type: ignore[arg-type]
+                                 float(self.platform_half_edge))  # type: ignore[arg-type]
+
+    @property
+    def size(self) -> float:
+        """The base's reach (m): the largest horizontal distance of a base point
+        from their centroid (2a/√3 for the seed)."""
+        base = np.array(self.cable_points[0], dtype=float)[:, :2]
+        return float(np.max(np.linalg.norm(base - base.mean(axis=0), axis=1)))
 
     @property
     def mass_matrix_diagonal(self) -> np.ndarray:
@@ -308,6 +349,55 @@ _TOP = ("name", "source", "description", "robot", "controller", "disturbance", "
         "certify", "requirements")
 
 
+def read_robot(where: str, value: Any) -> Robot:
+    """``[robot]``: mass, inertia, gravity and the layout in exactly one of its two
+    forms (half-edges, or six base and six platform points), checked to be one the
+    exact conditions cover (:func:`certify.robot.tension_model`)."""
+    r = table(where, "robot", value,
+              allowed=("mass", "inertia", "base_half_edge", "platform_half_edge", "gravity",
+                       "base", "platform", "center_of_mass"),
+              required=("mass", "inertia"))
+    shortcut = [k for k in ("base_half_edge", "platform_half_edge") if k in r]
+    points = [k for k in ("base", "platform") if k in r]
+    if shortcut and points:
+        raise fail(where, "robot", "the layout in one form: base_half_edge and "
+                   "platform_half_edge, or base and platform points, not both",
+                   ", ".join(shortcut + points))
+    pair = ("base", "platform") if points else ("base_half_edge", "platform_half_edge")
+    table(where, "robot", r, allowed=tuple(r), required=pair)
+    layout: dict[str, Any] = {}
+    if shortcut:
+        layout["base_half_edge"] = number(where, "robot.base_half_edge", r["base_half_edge"],
+                                          positive=True)
+        layout["platform_half_edge"] = number(where, "robot.platform_half_edge",
+                                              r["platform_half_edge"], positive=True)
+    else:
+        for key in points:
+            layout[key] = read_points(where, f"robot.{key}", r[key])
+    com = (vector(where, "robot.center_of_mass", r["center_of_mass"], 3)
+           if "center_of_mass" in r else (0.0, 0.0, 0.0))
+    robot = Robot(
+        mass=number(where, "robot.mass", r["mass"], positive=True),
+        inertia=vector(where, "robot.inertia", r["inertia"], 3, positive=True),  # type: ignore[arg-type]
+        gravity=number(where, "robot.gravity", r.get("gravity", 9.81), positive=True),
+        center_of_mass=com, **layout)  # type: ignore[arg-type]
+    try:
+        tension_model(robot)
+    except GeometryError as exc:
+        field_name = "robot.center_of_mass" if "center_of_mass" in str(exc) else (
+            "robot.base" if "base points" in str(exc) else
+            "robot.platform" if "platform points" in str(exc) else "robot")
+        raise ProblemError(f"{where}: {field_name}: {exc}") from None
+    return robot
+
+
+def read_points(where: str, field_name: str, value: Any) -> tuple[tuple[float, ...], ...]:
+    """Six attachment points [[x, y, z], ...] (m), one per cable, in cable order."""
+    if not isinstance(value, list) or len(value) != 6:
+        raise fail(where, field_name, "a list of 6 points [x, y, z], one per cable", value)
+    return tuple(vector(where, f"{field_name}[{i}]", v, 3) for i, v in enumerate(value))
+
+
 def problem_from_dict(data: dict[str, Any], where: str = "<memory>", sha256: str = "") -> Problem:
     """Validate a parsed TOML document into a :class:`Problem`.
 
@@ -323,17 +413,7 @@ def problem_from_dict(data: dict[str, Any], where: str = "<memory>", sha256: str
     source = text(where, "source", data.get("source", ""))
     text(where, "description", data.get("description", ""))
 
-    r = table(where, "robot", data["robot"],
-              allowed=("mass", "inertia", "base_half_edge", "platform_half_edge", "gravity"),
-              required=("mass", "inertia", "base_half_edge", "platform_half_edge"))
-    robot = Robot(
-        mass=number(where, "robot.mass", r["mass"], positive=True),
-        inertia=vector(where, "robot.inertia", r["inertia"], 3, positive=True),  # type: ignore[arg-type]
-        base_half_edge=number(where, "robot.base_half_edge", r["base_half_edge"], positive=True),
-        platform_half_edge=number(where, "robot.platform_half_edge", r["platform_half_edge"],
-                                  positive=True),
-        gravity=number(where, "robot.gravity", r.get("gravity", 9.81), positive=True),
-    )
+    robot = read_robot(where, data["robot"])
 
     c = table(where, "controller", data["controller"], allowed=("lambda", "eta"),
               required=("lambda", "eta"))

@@ -6,6 +6,7 @@ takes it from here, so the values of Table I are written once.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
@@ -81,3 +82,25 @@ def edit(doc: dict[str, Any], dotted: str, value: Any = _DELETE) -> dict[str, An
     else:
         target[last] = value
     return doc
+
+
+def documented_ranges() -> dict[str, tuple[str, str]]:
+    """docs/numerics.md's table of supported ranges: field -> (smallest, largest), as
+    the page writes them (``("0.001", "1e+06")``)."""
+    text = (ROOT / "docs" / "numerics.md").read_text(encoding="utf-8")
+    out = {}
+    for field, lo, hi in re.findall(r"(?m)^\| `([a-z_.]+)` \| ([^|]+) \| ([^|]+) \|$", text):
+        out[field] = (lo.strip(), hi.strip().split()[0])
+    return out
+
+
+def range_text(name: str) -> str:
+    """How an `error:` line names the supported range of ``name`` (an index such as
+    ``[1]`` ignored): ``within the supported range [0.001, 1e+06] (docs/numerics.md)``."""
+    lo, hi = documented_ranges()[name.split("[", 1)[0]]
+    return f"within the supported range [{lo}, {hi}] (docs/numerics.md)"
+
+
+def out_of_range(name: str, shown: str) -> str:
+    """The message refusing ``name = shown`` outside its supported range."""
+    return f"{name} must be {range_text(name)}, got {shown}"

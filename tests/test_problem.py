@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from factories import edit, table1
+from factories import edit, out_of_range, range_text, table1
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -42,7 +42,8 @@ SHIPPED = sorted(PROBLEMS.glob("*.toml"))
 ALLOWED = {
     "": "name, source, description, robot, controller, disturbance, motion, certify, "
         "requirements",
-    "robot": "mass, inertia, base_half_edge, platform_half_edge, gravity",
+    "robot": "mass, inertia, base_half_edge, platform_half_edge, gravity, base, platform, "
+             "center_of_mass",
     "controller": "lambda, eta",
     "disturbance": "force",
     "motion": "kind, start, depth_range",
@@ -242,40 +243,40 @@ def test_comments_change_only_the_digest(write_toml):
 # --------------------------------------------------------------------------- bad values
 
 NON_POSITIVE = [
-    ("robot.mass", -3, "robot.mass must be > 0, got -3"),
-    ("robot.mass", 0, "robot.mass must be > 0, got 0"),
-    ("robot.mass", 0.0, "robot.mass must be > 0, got 0.0"),
-    ("robot.mass", -0.0, "robot.mass must be > 0, got -0.0"),
-    ("robot.inertia", [0.58, -0.58, 1.16], "robot.inertia[1] must be > 0, got -0.58"),
-    ("robot.inertia", [0.58, 0.58, 0.0], "robot.inertia[2] must be > 0, got 0.0"),
-    ("robot.base_half_edge", 0.0, "robot.base_half_edge must be > 0, got 0.0"),
-    ("robot.base_half_edge", -0.4728, "robot.base_half_edge must be > 0, got -0.4728"),
-    ("robot.platform_half_edge", 0, "robot.platform_half_edge must be > 0, got 0"),
+    ("robot.mass", -3, out_of_range("robot.mass", "-3")),
+    ("robot.mass", 0, out_of_range("robot.mass", "0")),
+    ("robot.mass", 0.0, out_of_range("robot.mass", "0.0")),
+    ("robot.mass", -0.0, out_of_range("robot.mass", "-0.0")),
+    ("robot.inertia", [0.58, -0.58, 1.16], out_of_range("robot.inertia[1]", "-0.58")),
+    ("robot.inertia", [0.58, 0.58, 0.0], out_of_range("robot.inertia[2]", "0.0")),
+    ("robot.base_half_edge", 0.0, out_of_range("robot.base_half_edge", "0.0")),
+    ("robot.base_half_edge", -0.4728, out_of_range("robot.base_half_edge", "-0.4728")),
+    ("robot.platform_half_edge", 0, out_of_range("robot.platform_half_edge", "0")),
     ("robot.platform_half_edge", -0.1485,
-     "robot.platform_half_edge must be > 0, got -0.1485"),
-    ("robot.gravity", 0.0, "robot.gravity must be > 0, got 0.0"),
-    ("robot.gravity", -9.81, "robot.gravity must be > 0, got -9.81"),
-    ("controller.lambda", 0.0, "controller.lambda must be > 0, got 0.0"),
-    ("controller.lambda", -0.1, "controller.lambda must be > 0, got -0.1"),
+     out_of_range("robot.platform_half_edge", "-0.1485")),
+    ("robot.gravity", 0.0, out_of_range("robot.gravity", "0.0")),
+    ("robot.gravity", -9.81, out_of_range("robot.gravity", "-9.81")),
+    ("controller.lambda", 0.0, out_of_range("controller.lambda", "0.0")),
+    ("controller.lambda", -0.1, out_of_range("controller.lambda", "-0.1")),
     ("controller.lambda", [0.1, 0.1, 0.1, 0.1, 0.1, -0.1],
-     "controller.lambda[5] must be > 0, got -0.1"),
-    ("controller.eta", 0, "controller.eta must be > 0, got 0"),
-    ("controller.eta", -0.1, "controller.eta must be > 0, got -0.1"),
-    ("controller.eta", [0.1, 0.1, 0.0, 0.1, 0.1, 0.1], "controller.eta[2] must be > 0, got 0.0"),
-    ("disturbance.force", [-3.0, 3.0, 0.0], "disturbance.force[0] must be >= 0, got -3.0"),
-    ("disturbance.force", [3.0, 3.0, -0.5], "disturbance.force[2] must be >= 0, got -0.5"),
+     out_of_range("controller.lambda[5]", "-0.1")),
+    ("controller.eta", 0, out_of_range("controller.eta", "0")),
+    ("controller.eta", -0.1, out_of_range("controller.eta", "-0.1")),
+    ("controller.eta", [0.1, 0.1, 0.0, 0.1, 0.1, 0.1], out_of_range("controller.eta[2]", "0.0")),
+    ("disturbance.force", [-3.0, 3.0, 0.0], out_of_range("disturbance.force[0]", "-3.0")),
+    ("disturbance.force", [3.0, 3.0, -0.5], out_of_range("disturbance.force[2]", "-0.5")),
     ("motion.start", [0.0, 0.0, 0.0],
      "motion.start[2] must be >= 0.001 (the start depth z0, below the base; z points down), "
      "got 0.0"),
     ("motion.start", [0.0, 0.0, -1.0],
      "motion.start[2] must be >= 0.001 (the start depth z0, below the base; z points down), "
      "got -1.0"),
-    ("requirements.min_tension", -1.0, "requirements.min_tension must be >= 0, got -1.0"),
+    ("requirements.min_tension", -1.0, out_of_range("requirements.min_tension", "-1.0")),
     ("requirements.disturbance_scale", -0.5,
-     "requirements.disturbance_scale must be >= 0, got -0.5"),
-    ("requirements.reaching_rate", 0.0, "requirements.reaching_rate must be > 0, got 0.0"),
-    ("requirements.reaching_rate", -0.1, "requirements.reaching_rate must be > 0, got -0.1"),
-    ("requirements.area", -1, "requirements.area must be >= 0, got -1"),
+     out_of_range("requirements.disturbance_scale", "-0.5")),
+    ("requirements.reaching_rate", 0.0, out_of_range("requirements.reaching_rate", "0.0")),
+    ("requirements.reaching_rate", -0.1, out_of_range("requirements.reaching_rate", "-0.1")),
+    ("requirements.area", -1, out_of_range("requirements.area", "-1")),
 ]
 
 
@@ -309,15 +310,15 @@ FINITE_FIELDS = [
                          ids=[n for _, _, n in FINITE_FIELDS])
 def test_nan_and_inf_are_rejected(write_toml, field, put, name, value, shown):
     assert_rejected(write_toml, edit(table1(), field, put(value)),
-                    f"{name} must be a finite number, got {shown}")
+                    f"{name} must be a finite number {range_text(name)}, got {shown}")
 
 
 def test_toml_nan_literal_is_rejected(write_toml):
     text = (PROBLEMS / "acc2004-table1-xy-F0.toml").read_text(encoding="utf-8")
     assert "mass = 11.68" in text
     path = write_toml(text.replace("mass = 11.68", "mass = -nan"))
-    with pytest.raises(ProblemError, match=exactly(path, "robot.mass must be a finite number, "
-                                                         "got nan")):
+    with pytest.raises(ProblemError, match=exactly(path, "robot.mass must be a finite number "
+                                                         f"{range_text('robot.mass')}, got nan")):
         load_problem(path)
 
 
@@ -618,9 +619,9 @@ def test_unreadable_file(write_toml):
 
 
 def test_problem_from_dict_names_its_source():
-    with pytest.raises(ProblemError, match=exactly("x.toml", "robot.mass must be > 0, got -3")):
+    with pytest.raises(ProblemError, match=exactly("x.toml", out_of_range("robot.mass", "-3"))):
         problem_from_dict(edit(table1(), "robot.mass", -3), "x.toml")
-    with pytest.raises(ProblemError, match=exactly("<memory>", "robot.mass must be > 0, got -3")):
+    with pytest.raises(ProblemError, match=exactly("<memory>", out_of_range("robot.mass", "-3"))):
         problem_from_dict(edit(table1(), "robot.mass", -3))
 
 
@@ -753,8 +754,7 @@ def test_any_mass_in_the_supported_range_round_trips(mass):
 @settings(derandomize=True, max_examples=50)
 @given(mass=_positive.filter(lambda m: not 1e-3 <= m <= 1e6))
 def test_a_positive_mass_outside_the_supported_range_is_refused(mass):
-    message = f"robot.mass must be within the supported range [0.001, 1e+06] " \
-              f"(docs/numerics.md), got {mass!r}"
+    message = f"robot.mass must be {range_text('robot.mass')}, got {mass!r}"
     with pytest.raises(ProblemError, match=exactly("p.toml", message)):
         problem_from_dict(edit(table1(), "robot.mass", mass), "p.toml")
 
@@ -762,7 +762,7 @@ def test_a_positive_mass_outside_the_supported_range_is_refused(mass):
 @settings(derandomize=True, max_examples=50)
 @given(mass=_non_positive)
 def test_any_non_positive_mass_is_rejected(mass):
-    message = f"robot.mass must be > 0, got {mass!r}"
+    message = out_of_range("robot.mass", repr(mass))
     with pytest.raises(ProblemError, match=exactly("p.toml", message)):
         problem_from_dict(edit(table1(), "robot.mass", mass), "p.toml")
 
@@ -786,14 +786,14 @@ def test_tension_limits_are_read(write_toml):
 
 
 @pytest.mark.parametrize(("values", "message"), [
-    ({"min_tension": -1.0}, "certify.min_tension must be >= 0, got -1.0"),
+    ({"min_tension": -1.0}, out_of_range("certify.min_tension", "-1.0")),
     ({"max_tension": 0.0}, "certify.max_tension must be > 0, got 0.0"),
     ({"min_tension": 5.0, "max_tension": 4.0},
      "certify.max_tension must be > certify.min_tension (5), got 4.0"),
     ({"switching": "chatter"},
      "certify.switching must be one of 'ideal', 'boundary_layer', 'sampled', got 'chatter'"),
     ({"switching": "sampled", "sample_time": -0.1},
-     "certify.sample_time must be > 0, got -0.1"),
+     out_of_range("certify.sample_time", "-0.1")),
     ({"switching": "ideal", "layer_width": 0.1},
      "certify.layer_width must be absent unless switching = 'boundary_layer', got 0.1"),
 ])

@@ -31,9 +31,9 @@ from certify.bounds.core import (
     Phase,
     QuadrantBounds,
     box_phase,
-    hexagon_reach,
     orthants,
     reach_rows,
+    static_reach,
 )
 from certify.bounds.methods import paper_bounds, phase_bounds, tight_bounds
 from certify.vocabulary import MethodName
@@ -47,7 +47,7 @@ COMMON_ASSUMPTIONS: tuple[str, ...] = (
     "axes that do not move start and stay on their sliding surfaces",
     "sliding-mode law of Eq. 15 with k_i = f_i/M_ii + η_i",
     "|d_j| ≤ f_j for all time",
-    "set-points within the hexagon {n_i·p + a ≥ 0} reach of the start (cuts nothing "
+    "set-points within the static workspace's reach {ν_i·p + a_i ≥ 0} of the start (cuts nothing "
     "certifiable) and the motion's depth range",
 )
 IDEAL_SLIDING = "ideal sliding: equivalent control on s = 0 (no chattering)"
@@ -108,10 +108,10 @@ __all__ = [
     "axis_band",
     "box_phase",
     "get_method",
-    "hexagon_reach",
     "orthants",
     "paper_bounds",
     "phase_bounds",
     "reach_rows",
+    "static_reach",
     "tight_bounds",
 ]

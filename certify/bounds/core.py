@@ -9,7 +9,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from certify.polytope import Polytope
 from certify.problem import Problem
+from certify.robot import tension_model
 
 Orthant = tuple[int, ...]
 #: The quadrants of x-y motion, in the order pieces are listed.
@@ -253,28 +255,37 @@ def box_factor(components: Sequence[tuple[int, Interval]]) -> list[dict[int, Aff
 
 # --------------------------------------------------------------------------- reach
 
-def hexagon_axis_reach(problem: Problem, axis: int, sigma: int) -> float:
+def static_workspace_corners(problem: Problem) -> np.ndarray:
+    """The corners (k, 2) of the static workspace {v : ν_i·v + a_i ≥ 0}: the
+    horizontal positions where the platform can rest with every cable in tension
+    (the seed's hexagon {v : n_i·v + a ≥ 0}).  Empty (0, 2) when there is none."""
+    workspace = Polytope.from_rows(*tension_model(problem.robot).rest_rows())
+    if workspace.is_empty:
+        return np.zeros((0, 2))
+    return workspace.vertices
+
+
+def static_axis_reach(problem: Problem, axis: int, sigma: int) -> float:
     """How far from the start, along horizontal ``axis`` toward σ, a set-point can
-    lie and stay in the hexagon {p : n_i·p + a ≥ 0}, outside which no method
-    certifies (every method's states include the rest at the set-point, where
-    N_i ≥ 0 forces n_i·p + a ≥ 0)."""
-    a = problem.robot.base_half_edge
-    r = a / np.sqrt(3.0)
-    angles = np.deg2rad([0.0, 60.0, 120.0, 180.0, 240.0, 300.0])
-    corners = r * np.column_stack([np.cos(angles), np.sin(angles)])
+    lie and stay in the static workspace (:func:`static_workspace_corners`),
+    outside which no method certifies (every method's states include the rest at
+    the set-point, where N_i ≥ 0 forces ν_i·p + a_i ≥ 0)."""
+    corners = static_workspace_corners(problem)
+    if len(corners) == 0:
+        return 0.0
     return float(max(np.max(sigma * (corners[:, axis] - problem.motion.start[axis])), 0.0))
 
 
-def hexagon_reach(problem: Problem, quadrant: Orthant) -> np.ndarray:
-    """Per axis of an x-y quadrant, :func:`hexagon_axis_reach`."""
-    return np.array([hexagon_axis_reach(problem, j, int(s)) for j, s in enumerate(quadrant)])
+def static_reach(problem: Problem, quadrant: Orthant) -> np.ndarray:
+    """Per axis of an x-y quadrant, :func:`static_axis_reach`."""
+    return np.array([static_axis_reach(problem, j, int(s)) for j, s in enumerate(quadrant)])
 
 
 def axis_reach(problem: Problem, frame: AxisFrame) -> float:
-    """The largest D a moving axis may have: the hexagon for x and y, the
+    """The largest D a moving axis may have: the static workspace for x and y, the
     ``[motion] depth_range`` for z (possibly infinite downward)."""
     if frame.axis < 2:
-        return hexagon_axis_reach(problem, frame.axis, frame.sigma)
+        return static_axis_reach(problem, frame.axis, frame.sigma)
     z_min, z_max = problem.motion.depth_range
     return (z_max - frame.start) if frame.sigma > 0 else (frame.start - z_min)
 

@@ -151,7 +151,7 @@ def tight_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
 def phase_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
     """Reaching and sliding bounded apart, each soundly.
 
-    Per moving horizontal axis j, D_j ≤ D̄_j (the hexagon reach, a row),
+    Per moving horizontal axis j, D_j ≤ D̄_j (the static workspace's reach, a row),
     u_j = σ_j (x_j − x_{0,j}) is the progress and r_j = D_j − u_j the distance
     left.  While reaching σṡ ≥ rate (η in ideal sliding) from s_0 = −λ D_j, so
     every such axis is on its surface (or in its layer) by

@@ -25,7 +25,7 @@ def _fmt(value: Any) -> str:
     if value is None:
         return "-"
     if isinstance(value, float):
-        return f"{value:.6g}"
+        return f"{value + 0.0:.6g}"                 # + 0.0: no "-0" for a zero margin
     return str(value)
 
 

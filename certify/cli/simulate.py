@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from certify.bounds.core import hexagon_axis_reach
+from certify.bounds.core import static_axis_reach
 from certify.cli.common import ExitCode
 from certify.errors import CertifyError
 from certify.problem import METHODS, SWITCHING, Problem, Switching, load_problem
@@ -25,13 +25,13 @@ from certify.workspace import certified_set
 
 def _search_box(problem: Problem) -> tuple[np.ndarray, np.ndarray]:
     """The box around the start holding every set-point worth simulating: the
-    hexagon reach horizontally, the depth range (or z0/2 to 2 z0) vertically."""
+    static workspace's reach horizontally, the depth range (or z0/2 to 2 z0) vertically."""
     lo, hi = [], []
     for j in problem.motion.axes:
         start = problem.motion.start[j]
         if j < 2:
-            lo.append(start - hexagon_axis_reach(problem, j, -1))
-            hi.append(start + hexagon_axis_reach(problem, j, 1))
+            lo.append(start - static_axis_reach(problem, j, -1))
+            hi.append(start + static_axis_reach(problem, j, 1))
         else:
             z_min, z_max = problem.motion.depth_range
             lo.append(max(z_min, 0.5 * start))

@@ -39,10 +39,11 @@ WITNESS_STEPS = (0.0, 1e-9, 1e-7, 1e-5, 1e-3, 1e-2, 0.1, 0.5)
 class ContainsAnswer(Answer):
     """Whether ``task`` lies inside the certified set.
 
-    ``violation`` is the largest excess (m) of a condition over the task
-    (≤ 0: it clears the boundary by −violation; None where the task meets an
-    orthant of which nothing is certified, so that there is no boundary to
-    measure to); ``witness`` a set-point of
+    ``violation`` is the largest excess (m) of a condition over the task (≤ 0
+    when certified; None where the task meets an orthant of which nothing is
+    certified, so that there is no boundary to measure to); ``clearance``, when
+    certified, how far the task clears the set's boundary
+    (:meth:`~certify.sets.CertifiedSet.clearance`); ``witness`` a set-point of
     the task outside the set, when the answer is negative and one was found.
     """
 
@@ -50,16 +51,39 @@ class ContainsAnswer(Answer):
     task: TaskRegion
     certified: bool
     violation: float | None
+    clearance: float | None = None
     witness: np.ndarray | None = None
+
+    @property
+    def margin(self) -> float | None:
+        """The clearance when certified, else −violation (m): positive exactly
+        when the task is certified."""
+        if self.certified:
+            return self.clearance
+        return None if self.violation is None else -self.violation
 
     def payload(self) -> dict[str, Any]:
         return {"certified": self.certified, "region_tested": self.task.as_dict(),
-                "violation": self.violation, "witness": as_list(self.witness)}
+                "violation": self.violation, "clearance": self.clearance,
+                "witness": as_list(self.witness)}
 
     def check(self) -> bool:
         if self.certified:
-            # Independent of the vertex test: point membership on a grid of the task.
-            return bool(np.all(self.region.contains_points(self.task.sample_points(), CHECK_TOL)))
+            # Independent of the vertex test: point membership on a grid of the task,
+            # and of the grid moved by the clearance (less a hair) along each
+            # in-plane axis.
+            points = self.task.sample_points()
+            if not np.all(self.region.contains_points(points, CHECK_TOL)):
+                return False
+            if self.clearance is None or not np.isfinite(self.clearance):
+                return self.clearance is not None
+            for axis in range(min(points.shape[1], 2)):
+                for sign in (-1.0, 1.0):
+                    moved = points.copy()
+                    moved[:, axis] += sign * self.clearance * (1 - 1e-6)
+                    if not np.all(self.region.contains_points(moved, CHECK_TOL)):
+                        return False
+            return True
         if self.witness is None:
             return self.region.violation(self.task) > CERTIFY_TOL
         return bool(self.task.contains_points(self.witness)[0]
@@ -113,4 +137,5 @@ def contains(region: CertifiedSet | Problem, task: TaskRegion) -> ContainsAnswer
         how="vertices of the task region clipped to each orthant, tested against that "
             "orthant's tension conditions",
         task=task, certified=ok, violation=measured,
+        clearance=region.clearance(task) if ok else None,
         witness=None if ok else find_witness(region, task))

@@ -34,7 +34,7 @@ import numpy as np
 from certify.conditions import length_over_depth, numerator_at
 from certify.problem import Problem
 from certify.queries.answer import Answer, as_set
-from certify.robot import tensions_closed_form
+from certify.robot import tension_model, tensions_closed_form
 from certify.sets import CertifiedSet
 from certify.shapes import TaskRegion
 from certify.tolerance import CERTIFY_TOL
@@ -130,7 +130,7 @@ def margin(region: CertifiedSet | Problem, task: TaskRegion) -> MarginAnswer:
     region = as_set(region)
     problem = region.problem
     robot = problem.robot
-    per_newton = robot.mass / (6 * robot.base_half_edge)
+    per_newton = robot.mass / tension_model(robot).scale
     limits = problem.tension_limits
     lower = np.full(6, np.inf)
     upper = np.full(6, -np.inf)
@@ -149,7 +149,7 @@ def margin(region: CertifiedSet | Problem, task: TaskRegion) -> MarginAnswer:
             n_min, n_max = n.min(axis=0), n.max(axis=0)
             ratio_lo, ratio_hi = length_over_depth(robot, states[:, :3].min(axis=0),
                                                    states[:, :3].max(axis=0))
-            # t = m (q/z) N/(6 a): the extremes pair q/z with N's sign.
+            # t = m (L/d) N/s: the extremes pair L/d with N's sign.
             low = np.where(n_min >= 0, ratio_lo, ratio_hi) * n_min
             high = np.where(n_max >= 0, ratio_hi, ratio_lo) * n_max
             lower = np.minimum(lower, per_newton * low)

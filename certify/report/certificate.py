@@ -44,7 +44,10 @@ def parameters(problem: Problem) -> dict[str, Any]:
     return {
         "robot": {"mass": r.mass, "inertia": list(r.inertia),
                   "base_half_edge": r.base_half_edge,
-                  "platform_half_edge": r.platform_half_edge, "gravity": r.gravity},
+                  "platform_half_edge": r.platform_half_edge, "gravity": r.gravity,
+                  "base": [list(p) for p in r.cable_points[0]],
+                  "platform": [list(p) for p in r.cable_points[1]],
+                  "center_of_mass": list(r.center_of_mass)},
         "controller": {"lambda": list(c.surface_slope), "eta": list(c.reaching_rate)},
         "disturbance": {"force": list(problem.disturbance.force)},
         "motion": _motion(problem),

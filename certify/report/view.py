@@ -27,7 +27,7 @@ from typing import Any, ClassVar
 
 from certify.baseline import result_word
 from certify.metrics import METRIC_NAMES, Metric
-from certify.problem import METHODS, Problem, TensionLimits
+from certify.problem import METHODS, Problem, Robot, TensionLimits
 from certify.report.facts import DisturbanceLevel, MethodFacts, ReportFacts
 from certify.report.markup import number, text
 from certify.report.provenance import Provenance
@@ -87,6 +87,11 @@ def vector_text(values: Sequence[float], unit: str = "") -> str:
     return shown + (f" {unit}" if unit else "")
 
 
+def point_text(point: Sequence[float]) -> str:
+    """A point's coordinates, ``[x, y, z]``."""
+    return "[" + ", ".join(number(float(v)) for v in point) + "]"
+
+
 def metric_text(m: Metric) -> Any:
     """A metric's value, or its status in words when it has none."""
     return m.value if m.value is not None else m.status.replace("_", " ")
@@ -103,14 +108,28 @@ def sentence_case(words: str) -> str:
     return words[:1].upper() + words[1:]
 
 
+def layout_rows(robot: Robot) -> list[Row]:
+    """Where the cables attach, in the form the problem file gave it."""
+    rows: list[Row]
+    if robot.base is None:
+        rows = [("robot.base_half_edge (a)", robot.base_half_edge, "m"),
+                ("robot.platform_half_edge (b)", robot.platform_half_edge, "m")]
+    else:
+        rows = [(f"robot.{name}[{i}]", point_text(point), "m")
+                for name, points in (("base", robot.base), ("platform", robot.platform))
+                for i, point in enumerate(points or ())]
+    if any(robot.center_of_mass):
+        rows.append(("robot.center_of_mass", point_text(robot.center_of_mass), "m"))
+    return rows
+
+
 def parameter_rows(problem: Problem) -> list[Row]:
     """The problem's parameters; motions with z also list their depth range."""
     r, c, req = problem.robot, problem.controller, problem.requirements
     rows: list[Row] = [
         ("name", problem.name, ""), ("source", problem.source or "-", ""),
         ("robot.mass", r.mass, "kg"), ("robot.inertia", vector_text(r.inertia), "kg m²"),
-        ("robot.base_half_edge (a)", r.base_half_edge, "m"),
-        ("robot.platform_half_edge (b)", r.platform_half_edge, "m"),
+        *layout_rows(r),
         ("robot.gravity", r.gravity, "m/s²"),
         ("controller.lambda", vector_text(c.surface_slope), "1/s"),
         ("controller.eta", vector_text(c.reaching_rate), "m/s²"),
@@ -272,9 +291,24 @@ class ReportView(ABC):
                 + ". A simulation can only find failures; its safe set is an estimate, not "
                   "a certificate.")
 
+    def all_figures(self) -> list[FigureSpec]:
+        """:meth:`figures`, with the robot's layout drawn after the region."""
+        from functools import partial
+
+        from certify.report.plots import layout
+
+        specs = self.figures()
+        robot = FigureSpec("robot", "region", "The robot seen from above: base points, "
+                           "platform points with the platform at the start, the numbered "
+                           "cables, the centre of mass and the static workspace (where the "
+                           "platform can rest with every cable in tension).",
+                           partial(layout.layout_plot, self.problem))
+        at = next((k + 1 for k, s in enumerate(specs) if s.name == "region"), 0)
+        return [*specs[:at], robot, *specs[at:]]
+
     def figure_captions(self) -> dict[str, list[dict[str, str]]]:
         """The figures of each section, as the template shows them."""
-        specs = self.figures()
+        specs = self.all_figures()
         return {section: [{"name": s.name, "caption": s.caption} for s in specs
                           if s.section == section] for section in FIGURE_SECTIONS}
 

@@ -9,6 +9,7 @@ says so rather than giving a number.  Figures: ``region``, ``slices``,
 
 from __future__ import annotations
 
+import math
 from functools import partial
 from typing import Any
 
@@ -212,7 +213,7 @@ class VolumeView(ReportView):
         depths, task = facts.depths, problem.requirements.region
         start = np.asarray(problem.motion.start, dtype=float)
         # The envelope's rays reach past the base, so every slice ends on them.
-        reach = 4.0 * problem.robot.base_half_edge + float(np.abs(start[:2]).max())
+        reach = 2.0 * math.sqrt(3.0) * problem.robot.size + float(np.abs(start[:2]).max())
         specs = [
             FigureSpec("region", "region", self.region_caption(),
                        partial(volume_plots.region_plot, self.series, depths, method=name,

@@ -61,7 +61,7 @@ def build_report(problem: Problem, prov: Provenance, status: StatusLine | None =
     facts = gather(problem, progress=stage)
     view = report_view(facts)
     stage("plots")
-    images = draw_figures({spec.name: spec.draw for spec in view.figures()})
+    images = draw_figures({spec.name: spec.draw for spec in view.all_figures()})
     stage("writing")
     context = view.context(prov)
     files = {

@@ -282,6 +282,18 @@ class CertifiedSet(ABC):
                              "contains_points")
         return max(self.piece(orthant).violation(vertices) for orthant, vertices in parts)
 
+    def clearance(self, task: TaskRegion) -> float | None:
+        """How far ``task`` clears the set's boundary (m), when it is certified.
+
+        The exact distance from ``task`` to the set-points the set does not
+        contain, where a kind computes it (one-axis and x-y sets, slices
+        included); otherwise, as here, the smallest slack of the conditions of
+        the orthants ``task`` meets (for x-y-z motion: the in-plane slack at the
+        task's top and bottom depths).  None when ``task`` is not certified.
+        """
+        gap = self.violation(task)
+        return None if gap > CERTIFY_TOL else max(0.0, -gap)
+
     @property
     def kind(self) -> str:
         """The motion kind this set is about (``"xy"`` for a slice)."""

@@ -16,6 +16,7 @@ import numpy as np
 
 from certify.bounds import Orthant, QuadrantBounds
 from certify.sets.base import CertifiedSet, LinearPiece
+from certify.shapes import TaskRegion
 from certify.tolerance import CERTIFY_TOL, GEOMETRY_TOL
 
 
@@ -99,6 +100,17 @@ class IntervalSet(CertifiedSet):
             else:
                 merged.append((lo, hi))
         return merged
+
+    def clearance(self, task: TaskRegion) -> float | None:
+        """Exact: min(a − lo, hi − b) for the task [a, b] inside the merged
+        certified interval [lo, hi] (infinite when both ends are)."""
+        if self.violation(task) > CERTIFY_TOL:
+            return None
+        a, b = float(task.lower[0]), float(task.upper[0])  # type: ignore[union-attr]
+        for lo, hi in self.intervals:
+            if lo <= a and b <= hi:
+                return max(0.0, min(a - lo, hi - b))
+        return 0.0                          # certified up to the merge tolerance
 
     @property
     def length(self) -> float | None:

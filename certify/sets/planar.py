@@ -24,9 +24,11 @@ from shapely.geometry import MultiPolygon
 from shapely.geometry import Polygon as ShapelyPolygon
 
 from certify.bounds import Orthant, QuadrantBounds
+from certify.conditions import orthant_rows
 from certify.polytope import Polytope, shoelace
 from certify.sets.base import CertifiedSet, LinearPiece
-from certify.tolerance import CERTIFY_TOL
+from certify.shapes import TaskRegion
+from certify.tolerance import CERTIFY_TOL, GEOMETRY_TOL
 from certify.vocabulary import Status
 
 #: Relative area defect below which a union of pieces counts as convex.
@@ -119,6 +121,47 @@ class PlanarSet(CertifiedSet):
         polys = [ShapelyPolygon(p.vertices) for p in self.nonempty_pieces
                  if p.is_bounded and shoelace(p.vertices) > 0]
         return shapely.union_all(polys) if polys else ShapelyPolygon()
+
+    def clearance(self, task: TaskRegion) -> float | None:
+        """Exact distance (m) from a certified ``task`` to what the set leaves out.
+
+        Outside the set lie, in each quadrant σ, the set-points of Q_σ that break
+        a condition a_r · p ≤ b_r of P_σ (all of Q_σ when P_σ is empty), so
+
+        .. math::  d(T, ∁U) = \\min_σ \\min_r d\\big(T,\\; Q_σ ∩ \\{a_r · p ≥ b_r\\}\\big),
+
+        a distance between convex polygons, over the edges of P_σ only.  Each is
+        clipped to a square that
+        holds every bounded piece with a margin, which changes no distance that
+        could be the smallest.  None when ``task`` is not certified.
+        """
+        if self.violation(task) > CERTIFY_TOL:
+            return None
+        shape = task.to_shapely()  # type: ignore[union-attr]
+        x0, y0, x1, y1 = shape.bounds
+        for piece in self.nonempty_pieces:
+            if piece.is_bounded:
+                px0, py0 = piece.vertices.min(axis=0)
+                px1, py1 = piece.vertices.max(axis=0)
+                x0, y0, x1, y1 = min(x0, px0), min(y0, py0), max(x1, px1), max(y1, py1)
+        pad = 1.0 + max(x1 - x0, y1 - y0)
+        A_box = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
+        b_box = np.array([x1 + pad, -(x0 - pad), y1 + pad, -(y0 - pad)])
+        best = np.inf
+        for piece in self.pieces:
+            A_q, b_q = orthant_rows(self.start, piece.orthant)
+            # Only an edge of P_σ bounds what Q_σ leaves out: a redundant row is
+            # broken only where another row is.
+            A_c, b_c = piece.polytope.A, piece.polytope.b
+            outside = ([(A_q, b_q)] if piece.vacuous or piece.is_empty else
+                       [(np.vstack([A_q, -a[None]]), np.append(b_q, -c))
+                        for a, c in zip(A_c, b_c, strict=True)])
+            for A, b in outside:
+                part = Polytope.from_rows(np.vstack([A, A_box]), np.concatenate([b, b_box]))
+                if part.is_empty or part.area <= GEOMETRY_TOL ** 2:
+                    continue                # no open set of set-points is left out here
+                best = min(best, shape.distance(ShapelyPolygon(part.vertices)))
+        return float(best)
 
     @cached_property
     def hull(self) -> Polytope | None:

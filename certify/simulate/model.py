@@ -17,10 +17,12 @@ and at zero orientation the tensions are
 
 .. math::
 
-    t_i = \frac{m\,q_i(p)}{6 a z}\,N_i, \qquad
-    N_i = z\,n_i\cdot e + (n_i\cdot(x, y) + a)\,G,
+    t_i = \frac{m\,q_i(p)}{s\, d}\,N_i, \qquad
+    N_i = d\,g_i\cdot e + (ν_i\cdot(x, y) + a_i)\,G, \qquad d = z + δ,
 
-q_i the length of cable i (``certify.robot.tensions_closed_form``).
+q_i the length of cable i and g_i, ν_i, a_i, δ, s the layout's constants
+(:class:`certify.robot.TensionModel`; for the seed g_i = ν_i = n_i, a_i = a,
+s = 6a, δ = 0; ``certify.robot.tensions_closed_form``).
 """
 
 from __future__ import annotations
@@ -33,7 +35,7 @@ import numpy as np
 
 from certify.errors import SimulationError
 from certify.problem import MOTIONS, Problem
-from certify.robot import NORMALS, cable_offsets
+from certify.robot import cable_offsets, tension_model
 
 
 def _interval_product(alo: np.ndarray, ahi: np.ndarray, blo: np.ndarray,
@@ -83,7 +85,12 @@ class ClosedLoopModel:
         self.dimension = len(self.axes)
         self.m = float(r.mass)
         self.g = float(r.gravity)
-        self.a = float(r.base_half_edge)
+        model = tension_model(r)
+        #: the layout's constants: N_i = d g_i·e + (ν_i·(x, y) + a_i) G, d = z + δ
+        self.model = model
+        self.delta = float(model.depth_offset)
+        self.s = float(model.scale)
+        self.a = model.offset.reshape(6, 1, 1)
         force = np.array(problem.disturbance.force, dtype=float)
         self.force3 = force
         self.start3 = np.array(motion.start, dtype=float)
@@ -105,37 +112,42 @@ class ClosedLoopModel:
         self.offsets = cable_offsets(r)
         off = self.offsets
         col = (6, 1, 1)  # cable axis first, broadcast over (n, P)
-        normals = (NORMALS[:, 0].reshape(col), NORMALS[:, 1].reshape(col))
-        #: per active horizontal axis: (column, offset (scaled if z is constant), normal)
-        self.hor: list[tuple[int, np.ndarray, np.ndarray]] = []
+        force_gain = (model.force_gain[:, 0].reshape(col), model.force_gain[:, 1].reshape(col))
+        position_gain = (model.position_gain[:, 0].reshape(col),
+                         model.position_gain[:, 1].reshape(col))
+        #: per active horizontal axis: (column, offset (scaled if z is constant),
+        #: force gain g_ij, position gain ν_ij)
+        self.hor: list[tuple[int, np.ndarray, np.ndarray, np.ndarray]] = []
         if not self.vertical:
             self.z = float(self.start3[2])
-            self.scale = self.m / (6.0 * self.a * self.z)
+            self.d = self.z + self.delta
+            self.scale = self.m / (self.s * self.d)
             const2 = self.scale**2 * ((off[:, 2] - self.z) ** 2).reshape(col)
             constN: Any = self.a * self.g
             for j in (0, 1):
                 o = off[:, j].reshape(col)
                 if j in self.active:
-                    self.hor.append((self.active.index(j), self.scale * o, normals[j]))
+                    self.hor.append((self.active.index(j), self.scale * o, force_gain[j],
+                                     position_gain[j]))
                 else:
                     const2 = const2 + (self.scale * (o - self.start3[j])) ** 2
-                    constN = constN + self.g * self.start3[j] * normals[j]
+                    constN = constN + self.g * self.start3[j] * position_gain[j]
             self.const2 = const2
             self.constN = constN
         else:
             self.iz = self.active.index(2)
-            self.ms = self.m / (6.0 * self.a)
+            self.ms = self.m / self.s
             self.oz = off[:, 2].reshape(col)
             const2 = None
             constH: Any = self.a
             for j in (0, 1):
                 o = off[:, j].reshape(col)
                 if j in self.active:
-                    self.hor.append((self.active.index(j), o, normals[j]))
+                    self.hor.append((self.active.index(j), o, force_gain[j], position_gain[j]))
                 else:
                     sq = (o - self.start3[j]) ** 2
                     const2 = sq if const2 is None else const2 + sq
-                    constH = constH + self.start3[j] * normals[j]
+                    constH = constH + self.start3[j] * position_gain[j]
             self.const2 = const2
             self.constH = constH
 
@@ -154,10 +166,10 @@ class ClosedLoopModel:
         return out
 
     def _factor(self, p: np.ndarray) -> np.ndarray:
-        """m q_i/(6 a z) at the positions p (..., A) of the active axes, shape (6, ...)."""
+        """m q_i/(s d) at the positions p (..., A) of the active axes, shape (6, ...)."""
         if not self.vertical:  # the scale is folded into the offsets
             q = None
-            for i, so, _ in self.hor:
+            for i, so, _, _ in self.hor:
                 d = so - (self.scale * p[..., i])[None]
                 d *= d
                 if q is None:
@@ -169,38 +181,38 @@ class ClosedLoopModel:
         z = p[..., self.iz][None]
         q = self.oz - z
         q *= q
-        for i, o, _ in self.hor:
+        for i, o, _, _ in self.hor:
             d = o - p[..., i][None]
             d *= d
             q += d
         if self.const2 is not None:
             q += self.const2
         np.sqrt(q, out=q)
-        q *= self.ms / z
+        q *= self.ms / (z + self.delta)
         return q
 
     def _numerator(self, p: np.ndarray, e: np.ndarray) -> np.ndarray:
-        """N_i = z n_i·(a_cmd,x, a_cmd,y) + (n_i·(x, y) + a) G, G = g − a_cmd,z, shape (6, ...)."""
+        """N_i = d g_i·(a_cmd,x, a_cmd,y) + (ν_i·(x, y) + a_i) G, G = g − a_cmd,z,
+        shape (6, ...)."""
         if not self.vertical:  # G = g, z = z_0
             N = None
-            for i, _, n in self.hor:
-                A = self.z * e[..., i] + self.g * p[..., i]
-                term = A[None] * n
+            for i, _, gain, nu in self.hor:
+                term = (self.d * e[..., i])[None] * gain
+                term += (self.g * p[..., i])[None] * nu
                 if N is None:
                     N = term
                 else:
                     N += term
             N += self.constN  # type: ignore[operator]
             return N  # type: ignore[return-value]
-        # N_i = Σ_j n_ij (z e_j + G x_j) + a G over the active horizontal axes j, the
-        # held ones (e_j = 0, x_j = x_0j) folded into constH = a + Σ n_ij x_0j
+        # N_i = Σ_j (d g_ij e_j + ν_ij G x_j) + a_i G over the active horizontal axes j,
+        # the held ones (e_j = 0, x_j = x_0j) folded into constH = a_i + Σ ν_ij x_0j
         G = self.g - e[..., self.iz]
-        z = p[..., self.iz]
+        d = p[..., self.iz] + self.delta
         N = None
-        for i, _, n in self.hor:
-            A = z * e[..., i]
-            A += G * p[..., i]
-            term = A[None] * n
+        for i, _, gain, nu in self.hor:
+            term = (d * e[..., i])[None] * gain
+            term += (G * p[..., i])[None] * nu
             if N is None:
                 N = term
             else:
@@ -212,7 +224,7 @@ class ClosedLoopModel:
         return N
 
     def tensions(self, p: np.ndarray, e: np.ndarray) -> np.ndarray:
-        """t_i = m q_i/(6 a z) N_i at positions p (..., A) with commands e (..., A).
+        """t_i = m q_i/(s d) N_i at positions p (..., A) with commands e (..., A).
 
         Returns shape (6, ...), cable first (reductions over cables are then fast).
         """
@@ -224,7 +236,7 @@ class ClosedLoopModel:
                  commands: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
         """Per-cable min and max of the tensions over several commands at one position.
 
-        Since m q_i/(6 a z) > 0, they are that factor times the min and max of N_i.
+        Since m q_i/(s d) > 0, they are that factor times the min and max of N_i.
         Returns two arrays (6, ...); the same array twice for a single command.
         """
         q = self._factor(p)
@@ -259,13 +271,14 @@ class ClosedLoopModel:
 
         Notes
         -----
-        Interval arithmetic on the closed form: with G ∈ [g − e_z^hi, g − e_z^lo],
-        N_i = Σ_j n_ij (z e_j + G x_j) + a G is bounded term by term (the products
-        z e_j and G x_j over their interval corners), and the factor m q_i/(6 a z) > 0
-        by the nearest and farthest point of the position box from cable i's offset
-        A_i − B_i (q_min, q_max) and the depth range: t_i ≥ N_low · m q_max/(6 a z_min)
-        when N_low < 0, else N_low · m q_min/(6 a z_max), and symmetrically above.
-        The bounds are valid for any box and exact for a box of zero width.
+        Interval arithmetic on the closed form: with G ∈ [g − e_z^hi, g − e_z^lo]
+        and d = z + δ, N_i = Σ_j (g_ij d e_j + ν_ij G x_j) + a_i G is bounded term by
+        term (the products d e_j and G x_j over their interval corners), and the
+        factor m q_i/(s d) > 0 by the nearest and farthest point of the position box
+        from cable i's offset A_i − B_i (q_min, q_max) and the depth range:
+        t_i ≥ N_low · m q_max/(s d_min) when N_low < 0, else N_low · m q_min/(s d_max),
+        and symmetrically above.  The bounds are valid for any box and exact for a
+        box of zero width.
         """
         lo3 = self.full(p_lo, self.start3)
         hi3 = self.full(p_hi, self.start3)
@@ -273,23 +286,26 @@ class ClosedLoopModel:
         ehi3 = self.full(e_hi, 0.0)
         nd = lo3.ndim - 1
         shape = (6,) + (1,) * nd
-        z_lo, z_hi = lo3[..., 2], hi3[..., 2]
+        d_lo, d_hi = lo3[..., 2] + self.delta, hi3[..., 2] + self.delta
         G_lo, G_hi = self.g - ehi3[..., 2], self.g - elo3[..., 2]
-        N_lo = np.broadcast_to(self.a * G_lo, (6, *G_lo.shape)).copy()
-        N_hi = np.broadcast_to(self.a * G_hi, (6, *G_hi.shape)).copy()
+        N_lo, N_hi = _scaled(self.model.offset.reshape(shape), G_lo[None], G_hi[None])
+        N_lo, N_hi = N_lo.copy(), N_hi.copy()
         for j in (0, 1):
-            n = NORMALS[:, j].reshape(shape)
-            for plo, phi in (_interval_product(z_lo, z_hi, elo3[..., j], ehi3[..., j]),
-                             _interval_product(G_lo, G_hi, lo3[..., j], hi3[..., j])):
-                tlo, thi = _scaled(n, plo[None], phi[None])
+            gain = self.model.force_gain[:, j].reshape(shape)
+            nu = self.model.position_gain[:, j].reshape(shape)
+            for c, (plo, phi) in ((gain, _interval_product(d_lo, d_hi, elo3[..., j],
+                                                           ehi3[..., j])),
+                                  (nu, _interval_product(G_lo, G_hi, lo3[..., j],
+                                                         hi3[..., j]))):
+                tlo, thi = _scaled(c, plo[None], phi[None])
                 N_lo += tlo
                 N_hi += thi
         off = self.offsets.reshape(6, *(1,) * nd, 3)
         near = np.maximum(np.maximum(lo3[None] - off, off - hi3[None]), 0.0)
         far = np.maximum(np.abs(off - lo3[None]), np.abs(off - hi3[None]))
-        scale = self.m / (6.0 * self.a)
-        c_lo = scale * np.linalg.norm(near, axis=-1) / z_hi[None]
-        c_hi = scale * np.linalg.norm(far, axis=-1) / z_lo[None]
+        scale = self.m / self.s
+        c_lo = scale * np.linalg.norm(near, axis=-1) / d_hi[None]
+        c_hi = scale * np.linalg.norm(far, axis=-1) / d_lo[None]
         low = np.where(N_lo >= 0, c_lo * N_lo, c_hi * N_lo)
         high = np.where(N_hi >= 0, c_hi * N_hi, c_lo * N_hi)
         return low, high

@@ -94,7 +94,7 @@ def simulated_safe_boundary(problem: Problem, settings: SimulationSettings | Non
     tolerance : float
         Stop when every bracket is narrower than this (m).
     r_max : float, optional
-        Cap of the radius search (m); default 2 × base_half_edge.
+        Cap of the radius search (m); default √3 × the base's size (2a for the seed).
     depth : float, optional
         ``"xyz"`` only: the depth z_d > 0 of the slice (m); default the start depth.
 
@@ -117,7 +117,7 @@ def simulated_safe_boundary(problem: Problem, settings: SimulationSettings | Non
         raise SimulationError(f"n_rays must be >= 3, got {n_rays}")
     if not tolerance > 0:
         raise SimulationError(f"tolerance must be > 0, got {tolerance}")
-    cap = 2.0 * problem.robot.base_half_edge if r_max is None else float(r_max)
+    cap = default_reach(problem) if r_max is None else float(r_max)
     p0 = np.array(problem.motion.start[:2], dtype=float)
     theta = 2.0 * np.pi * np.arange(n_rays) / n_rays
     direction = np.stack([np.cos(theta), np.sin(theta)], axis=1)
@@ -157,6 +157,12 @@ def simulated_safe_boundary(problem: Problem, settings: SimulationSettings | Non
         safe_side=safe_side, fail_side=fail_side, depth=z)
 
 
+def default_reach(problem: Problem) -> float:
+    """How far a horizontal search reaches by default (m): √3 × the base's size
+    (:attr:`~certify.problem.Robot.size`), 2a for the seed's layout."""
+    return math.sqrt(3.0) * problem.robot.size
+
+
 def interval_caps(problem: Problem, max_distance: Any) -> tuple[float, float]:
     """Distances (below, above the start) at which the interval search stops."""
     motion = problem.motion
@@ -165,7 +171,7 @@ def interval_caps(problem: Problem, max_distance: Any) -> tuple[float, float]:
         if axis == 2:
             below, above = motion.depth, DEPTH_CAP
         else:
-            below = above = 2.0 * problem.robot.base_half_edge
+            below = above = default_reach(problem)
     elif np.ndim(max_distance) == 0:
         below = above = float(max_distance)
     else:
@@ -214,8 +220,8 @@ def simulated_safe_interval(problem: Problem, settings: SimulationSettings | Non
     tolerance : float
         Stop when both brackets are narrower than this (m).
     max_distance : float or (float, float), optional
-        Cap of the search below and above the start (m); default 2 × base_half_edge
-        for x and y.  For z the default is 10 m down and up to the depth
+        Cap of the search below and above the start (m); default √3 × the base's
+        size (2a for the seed) for x and y.  For z the default is 10 m down and up to the depth
         max(1e-3, depth_range[0]) (z points down: "lower" is up, toward the base),
         and any cap is clipped to those depths and to ``depth_range``.  For pure z
         motion with F_x = F_y = 0 the paper (Eq. 33) finds every depth safe when

@@ -30,7 +30,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from certify.bounds import axis_band, hexagon_reach, tight_bounds
+from certify.bounds import axis_band, static_reach, tight_bounds
 from certify.errors import ProblemError
 from certify.problem import (
     Controller,
@@ -338,7 +338,7 @@ def make_problem(*, a=0.4728, b=0.1485, m=11.68, lam=(0.1, 0.1), eta=(0.1, 0.1),
 def t_bar(problem: Problem) -> float:
     lam = np.array(problem.controller.surface_slope[:2])
     eta = np.array(problem.controller.reaching_rate[:2])
-    return max(float(np.max(lam * hexagon_reach(problem, q) / eta)) for q in QUADS)
+    return max(float(np.max(lam * static_reach(problem, q) / eta)) for q in QUADS)
 
 
 def largest_sample_time(problem: Problem, method: str) -> Problem:
@@ -538,7 +538,7 @@ def _trajectories(problem: Problem, pts: np.ndarray, n_random: int = 6, K: int =
 
 def _claims(problem: Problem, quadrant):
     """Per axis (D̄, λ, η, f, k, Band) of the quadrant, and T̄, as certify.bounds derives them."""
-    reach = hexagon_reach(problem, quadrant)
+    reach = static_reach(problem, quadrant)
     lam = np.array(problem.controller.surface_slope[:2])
     first = [axis_band(problem, j, float(reach[j])) for j in range(2)]
     tb = float(np.max(lam * reach / np.array([b.rate for b in first])))
@@ -719,7 +719,7 @@ def test_boundary_layer_band_claims_hold_for_short_moves(claim: str) -> None:
                                        Switching("sampled", sample_time=0.02)])
 @pytest.mark.parametrize("method", ["paper", "tight", "phase"])
 def test_every_method_contains_rest_at_the_set_point(method: str, switching: Switching) -> None:
-    """hexagon_reach's "excludes nothing certifiable": every method's states include the
+    """static_reach's "excludes nothing certifiable": every method's states include the
     rest at the set-point (e = 0, z = z_c, G = g), so certified set-points lie in the
     hexagon n_i·p + a ≥ 0, inside the reach box."""
     from certify.bounds import get_method
@@ -733,7 +733,7 @@ def test_every_method_contains_rest_at_the_set_point(method: str, switching: Swi
     start = np.array(pr.motion.start[:2])
     for q in QUADS:
         bounds = get_method(method)(pr, q)
-        reach = hexagon_reach(pr, q)
+        reach = static_reach(pr, q)
         p = start + rng.uniform(0, 1, size=(50, 2)) * reach * np.array(q)
         rest = np.column_stack([p, np.full(len(p), pr.motion.depth), np.zeros((len(p), 2)),
                                 np.full(len(p), pr.robot.gravity)])

@@ -44,6 +44,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from factories import documented_ranges
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -75,15 +76,6 @@ SETTINGS = dict(derandomize=True, deadline=None, database=None, print_blob=False
 
 
 # --------------------------------------------------------------------------- documented ranges
-
-
-def documented_ranges() -> dict[str, tuple[str, str]]:
-    """docs/numerics.md's table: field -> (smallest, largest), as the page writes them."""
-    text = (ROOT / "docs" / "numerics.md").read_text(encoding="utf-8")
-    out = {}
-    for field, lo, hi in re.findall(r"(?m)^\| `([a-z_.]+)` \| ([^|]+) \| ([^|]+) \|$", text):
-        out[field] = (lo.strip(), hi.strip().split()[0])
-    return out
 
 
 RANGES = documented_ranges()
@@ -669,13 +661,6 @@ def numeric_paths(doc: dict[str, Any]) -> list[Path_]:
     return [p for p in nodes(doc) if is_number(get(doc, p))]
 
 
-def known_bug_no_range(field: str, value: float) -> bool:
-    """A non-positive value outside a field's range: refused with "> 0" / ">= 0" but
-    without the range (see test_values_outside_the_range_name_it)."""
-    span = range_of(field)
-    return span is not None and value <= 0 and value < span[0]
-
-
 def less_extreme(value: float, shipped: float) -> float | None:
     """``value`` made tenfold less extreme: of value/10 and value*10 the one closer to
     the shipped value, when it is closer."""
@@ -716,11 +701,8 @@ def _numeric_case(capsys, dirs, seed, path, text, command, method, as_json=True)
     if not math.isfinite(value) and not deepest:
         assert_refused((code, out, err), re.escape(name), "finite")
     elif span is not None and math.isfinite(value) and not span[0] <= value <= span[1]:
-        if known_bug_no_range(field, value):
-            assert_refused((code, out, err), re.escape(name))
-        else:
-            assert_refused((code, out, err), re.escape(name), "supported range",
-                           range_pattern(field))
+        assert_refused((code, out, err), re.escape(name), "supported range",
+                       range_pattern(field))
     # No false certification: certified here implies certified tenfold closer to the
     # shipped value.
     if command in ("check", "contains") and code == 0:
@@ -744,9 +726,9 @@ def test_extreme_numbers(capsys, dirs, command, examples):
     inner()
 
 
-# A value <= 0, or an infinite one, outside a field's supported range is refused, but the
-# message says "> 0", ">= 0" or "a finite number" instead of the range docs/numerics.md
-# promises ("one `error:` line naming the file, the field, the range and the value").
+# A value <= 0, or an infinite one, outside a field's supported range is refused with
+# the range docs/numerics.md promises ("one `error:` line naming the file, the field, the
+# range and the value").
 NO_RANGE = [("x-F3", ("robot", "mass"), "0"), ("x-F3", ("robot", "mass"), "-1"),
             ("xy-F3", ("robot", "gravity"), "-0.0"),
             ("xy-F3", ("controller", "lambda"), "-1"),
@@ -757,9 +739,6 @@ NO_RANGE = [("x-F3", ("robot", "mass"), "0"), ("x-F3", ("robot", "mass"), "-1"),
             ("xy-F3", ("disturbance", "force", 1), "-inf")]
 
 
-@pytest.mark.xfail(strict=True, reason="issue #9: a value <= 0 or infinite, outside the "
-                   "supported range, is refused as '> 0' / '>= 0' / 'a finite number' without "
-                   "the range docs/numerics.md promises in the message")
 @pytest.mark.parametrize(("seed", "path", "text"), NO_RANGE,
                          ids=[f"{field_name(p)}={t}" for _, p, t in NO_RANGE])
 def test_values_outside_the_range_name_it(capsys, dirs, seed, path, text):
@@ -892,23 +871,26 @@ def box_seeds() -> list[str]:
 
 def region_margin(capsys, doc: dict[str, Any], dirs: Dirs) -> float | None:
     """How far the requirement region clears the certified boundary, as ``contains``
-    reports it (-violation; check's region margin is the same number)."""
-    out = run_command(capsys, "contains", doc, dirs)[1]
-    violation = strict_json(out)["violation"]
-    return None if violation is None else -violation
+    reports it (its clearance when certified, else -violation), checked to be the
+    region margin ``check`` reports."""
+    answer = strict_json(run_command(capsys, "contains", doc, dirs)[1])
+    violation = answer["violation"]
+    margin = answer["clearance"] if answer["certified"] else (
+        None if violation is None else -violation)
+    folder = dirs.new()
+    report = folder / "check.json"
+    run(capsys, "check", str(write(folder, doc)), "--json", str(report))
+    checked = strict_json(report.read_text(encoding="utf-8"))
+    rows = [r for c in checked["problems"] for r in c["requirements"]
+            if r["name"] == "region"]
+    assert [r["margin"] for r in rows] == [margin]
+    return margin
 
 
-MARGIN_BUG = {"z-F0", "z-F3"}
-
-
-@pytest.mark.parametrize("seed", [pytest.param(
-    s, marks=pytest.mark.xfail(strict=True, reason="the region margin of a z motion is the "
-                               "slack of its own orthant's rows (981 m for z-F0), not the "
-                               "distance to the certified boundary (0.999 m: depth 0.001)"))
-    if s in MARGIN_BUG else s for s in box_seeds()])
+@pytest.mark.parametrize("seed", box_seeds())
 def test_the_region_margin_is_a_distance_to_the_boundary(capsys, dirs, seed):
-    """The region margin M (contains: "it clears the boundary by -violation"; check:
-    "the distance by which the region clears the certified boundary"): the box grown
+    """The region margin M (contains: its clearance; check: "the distance by which
+    the region clears the certified boundary"): the box grown
     by M / sqrt(d) on every side (points within M of the region) is still certified."""
     doc = SEEDS[seed]
     margin = region_margin(capsys, doc, dirs)

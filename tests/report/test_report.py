@@ -679,7 +679,7 @@ def test_empty_line_region_still_gives_a_report(write_toml: Any, tmp_path: Path,
     text = (ROOT / HORIZONTAL[1]).read_text().replace("force = [3.0, 0.0, 0.0]",
                                                       "force = [300.0, 0.0, 0.0]")
     path = write_toml(text, "empty.toml")
-    assert run(["report", str(path), "-o", str(tmp_path)], capsys)[0] == 0
+    assert run(["report", str(path), "-o", str(tmp_path)], capsys)[0] == 1  # fails, as check
     doc = json.loads((tmp_path / "empty" / "certificate.json").read_text())
     assert certified_set(load_problem(path)).intervals == []
     assert doc["region"]["status"] == "empty" and doc["region"]["intervals"] == []
@@ -1123,7 +1123,7 @@ def test_failing_requirement_is_reported_as_fail(write_toml: Any, tmp_path: Path
     text = (ROOT / XY_F3).read_text().replace("min_tension = 0.0", "min_tension = 100.0")
     path = write_toml(text, "strict.toml")
     code, _, _ = run(["report", str(path), "-o", str(tmp_path)], capsys)
-    assert code == 0                                  # a report is not a check
+    assert code == 1                                  # the verdict, as check gives it
     doc = json.loads((tmp_path / "strict" / "certificate.json").read_text())
     assert doc["result"] == "fail"
     p = load_problem(path)
@@ -1142,7 +1142,7 @@ def test_empty_region_still_gives_a_report(write_toml: Any, tmp_path: Path, quic
     text = (ROOT / XY_F3).read_text().replace("force = [3.0, 3.0, 0.0]",
                                                    "force = [60.0, 60.0, 0.0]")
     path = write_toml(text, "empty.toml")
-    assert run(["report", str(path), "-o", str(tmp_path)], capsys)[0] == 0
+    assert run(["report", str(path), "-o", str(tmp_path)], capsys)[0] == 1  # fails, as check
     doc = json.loads((tmp_path / "empty" / "certificate.json").read_text())
     assert certified_region(load_problem(path)).area == 0.0
     assert doc["region"]["status"] == "empty" and doc["region"]["area"] == 0.0
