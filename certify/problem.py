@@ -304,11 +304,26 @@ class Problem:
         return replace(self, disturbance=Disturbance(bound))  # type: ignore[arg-type]
 
 
-def read_depth_range(where: str, mo: dict[str, Any], kind: str,
-                     z0: float) -> tuple[float, float]:
-    """``[motion] depth_range = [zmin, zmax]``: only for motions with z."""
+def shallowest_depth(robot: Robot) -> float:
+    """The smallest depth (m) of the platform frame's origin a problem may start at or
+    ask about: MIN_DEPTH below the base for the origin, and for the platform's
+    points (d = z + h − z_A ≥ MIN_DEPTH), so that every cable pulls upward."""
+    return max(MIN_DEPTH, MIN_DEPTH - tension_model(robot).depth_offset)
+
+
+def _plane_note(shallowest: float) -> str:
+    if shallowest == MIN_DEPTH:
+        return ""
+    return (f"; the platform's points lie {shallowest - MIN_DEPTH:g} m above its origin "
+            "and must hang below the base's")
+
+
+def read_depth_range(where: str, mo: dict[str, Any], kind: str, z0: float,
+                     shallowest: float = MIN_DEPTH) -> tuple[float, float]:
+    """``[motion] depth_range = [zmin, zmax]``: only for motions with z; zmin at
+    least ``shallowest`` (:func:`shallowest_depth`)."""
     if "depth_range" not in mo:
-        return (MIN_DEPTH, float("inf"))
+        return (shallowest, float("inf"))
     if 2 not in MOTIONS[kind]:
         raise fail(where, "motion.depth_range", "absent for a motion without z",
                    mo["depth_range"])
@@ -316,6 +331,9 @@ def read_depth_range(where: str, mo: dict[str, Any], kind: str,
     if not isinstance(value, list) or len(value) != 2:
         raise fail(where, "motion.depth_range", "a [zmin, zmax] pair", value)
     lo = number(where, "motion.depth_range[0]", value[0], positive=True)
+    if lo < shallowest:
+        raise fail(where, "motion.depth_range[0]", f">= {shallowest:g}" + _plane_note(shallowest),
+                   value[0])
     hi = value[1]
     if isinstance(hi, float) and hi == float("inf"):
         hi_value = hi
@@ -431,10 +449,18 @@ def problem_from_dict(data: dict[str, Any], where: str = "<memory>", sha256: str
                required=("kind", "start"))
     kind = text(where, "motion.kind", mo["kind"], choices=tuple(MOTIONS))
     start = vector(where, "motion.start", mo["start"], 3)
-    if not start[2] >= MIN_DEPTH:
-        raise fail(where, "motion.start[2]", f">= {MIN_DEPTH:g} (the start depth z0, below "
-                   "the base; z points down)", start[2])
-    motion = Motion(kind, start, read_depth_range(where, mo, kind, start[2]))  # type: ignore[arg-type]
+    shallowest = shallowest_depth(robot)
+    if not start[2] >= shallowest:
+        raise fail(where, "motion.start[2]", f">= {shallowest:g} (the start depth z0, below "
+                   "the base; z points down)" + _plane_note(shallowest), start[2])
+    at_rest = tension_model(robot).numerators(np.array(start), np.zeros(2), robot.gravity)
+    if np.min(at_rest) < 0:
+        cable = int(np.argmin(at_rest)) + 1
+        raise fail(where, "motion.start", "a pose where the platform can rest with every "
+                   f"cable in tension (inside the static workspace; cable {cable} would have "
+                   "to push)", list(start))
+    motion = Motion(kind, start,  # type: ignore[arg-type]
+                    read_depth_range(where, mo, kind, start[2], shallowest))
 
     ce = table(where, "certify", data.get("certify", {}),
                allowed=("method", "min_tension", "max_tension", "switching", "layer_width",

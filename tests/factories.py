@@ -104,3 +104,16 @@ def range_text(name: str) -> str:
 def out_of_range(name: str, shown: str) -> str:
     """The message refusing ``name = shown`` outside its supported range."""
     return f"{name} must be {range_text(name)}, got {shown}"
+
+
+def slow_after(count: int, cases: list[Any], *, one_argument: bool = False) -> list[Any]:
+    """``cases`` for ``pytest.mark.parametrize`` with all but the first ``count``
+    marked slow: the default run keeps a representative, ``-m slow`` runs the rest.
+    A tuple case holds one value per argument unless ``one_argument``."""
+    import pytest
+
+    def param(case: Any) -> Any:
+        values = case if isinstance(case, tuple) and not one_argument else (case,)
+        return pytest.param(*values, marks=pytest.mark.slow)
+
+    return [*cases[:count], *(param(c) for c in cases[count:])]

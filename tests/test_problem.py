@@ -72,7 +72,8 @@ def test_problems_are_shipped():
     assert {"acc2004-table1-xy-F0.toml", "acc2004-table1-xy-F3.toml"} <= names
 
 
-@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", [p for p in SHIPPED if p.name.startswith("acc2004-")],
+                         ids=lambda p: p.name)
 def test_shipped_problem_has_table1_values(path):
     problem = load_problem(path)
     assert isinstance(problem, Problem)

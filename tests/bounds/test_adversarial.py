@@ -29,6 +29,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from factories import slow_after
 
 from certify.bounds import axis_band, static_reach, tight_bounds
 from certify.errors import ProblemError
@@ -465,7 +466,7 @@ def test_integrator_agrees_with_solve_ivp_and_statics(kind: str, value: float | 
 
 
 @pytest.mark.parametrize("method", ["paper", "tight", "phase"])
-@pytest.mark.parametrize("force", [0, 3])
+@pytest.mark.parametrize("force", slow_after(1, [3, 0]))
 def test_table1_boundary_survives_optimised_disturbances(force: int, method: str) -> None:
     assert_no_certified_failure(table1(force), method)
 
@@ -487,7 +488,7 @@ IDEAL_CASES = {
 
 
 @pytest.mark.parametrize("method", ["paper", "tight", "phase"])
-@pytest.mark.parametrize("case", list(IDEAL_CASES))
+@pytest.mark.parametrize("case", slow_after(2, list(IDEAL_CASES)))
 def test_ideal_problems_survive_optimised_disturbances(case: str, method: str) -> None:
     pr = make_problem(**IDEAL_CASES[case])
     if case == "lambda-T-near-1":
@@ -496,6 +497,7 @@ def test_ideal_problems_survive_optimised_disturbances(case: str, method: str) -
         assert_no_certified_failure(pr, method)
 
 
+@pytest.mark.slow
 def test_sampled_switching_at_the_largest_certifying_period_survives() -> None:
     """Sampled switching with T as large as still certifies something (a fraction of the
     largest T certify accepts); the disturbance may change between samples."""
@@ -505,6 +507,7 @@ def test_sampled_switching_at_the_largest_certifying_period_survives() -> None:
         assert_no_certified_failure(pr, method, K=16, rep=4, n_times=4, gens=5)
 
 
+@pytest.mark.slow
 def test_sampled_switching_unequal_slopes_and_limits_survive() -> None:
     pr = make_problem(lam=(0.8, 1.6), eta=(0.3, 0.3), F=(4.0, 4.0, 3.0), start=(-0.05, 0.04, 0.9),
                       limits=(2.0, 80.0))

@@ -22,6 +22,7 @@ from factories import (
     MASS,
     PLATFORM_HALF_EDGE,
     START_DEPTH,
+    slow_after,
     table1_problem,
 )
 from hypothesis import given, settings
@@ -163,7 +164,8 @@ def brute_force_certified(p: Problem, set_point: np.ndarray) -> bool:
     return True
 
 
-@pytest.mark.parametrize("start", [(0.0, 0.0, 1.0), (0.05, -0.03, 1.2), (-0.08, 0.04, 0.8)])
+@pytest.mark.parametrize("start", slow_after(1, [(0.05, -0.03, 1.2), (0.0, 0.0, 1.0),
+                                                 (-0.08, 0.04, 0.8)], one_argument=True))
 def test_every_quadrant_matches_brute_force_substitution(start: tuple[float, float, float]) -> None:
     problem = make_problem(start=start)
     region = certified_region(problem, "paper")

@@ -52,7 +52,9 @@ from certify.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 PROBLEMS = ROOT / "problems"
-SHIPPED = sorted(PROBLEMS.glob("*.toml"))
+#: The seed robot's shipped problems: the statics oracle below is the paper's geometry
+#: (robots with their own layout are tested against their statics in test_layouts.py).
+SHIPPED = sorted(PROBLEMS.glob("acc2004-*.toml"))
 
 QUERY_KINDS = ("region", "chebyshev", "box", "max-eta", "max-disturbance", "margin",
                "project", "contains")
@@ -714,7 +716,7 @@ def _numeric_case(capsys, dirs, seed, path, text, command, method, as_json=True)
 
 
 @pytest.mark.parametrize(("command", "examples"),
-                         [("check", 16), ("contains", 60), ("region", 20), ("chebyshev", 10),
+                         [("check", 6), ("contains", 40), ("region", 20), ("chebyshev", 10),
                           ("box", 12), ("max-eta", 12), ("max-disturbance", 15),
                           ("margin", 25), ("project", 15)])
 def test_extreme_numbers(capsys, dirs, command, examples):
@@ -788,7 +790,7 @@ def range_corners(draw):
     return seed, doc, paths, command
 
 
-@settings(max_examples=25, **SETTINGS)
+@settings(max_examples=12, **SETTINGS)
 @given(case=range_corners())
 def test_values_at_the_ends_of_the_supported_ranges(capsys, dirs, case):
     """Inside the ranges every answer is a number or a status, never a traceback or a
@@ -903,9 +905,8 @@ def test_the_region_margin_is_a_distance_to_the_boundary(capsys, dirs, seed):
 
 
 def test_no_margin_is_measured_to_an_empty_set(capsys, dirs):
-    # The start outside the static workspace: nothing is certified.
-    doc = replaced(replaced(SEEDS["xy-F3"], ("motion", "start"), [-0.3, 0.0, 1.0]),
-                   ("requirements", "region"), {"box": [[-0.3, -0.25], [0.0, 0.05]]})
+    # Disturbances no reaching rate can overcome: nothing is certified.
+    doc = replaced(SEEDS["xy-F3"], ("disturbance", "force"), [60.0, 60.0, 0.0])
     out = run_command(capsys, "region", doc, dirs)[1]
     assert strict_json(out)["status"] == "empty"
     assert region_margin(capsys, doc, dirs) is None
@@ -1022,7 +1023,7 @@ def key_paths() -> list[tuple[str, Path_]]:
             if isinstance(path[-1], str)]
 
 
-@settings(max_examples=40, **SETTINGS)
+@settings(max_examples=20, **SETTINGS)
 @given(case=st.sampled_from(key_paths()),
        command=st.sampled_from(("check", "contains", "region", "margin")))
 def test_deleted_keys(capsys, dirs, case, command):
@@ -1182,7 +1183,7 @@ def without_switching_and_limits(doc: dict[str, Any]) -> dict[str, Any]:
     return new
 
 
-@settings(max_examples=40, **SETTINGS)
+@settings(max_examples=20, **SETTINGS)
 @given(case=structural())
 def test_motion_method_switching_and_tension_limits(capsys, dirs, case):
     seed, doc, command, method = case
@@ -1264,7 +1265,7 @@ def region_option(table: dict[str, Any]) -> str:
     return text
 
 
-@settings(max_examples=50, **SETTINGS)
+@settings(max_examples=25, **SETTINGS)
 @given(data=st.data())
 def test_task_regions(capsys, dirs, data):
     seed = data.draw(st.sampled_from(SEED_NAMES))

@@ -204,17 +204,34 @@ def test_any_solver_exception_is_inconclusive(capsys, monkeypatch):
 
 
 def test_empty_pieces_give_no_made_up_margin(capsys, tmp_path):
-    """Start on the hexagon's edge: the region's quadrants past it certify nothing,
-    and the check reports no distance to a boundary that does not exist."""
-    path = mutated(tmp_path, "acc2004-table1-xy-F3.toml", "start", "[0.5, 0.0, 1.0]")
+    """Start just inside the hexagon's right corner (0.27297, 0): the quadrants past it
+    certify nothing, and the check reports no distance to a boundary that does not
+    exist for a requirement region there."""
+    path = mutated(tmp_path, "acc2004-table1-xy-F3.toml", "start", "[0.27, 0.0, 1.0]")
+    text = path.read_text().replace("region = { box = [[0.0, 0.05], [0.0, 0.05]] }",
+                                    "region = { box = [[0.27, 0.3], [0.0, 0.05]] }")
+    path.write_text(text)
     problem = load_problem(path)
     task = problem.requirements.region
-    assert task is not None
-    answer = contains(certified_set(problem), task)
+    assert task is not None and task.describe() == "box [0.27, 0.3] x [0, 0.05]"
+    region = certified_set(problem)
+    assert region.piece((1, 1)).is_empty
+    answer = contains(region, task)
     assert not answer.certified and answer.violation is None
     code, out, _ = run(capsys, "check", str(path))
     region_row = next(line for line in out.splitlines() if " region " in line)
     assert code == 1 and " m " not in region_row and "FAIL" in region_row
+
+
+def test_a_start_outside_the_static_workspace_is_refused(capsys, tmp_path):
+    """Start [0.5, 0, 1], beyond the hexagon: the platform cannot rest there (cable 5
+    would push, by the closed form N_5 = a − √3·0.5 < 0), the file is refused."""
+    path = mutated(tmp_path, "acc2004-table1-xy-F3.toml", "start", "[0.5, 0.0, 1.0]")
+    code, out, err = run(capsys, "check", str(path))
+    assert code == 2 and out == ""
+    assert err == (f"error: {path}: motion.start must be a pose where the platform can rest "
+                   "with every cable in tension (inside the static workspace; cable 5 would "
+                   "have to push), got [0.5, 0.0, 1.0]\n")
 
 
 def test_depth_range_of_no_length_has_no_box(capsys, tmp_path):

@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 import shapely
 import shapely.ops
-from factories import BASE_HALF_EDGE, ETA, GRAVITY, MASS, START_DEPTH
+from factories import BASE_HALF_EDGE, ETA, GRAVITY, MASS, START_DEPTH, slow_after
 from paper_equations import printed_rows
 from scipy.optimize import linprog, minimize
 from shapely.geometry import Polygon as ShapelyPolygon
@@ -576,7 +576,7 @@ def test_contains_the_union_shrunk_but_not_grown(key, method):
     assert ans.violation > 1e-9
 
 
-@pytest.mark.parametrize(("key", "method"), CASES, ids=ids)
+@pytest.mark.parametrize(("key", "method"), slow_after(5, CASES), ids=ids)
 def test_contains_random_boxes_and_polygons(key, method):
     """Small boxes and (possibly non-convex) quadrilaterals anywhere, many straddling the
     start, judged by shapely coverage of the oracle union with a 1e-7 margin."""
@@ -863,7 +863,7 @@ def bisect(ok, lo: float = 0.0, hi: float = 1.0) -> float | None:
     return lo
 
 
-@pytest.mark.parametrize(("key", "method"), CASES, ids=ids)
+@pytest.mark.parametrize(("key", "method"), slow_after(4, CASES), ids=ids)
 def test_max_eta_and_disturbance_match_oracle_bisection(key, method):
     pr = problem(key).with_method(method)
     P = params(pr)

@@ -21,6 +21,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from factories import slow_after
 
 ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ROOT / "test-artifacts"
@@ -108,7 +109,8 @@ def test_probe_sees_broken_images_and_console_output(tmp_path: Path) -> None:
 
 
 @pytest.mark.skipif(not REPORTS, reason="no committed reports under reports/")
-@pytest.mark.parametrize("page", REPORTS, ids=[p.parent.name for p in REPORTS])
+@pytest.mark.parametrize("page", slow_after(3, REPORTS, one_argument=True),
+                         ids=[p.parent.name for p in REPORTS])
 def test_report_renders_in_chromium(page: Path, tmp_path: Path) -> None:
     html = page.read_text(encoding="utf-8")
     assert "<script" not in html

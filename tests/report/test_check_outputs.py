@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from factories import out_of_range
 
 from certify.baseline import NOISE, compare_metric, load_baseline, parse_baseline
 from certify.check import DesignCheck, ProblemCheck, RequirementResult
@@ -406,7 +407,7 @@ def test_bad_problem_exits_2_before_outputs(write_toml: Any, tmp_path: Path,
     out = tmp_path / "c.json"
     code, stdout, err = run(["check", F3, bad, "--json", out], capsys)
     assert (code, stdout) == (2, "")
-    assert err == f"error: {bad}: robot.mass must be > 0, got 0\n"
+    assert err == f"error: {bad}: {out_of_range('robot.mass', '0')}\n"
     assert not out.exists()
 
 
@@ -419,7 +420,7 @@ def test_baseline_command_errors(tmp_path: Path, write_toml: Any,
     target = tmp_path / "b.json"
     code, out, err = run(["baseline", F3, bad, "-o", target], capsys)
     assert (code, out) == (2, "")
-    assert err == f"error: {bad}: robot.mass must be > 0, got 0\n"
+    assert err == f"error: {bad}: {out_of_range('robot.mass', '0')}\n"
     assert not target.exists()
     code, out, err = run(["baseline", F3], capsys)
     assert code == 2 and out == ""

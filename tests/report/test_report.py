@@ -8,8 +8,11 @@ form of the paper's conditions, Eq. 33's g − 3F_z/m), by simulation, and from
 the README's printed example; the HTML and Markdown are parsed, never
 string-compared with the code's own output.
 
-Every shipped problem (``problems/*.toml``: x-y, one-axis x, y, z and x-y-z
-motion) is reported once, in two processes at a time, by the ``fresh`` fixture.
+The values are checked in the committed report of every shipped problem
+(``problems/*.toml``: x-y, one-axis x, y, z and x-y-z motion, the seed's robot
+and robots with their own layout); that the committed reports are what the code
+writes today is checked by regenerating one problem of each kind (the ``fresh``
+fixture, two processes at a time), and every one of them under ``-m slow``.
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ from typing import Any
 import numpy as np
 import pytest
 import shapely
+from factories import out_of_range
 from PIL import Image
 
 from certify.check import check_problem
@@ -61,9 +65,9 @@ HORIZONTAL = tuple(p for p in LINE if "-z-" not in p)
 VERTICAL = tuple(p for p in LINE if "-z-" in p)
 VOLUME = ("problems/acc2004-table1-xyz-F0.toml",)
 #: The figures of a report, by the motion's dimension.
-FIGURES_OF = {1: ("region", "disturbance", "validation"),
-              2: ("region", "methods", "disturbance", "validation"),
-              3: ("region", "slices", "methods", "disturbance", "validation")}
+FIGURES_OF = {1: ("region", "robot", "disturbance", "validation"),
+              2: ("region", "robot", "methods", "disturbance", "validation"),
+              3: ("region", "robot", "slices", "methods", "disturbance", "validation")}
 FIGURES = FIGURES_OF[2]
 EPOCH = "1700000000"          # 2023-11-14T22:13:20Z
 EPOCH_DATE = "2023-11-14T22:13:20Z"
@@ -96,15 +100,16 @@ def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, 
     return code, out, err
 
 
-@pytest.fixture(scope="module")
-def fresh(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """Every shipped report regenerated (from the repository root, as documented).
+#: The problems every default run reports afresh (a planar and a one-axis set); the
+#: others only under ``-m slow``.
+FRESH = (XY_F3, "problems/acc2004-table1-z-F3.toml")
 
-    Half of the problems are reported by a second process at the same time (the
-    output is per problem, so the two cannot collide)."""
-    out = tmp_path_factory.mktemp("reports")
-    others = (*VOLUME, *LINE[:3])                 # about half of the work
-    mine = tuple(p for p in SHIPPED if p not in others)
+
+def regenerate(out: Path, problems: tuple[str, ...]) -> Path:
+    """``problems`` reported into ``out`` as documented (from the repository root, a
+    fixed date), half of them by a second process at the same time (the output is
+    per problem, so the two cannot collide)."""
+    others, mine = problems[len(problems) // 2:], problems[:len(problems) // 2]
     env = {**os.environ, "SOURCE_DATE_EPOCH": EPOCH}
     side = subprocess.Popen([sys.executable, "-m", "certify", "report", *others, "-o",
                              str(out), "--quiet"], cwd=ROOT, env=env,
@@ -113,11 +118,26 @@ def fresh(tmp_path_factory: pytest.TempPathFactory) -> Path:
         with pytest.MonkeyPatch.context() as mp:
             mp.chdir(ROOT)
             mp.setenv("SOURCE_DATE_EPOCH", EPOCH)
-            assert main(["report", *mine, "-o", str(out), "--quiet"]) == 0
+            if mine:
+                assert main(["report", *mine, "-o", str(out), "--quiet"]) == 0
     finally:
-        _, err = side.communicate(timeout=600)
+        _, err = side.communicate(timeout=900)
     assert side.returncode == 0, err
     return out
+
+
+@pytest.fixture(scope="module")
+def fresh(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The :data:`FRESH` reports regenerated."""
+    return regenerate(tmp_path_factory.mktemp("reports"), FRESH)
+
+
+@pytest.fixture(scope="module")
+def committed() -> Path:
+    """The committed reports (``reports/``), whose content the tests check against the
+    query API; that they are what the code writes today is checked by
+    :func:`test_committed_reports_are_up_to_date` (every one of them under ``-m slow``)."""
+    return ROOT / "reports"
 
 
 def folder(base: Path, problem: str) -> Path:
@@ -201,16 +221,23 @@ def md_tables(text: str) -> list[list[list[str]]]:
 # --------------------------------------------------------------------------- the files
 
 
-def test_every_file_is_written(fresh: Path) -> None:
-    assert len(SHIPPED) == 9 and len(LINE) == 6
-    for problem in SHIPPED:
+#: The tests that share the regenerated reports run on one worker.
+FRESH_GROUP = pytest.mark.xdist_group("fresh-reports")
+
+
+@FRESH_GROUP
+def test_every_file_is_written(fresh: Path, committed: Path) -> None:
+    assert len(SHIPPED) == 11 and len(LINE) == 6 and set(FRESH) <= set(SHIPPED)
+    for problem in FRESH:
         assert {p.name for p in folder(fresh, problem).iterdir()} == files_of(problem)
+    for problem in SHIPPED:
+        assert {p.name for p in folder(committed, problem).iterdir()} == files_of(problem)
     assert not [p for p in fresh.iterdir() if p.name.startswith(".")]
 
 
 @pytest.mark.parametrize("problem", PLANE)
-def test_certificate_values_match_the_query_api(fresh: Path, problem: str) -> None:
-    doc = json.loads((folder(fresh, problem) / "certificate.json").read_text())
+def test_certificate_values_match_the_query_api(committed: Path, problem: str) -> None:
+    doc = json.loads((folder(committed, problem) / "certificate.json").read_text())
     p = load_problem(ROOT / problem)
     region = certified_region(p)
     task = p.requirements.region
@@ -219,7 +246,7 @@ def test_certificate_values_match_the_query_api(fresh: Path, problem: str) -> No
     assert doc["problem"]["sha256"] == p.sha256
     assert doc["problem"]["file"] == problem
     assert doc["method"] == p.method
-    assert doc["date"] == EPOCH_DATE
+    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", doc["date"])  # fresh: EPOCH_DATE
     assert doc["region"]["area"] == pytest.approx(region.area, rel=1e-12)
     # By hand: the pieces' listed vertices give the area.
     by_hand = sum(shoelace(np.array(piece["vertices"])) for piece in doc["region"]["pieces"])
@@ -246,16 +273,16 @@ def test_certificate_values_match_the_query_api(fresh: Path, problem: str) -> No
             certified_region(p, method).area, rel=1e-12)
 
 
-def test_readme_example_area_and_vertices(fresh: Path) -> None:
+def test_readme_example_area_and_vertices(committed: Path) -> None:
     """The README prints the F3 paper region's vertices; their area is the certificate's."""
-    doc = json.loads((folder(fresh, XY_F3) / "certificate.json").read_text())
+    doc = json.loads((folder(committed, XY_F3) / "certificate.json").read_text())
     first = np.array([[0, 0], [0.133, 0], [0.04774, 0.1477], [0, 0.1477]])
     assert 4 * shoelace(first) == pytest.approx(doc["region"]["area"], rel=2e-3)
     assert doc["region"]["area"] == pytest.approx(0.053376, abs=5e-7)
 
 
-def test_disturbance_levels_match_the_region_api(fresh: Path) -> None:
-    doc = json.loads((folder(fresh, XY_F3) / "certificate.json").read_text())
+def test_disturbance_levels_match_the_region_api(committed: Path) -> None:
+    doc = json.loads((folder(committed, XY_F3) / "certificate.json").read_text())
     p = load_problem(ROOT / XY_F3)
     levels = doc["disturbance_levels"]
     assert [lv["force"][:2] for lv in levels] == [[0, 0], [1.5, 1.5], [3, 3], [4.5, 4.5]]
@@ -269,10 +296,10 @@ def test_disturbance_levels_match_the_region_api(fresh: Path) -> None:
 
 
 @pytest.mark.parametrize("problem", SHIPPED)
-def test_every_report_has_every_section(fresh: Path, problem: str) -> None:
+def test_every_report_has_every_section(committed: Path, problem: str) -> None:
     p = load_problem(ROOT / problem)
     for name in ("index.html", "index.md"):
-        path = folder(fresh, problem) / name
+        path = folder(committed, problem) / name
         headings = (parse_html(path).headings if name.endswith("html") else
                     [line.lstrip("#").strip() for line in path.read_text().splitlines()
                      if line.startswith("#")])
@@ -281,7 +308,7 @@ def test_every_report_has_every_section(fresh: Path, problem: str) -> None:
                         "Query answers", "Requirements", "Bound methods compared",
                         "Disturbance levels", "Validation by simulation"):
             assert section in headings, (name, section)
-    params = dict(r[:2] for r in parse_html(folder(fresh, problem) / "index.html")
+    params = dict(r[:2] for r in parse_html(folder(committed, problem) / "index.html")
                   .table_with("parameter")[1:])
     assert params["motion.kind"] == p.motion.kind
     assert params["requirements.region"] == p.requirements.region.describe()
@@ -289,8 +316,8 @@ def test_every_report_has_every_section(fresh: Path, problem: str) -> None:
 
 
 @pytest.mark.parametrize("problem", PLANE)
-def test_html_tables_hold_the_recomputed_values(fresh: Path, problem: str) -> None:
-    page = parse_html(folder(fresh, problem) / "index.html")
+def test_html_tables_hold_the_recomputed_values(committed: Path, problem: str) -> None:
+    page = parse_html(folder(committed, problem) / "index.html")
     p = load_problem(ROOT / problem)
     assert page.headings[0] == f"Certification report: {p.name}"
     for section in ("Provenance", "Problem parameters", "Certified region", "Query answers",
@@ -300,7 +327,7 @@ def test_html_tables_hold_the_recomputed_values(fresh: Path, problem: str) -> No
     prov = dict(row for row in page.table_with("item")[1:])
     assert prov["SHA-256"] == p.sha256
     assert prov["problem file"] == problem
-    assert prov["date"] == EPOCH_DATE
+    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", prov["date"])
     for name, version in versions():
         assert prov[f"{name} version"] == version
     reqs = page.table_with("requirement")
@@ -321,8 +348,8 @@ def test_html_tables_hold_the_recomputed_values(fresh: Path, problem: str) -> No
 
 
 @pytest.mark.parametrize("problem", PLANE)
-def test_markdown_tables_hold_the_recomputed_values(fresh: Path, problem: str) -> None:
-    text = (folder(fresh, problem) / "index.md").read_text(encoding="utf-8")
+def test_markdown_tables_hold_the_recomputed_values(committed: Path, problem: str) -> None:
+    text = (folder(committed, problem) / "index.md").read_text(encoding="utf-8")
     p = load_problem(ROOT / problem)
     assert text.startswith(f"# Certification report: {p.name}\n")
     tables = md_tables(text)
@@ -341,8 +368,8 @@ def test_markdown_tables_hold_the_recomputed_values(fresh: Path, problem: str) -
 
 
 @pytest.mark.parametrize("problem", SHIPPED)
-def test_images_are_embedded_and_valid(fresh: Path, problem: str) -> None:
-    base = folder(fresh, problem)
+def test_images_are_embedded_and_valid(committed: Path, problem: str) -> None:
+    base = folder(committed, problem)
     page = parse_html(base / "index.html")
     names = figures_of(problem)
     assert len(page.images) == len(names)
@@ -361,11 +388,11 @@ def test_images_are_embedded_and_valid(fresh: Path, problem: str) -> None:
     assert "<script" not in html
 
 
-def test_validation_finds_no_certified_failure(fresh: Path) -> None:
+def test_validation_finds_no_certified_failure(committed: Path) -> None:
     from certify.simulate import simulate
 
     for problem in PLANE:
-        doc = json.loads((folder(fresh, problem) / "certificate.json").read_text())
+        doc = json.loads((folder(committed, problem) / "certificate.json").read_text())
         v = doc["validation"]
         assert v["available"] is True
         assert v["failed_points"] == 0 and v["failed_set_points"] == []
@@ -415,8 +442,8 @@ def printed_single_axis_reach(p: Any) -> float:
 
 
 @pytest.mark.parametrize("problem", HORIZONTAL)
-def test_intervals_are_the_printed_single_axis_form(fresh: Path, problem: str) -> None:
-    doc = certificate_of(fresh, problem)
+def test_intervals_are_the_printed_single_axis_form(committed: Path, problem: str) -> None:
+    doc = certificate_of(committed, problem)
     p = load_problem(ROOT / problem)
     assert p.motion.start == (0.0, 0.0, 1.0) and p.method == "paper"
     reach = printed_single_axis_reach(p)
@@ -431,8 +458,8 @@ def test_intervals_are_the_printed_single_axis_form(fresh: Path, problem: str) -
 
 
 @pytest.mark.parametrize("problem", LINE)
-def test_line_certificate_matches_the_query_api(fresh: Path, problem: str) -> None:
-    doc = certificate_of(fresh, problem)
+def test_line_certificate_matches_the_query_api(committed: Path, problem: str) -> None:
+    doc = certificate_of(committed, problem)
     p = load_problem(ROOT / problem)
     region = certified_set(p)
     assert doc["region"]["intervals"] == as_intervals(region.intervals)
@@ -466,9 +493,9 @@ def test_line_certificate_matches_the_query_api(fresh: Path, problem: str) -> No
 
 
 @pytest.mark.parametrize("problem", VERTICAL)
-def test_vertical_motion_reproduces_eq33(fresh: Path, problem: str) -> None:
+def test_vertical_motion_reproduces_eq33(committed: Path, problem: str) -> None:
     """Eq. 33: downward motion is certified for every depth iff η ≤ g − 3F_z/m."""
-    doc = certificate_of(fresh, problem)
+    doc = certificate_of(committed, problem)
     p = load_problem(ROOT / problem)
     task = p.requirements.region
     assert task.lower[0] >= p.motion.depth                    # a downward requirement
@@ -481,7 +508,7 @@ def test_vertical_motion_reproduces_eq33(fresh: Path, problem: str) -> None:
     assert doc["region"]["length"] is None and doc["metrics"]["area"]["status"] == "unbounded"
     assert all(m["length"] is None for m in doc["methods"])
     assert doc["axis_window"]["unbounded_above"] is True
-    page = parse_html(folder(fresh, problem) / "index.html")
+    page = parse_html(folder(committed, problem) / "index.html")
     text = " ".join("".join(page.text).split())
     assert f"g − 3F_z/m = {bound:.6g} m/s²" in text and "the condition holds" in text
     segments = page.table_with("direction of motion")
@@ -493,8 +520,8 @@ def test_vertical_motion_reproduces_eq33(fresh: Path, problem: str) -> None:
     assert all(row[levels[0].index("length (m)")] == "unbounded" for row in levels[1:])
     # No number is ever printed for an unbounded length, and no "inf".
     for name in ("index.md", "index.html"):
-        assert not re.search(r"\binf\b", (folder(fresh, problem) / name).read_text())
-    md = (folder(fresh, problem) / "index.md").read_text()
+        assert not re.search(r"\binf\b", (folder(committed, problem) / name).read_text())
+    md = (folder(committed, problem) / "index.md").read_text()
     for table in md_tables(md):
         if "length (m)" in table[0]:
             col = table[0].index("length (m)")
@@ -504,10 +531,10 @@ def test_vertical_motion_reproduces_eq33(fresh: Path, problem: str) -> None:
 
 
 @pytest.mark.parametrize("problem", LINE)
-def test_line_validation_holds_against_simulation(fresh: Path, problem: str) -> None:
+def test_line_validation_holds_against_simulation(committed: Path, problem: str) -> None:
     from certify.simulate import simulate
 
-    doc = certificate_of(fresh, problem)
+    doc = certificate_of(committed, problem)
     p = load_problem(ROOT / problem)
     v = doc["validation"]
     assert v["available"] is True and v["failed_points"] == 0
@@ -532,7 +559,7 @@ def test_line_validation_holds_against_simulation(fresh: Path, problem: str) -> 
     sim = simulate(p, mids.reshape(-1, 1))
     bounds = np.array([prof["min_tension_N"][k] for k in picks])
     assert np.all(sim.min_tension >= bounds - 1e-9)
-    page = parse_html(folder(fresh, problem) / "index.html")
+    page = parse_html(folder(committed, problem) / "index.html")
     table = next(t for t in page.tables if "below the certified tension bound" in t[0])
     assert all(row[table[0].index("below the certified tension bound")] == "0"
                for row in table[1:])
@@ -553,8 +580,8 @@ def test_line_samples_stay_inside_and_within_the_window() -> None:
 
 
 @pytest.mark.parametrize("problem", VOLUME)
-def test_slice_areas_are_the_areas_of_the_slice_polygons(fresh: Path, problem: str) -> None:
-    doc = certificate_of(fresh, problem)
+def test_slice_areas_are_the_areas_of_the_slice_polygons(committed: Path, problem: str) -> None:
+    doc = certificate_of(committed, problem)
     p = load_problem(ROOT / problem)
     region = certified_set(p)
     slices = doc["region"]["slices"]
@@ -573,7 +600,7 @@ def test_slice_areas_are_the_areas_of_the_slice_polygons(fresh: Path, problem: s
         for s in m["slice_areas"][::4]:
             assert s["area"] == pytest.approx(other.slice(s["depth"]).area, rel=1e-12)
     # The HTML slice table says the same, for every method.
-    page = parse_html(folder(fresh, problem) / "index.html")
+    page = parse_html(folder(committed, problem) / "index.html")
     table = page.table_with("depth z_d (m)")
     header = table[0]
     for row, entry in zip(table[1:], slices, strict=True):
@@ -590,8 +617,8 @@ def test_slice_areas_are_the_areas_of_the_slice_polygons(fresh: Path, problem: s
 
 
 @pytest.mark.parametrize("problem", VOLUME)
-def test_xyz_box_queries_and_undefined_answers(fresh: Path, problem: str) -> None:
-    doc = certificate_of(fresh, problem)
+def test_xyz_box_queries_and_undefined_answers(committed: Path, problem: str) -> None:
+    doc = certificate_of(committed, problem)
     p = load_problem(ROOT / problem)
     region = certified_set(p)
     box = doc["queries"]["box"]
@@ -610,7 +637,7 @@ def test_xyz_box_queries_and_undefined_answers(fresh: Path, problem: str) -> Non
     assert q["margin"]["min_tension"] == pytest.approx(margin(region, task).min_tension)
     assert q["max-disturbance"]["scale"] == pytest.approx(
         max_disturbance(region, task).scale, rel=1e-9)
-    page = parse_html(folder(fresh, problem) / "index.html")
+    page = parse_html(folder(committed, problem) / "index.html")
     answers = {r[0]: r for r in page.table_with("query")[1:]}
     assert answers["chebyshev"][2] == answers["project"][2] == "not defined for x-y-z motion"
     methods = page.table_with("method", having="largest box volume (m³)")
@@ -620,10 +647,10 @@ def test_xyz_box_queries_and_undefined_answers(fresh: Path, problem: str) -> Non
 
 
 @pytest.mark.parametrize("problem", VOLUME)
-def test_xyz_validation_holds_against_simulation(fresh: Path, problem: str) -> None:
+def test_xyz_validation_holds_against_simulation(committed: Path, problem: str) -> None:
     from certify.simulate import simulate
 
-    doc = certificate_of(fresh, problem)
+    doc = certificate_of(committed, problem)
     p = load_problem(ROOT / problem)
     v = doc["validation"]
     assert v["available"] is True and v["failed_points"] == 0
@@ -638,6 +665,7 @@ def test_xyz_validation_holds_against_simulation(fresh: Path, problem: str) -> N
         assert again.min_tension[0] == pytest.approx(entry["lowest_tension_N"], rel=1e-9)
 
 
+@pytest.mark.slow
 def test_prism_requirement_is_reported(write_toml: Any, tmp_path: Path, quick: None,
                                        capsys: pytest.CaptureFixture[str],
                                        monkeypatch: pytest.MonkeyPatch) -> None:
@@ -671,9 +699,10 @@ def test_prism_requirement_is_reported(write_toml: Any, tmp_path: Path, quick: N
     assert params["requirements.region"] == "prism: polygon with 3 vertices x depth [0.8, 1.5]"
     reqs = {r[0]: r for r in page.table_with("requirement")[1:]}
     assert reqs["region"][5] == "PASS" and reqs["region"][6] == params["requirements.region"]
-    assert len(page.images) == 4
+    assert len(page.images) == 5
 
 
+@pytest.mark.slow
 def test_empty_line_region_still_gives_a_report(write_toml: Any, tmp_path: Path, quick: None,
                                                 capsys: pytest.CaptureFixture[str]) -> None:
     text = (ROOT / HORIZONTAL[1]).read_text().replace("force = [3.0, 0.0, 0.0]",
@@ -686,7 +715,7 @@ def test_empty_line_region_still_gives_a_report(write_toml: Any, tmp_path: Path,
     assert doc["result"] == "fail"
     page = parse_html(tmp_path / "empty" / "index.html")
     assert "certifies no set-point" in "".join(page.text)
-    assert len(page.images) == 2
+    assert len(page.images) == 3
 
 
 # --------------------------------------------------------------------------- determinism
@@ -698,6 +727,7 @@ def differing_lines(a: bytes, b: bytes) -> list[tuple[str, str]]:
     return [(x, y) for x, y in zip(la, lb, strict=True) if x != y]
 
 
+@FRESH_GROUP
 def test_identical_inputs_differ_only_in_the_date_line(fresh: Path, tmp_path: Path,
                                                        monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(ROOT)
@@ -720,12 +750,10 @@ def _recorded_versions(base: Path) -> dict[str, str]:
     return doc["versions"]
 
 
-def test_committed_reports_are_up_to_date(fresh: Path) -> None:
-    """Regenerating the committed reports changes nothing but the date line.
-
-    Regenerate with ``certify report problems/*.toml -o reports`` from the
-    repository root.
-    """
+def assert_up_to_date(fresh: Path, problems: tuple[str, ...]) -> None:
+    """Regenerating the committed reports of ``problems`` changes nothing but the
+    date line.  Regenerate with ``certify report problems/*.toml -o reports`` from
+    the repository root."""
     committed = ROOT / "reports"
     for problem in SHIPPED:
         assert (folder(committed, problem) / "certificate.json").exists(), \
@@ -733,10 +761,21 @@ def test_committed_reports_are_up_to_date(fresh: Path) -> None:
             "-o reports"
     stale = {p.name for p in committed.iterdir()} - {Path(p).stem for p in SHIPPED}
     assert not stale, f"reports/ holds reports of no shipped problem: {sorted(stale)}"
+    for problem in problems:
+        old = json.loads((folder(committed, problem) / "certificate.json").read_text())
+        new = json.loads((folder(fresh, problem) / "certificate.json").read_text())
+        assert old["problem"]["sha256"] == new["problem"]["sha256"], \
+            f"reports/{Path(problem).stem} is of an older problem file: regenerate it"
+        # Whatever the dependency versions, the numbers hold.
+        for key, metric in new["metrics"].items():
+            assert old["metrics"][key]["status"] == metric["status"]
+            if metric["value"] is not None:
+                assert old["metrics"][key]["value"] == pytest.approx(metric["value"], rel=1e-6)
+        assert old["validation"]["failed_points"] == 0
     if _recorded_versions(folder(committed, XY_F0)) != dict(versions()):
         pytest.skip("the committed reports were generated with other dependency versions; "
-                    "byte comparison needs the same ones (see test_committed_numbers_agree)")
-    for problem in SHIPPED:
+                    "byte comparison needs the same ones (the numbers were compared)")
+    for problem in problems:
         a, b = folder(committed, problem), folder(fresh, problem)
         assert {p.name for p in a.iterdir()} == files_of(problem)
         for name in sorted(files_of(problem)):
@@ -750,17 +789,15 @@ def test_committed_reports_are_up_to_date(fresh: Path) -> None:
                 f"reports/{a.name}/{name} is stale: run certify report problems/*.toml -o reports"
 
 
-def test_committed_numbers_agree(fresh: Path) -> None:
-    """Whatever the dependency versions, the committed certificates' numbers hold."""
-    for problem in SHIPPED:
-        old = json.loads((folder(ROOT / "reports", problem) / "certificate.json").read_text())
-        new = json.loads((folder(fresh, problem) / "certificate.json").read_text())
-        assert old["problem"]["sha256"] == new["problem"]["sha256"]
-        for key, metric in new["metrics"].items():
-            assert old["metrics"][key]["status"] == metric["status"]
-            if metric["value"] is not None:
-                assert old["metrics"][key]["value"] == pytest.approx(metric["value"], rel=1e-6)
-        assert old["validation"]["failed_points"] == 0
+@FRESH_GROUP
+def test_committed_reports_are_up_to_date(fresh: Path) -> None:
+    assert_up_to_date(fresh, FRESH)
+
+
+@pytest.mark.slow
+def test_every_committed_report_is_up_to_date(tmp_path: Path) -> None:
+    rest = tuple(p for p in SHIPPED if p not in FRESH)
+    assert_up_to_date(regenerate(tmp_path, rest), rest)
 
 
 # --------------------------------------------------------------------------- escaping
@@ -792,13 +829,14 @@ def test_problem_text_is_escaped_in_html(write_toml: Any, tmp_path: Path, quick:
     html_path = tmp_path / "out" / "hostile" / "index.html"
     page = parse_html(html_path)
     assert "script" not in page.tags and "b" not in page.tags
-    assert len(page.images) == 3                     # the figures only, no injected <img>
+    assert len(page.images) == 4                     # the figures only, no injected <img>
     assert page.headings[0] == f"Certification report: {HOSTILE_NAME}"
     params = dict((r[0], r[1]) for r in page.table_with("parameter")[1:])
     assert params["name"] == HOSTILE_NAME and params["source"] == HOSTILE_SOURCE
     assert "validation: not available (skipped by the test)" in "".join(page.text)
 
 
+@pytest.mark.slow
 def test_problem_text_is_escaped_in_markdown(write_toml: Any, tmp_path: Path, quick: None,
                                              capsys: pytest.CaptureFixture[str]) -> None:
     path = hostile_problem(write_toml)
@@ -820,6 +858,7 @@ def test_problem_text_is_escaped_in_markdown(write_toml: Any, tmp_path: Path, qu
 # --------------------------------------------------------------------------- atomicity
 
 
+@pytest.mark.slow
 def test_failed_build_leaves_previous_reports_intact(write_toml: Any, tmp_path: Path,
                                                      quick: None,
                                                      monkeypatch: pytest.MonkeyPatch) -> None:
@@ -846,6 +885,7 @@ def test_failed_build_leaves_previous_reports_intact(write_toml: Any, tmp_path: 
     assert (out / "one" / "index.md").read_text() == "previous report\n"
 
 
+@pytest.mark.slow
 def test_interrupted_write_leaves_previous_folder_intact(write_toml: Any, tmp_path: Path,
                                                          quick: None,
                                                          capsys: pytest.CaptureFixture[str],
@@ -874,6 +914,7 @@ def test_interrupted_write_leaves_previous_folder_intact(write_toml: Any, tmp_pa
     assert (out / "one" / "index.md").read_text() == "previous report\n"
 
 
+@pytest.mark.slow
 def test_replaced_folder_holds_only_the_new_files(write_toml: Any, tmp_path: Path,
                                                   quick: None,
                                                   capsys: pytest.CaptureFixture[str]) -> None:
@@ -914,7 +955,7 @@ def test_bad_problem_file_exits_2_and_writes_nothing(write_toml: Any, tmp_path: 
                      "bad.toml")
     code, out, err = run(["report", str(good), str(bad), "-o", str(tmp_path / "out")], capsys)
     assert code == 2 and out == ""
-    assert err == f"error: {bad}: robot.mass must be > 0, got -1\n"
+    assert err == f"error: {bad}: {out_of_range('robot.mass', '-1')}\n"
     assert not (tmp_path / "out").exists()
 
 
@@ -983,6 +1024,7 @@ def test_status_line_only_on_a_terminal_and_not_quiet() -> None:
     assert pipe.getvalue() == "" and quiet.getvalue() == ""
 
 
+@pytest.mark.slow
 def test_report_is_silent_on_stderr_when_not_a_terminal(tmp_path: Path, quick: None,
                                                         capsys: pytest.CaptureFixture[str]
                                                         ) -> None:
@@ -1190,6 +1232,7 @@ def test_validation_uses_the_problem_semantics_and_tension_limits(
     assert v.n_failed > 0 and np.all(v.failed[:, 0] > 0.05)
 
 
+@pytest.mark.slow
 def test_inapplicable_method_is_listed_not_fatal(write_toml: Any, tmp_path: Path, quick: None,
                                                  capsys: pytest.CaptureFixture[str]) -> None:
     text = (ROOT / XY_F3).read_text().replace(

@@ -150,6 +150,7 @@ def test_xyz_box_certification_agrees_with_dense_sampling(method: str) -> None:
     assert not region.contains_points(grid).all()
 
 
+@pytest.mark.slow
 def test_largest_xyz_box_is_certified_and_beats_a_grid_search() -> None:
     region = certified_set(load_problem("problems/acc2004-table1-xyz-F0.toml"))
     answer = largest_box(region)

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from factories import slow_after
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
@@ -195,12 +196,12 @@ def _min_of_reference(ref, dt=0.02, zoom=0.05, fine=2e-4):
 # ----------------------------------------------------------------- against solve_ivp
 
 
-@pytest.mark.parametrize("point, policy", [
+@pytest.mark.parametrize("point, policy", slow_after(1, [
     ((0.1, 0.05), "corner(+,+)"),
     ((0.2, -0.1), "corner(-,+)"),
     ((-0.15, 0.1), "corner(+,-)"),
     ((0.05, 0.0), "corner(-,-)"),  # y already at its set-point: slides from the start
-])
+]))
 def test_ideal_matches_solve_ivp_table1(point, policy):
     ref = Reference(F3, point, "ideal", values=_signs(policy) * 3.0)
     # the reference stops at the horizon: so does this run
@@ -218,11 +219,11 @@ def test_ideal_matches_solve_ivp_table1(point, policy):
         np.testing.assert_allclose(tr.velocity[:, j], want[:, 1], atol=1e-10)
 
 
-@pytest.mark.parametrize("point, policy", [
+@pytest.mark.parametrize("point, policy", slow_after(1, [
     ((0.022, 0.218), "corner(+,-)"),
     ((0.115, -0.162), "corner(+,+)"),
     ((-0.082, -0.175), "corner(-,+)"),
-])
+]))
 def test_ideal_interior_minimum_matches_solve_ivp(point, policy):
     """λ_x ≠ λ_y: the minimum is inside the horizon and must be found between grid points."""
     ref = Reference(BENT, point, "ideal", values=_signs(policy) * 3.0)
@@ -235,12 +236,12 @@ def test_ideal_interior_minimum_matches_solve_ivp(point, policy):
     assert res.time[0] == pytest.approx(t, abs=2e-2)
 
 
-@pytest.mark.parametrize("phi, point, policy", [
-    (0.01, (0.1, 0.05), "corner(+,+)"),
+@pytest.mark.parametrize("phi, point, policy", slow_after(1, [
     (0.01, (-0.12, 0.15), "late_flip(+,-;t=0.9)"),
+    (0.01, (0.1, 0.05), "corner(+,+)"),
     (0.002, (0.15, 0.1), "late_flip(-,-;t=0.99)"),
     (0.05, (0.022, 0.218), "late_flip(-,+;t=0.5)"),
-])
+]))
 def test_boundary_layer_matches_solve_ivp(phi, point, policy):
     problem = BENT if point == (0.022, 0.218) else F3
     H = 6.0 / min(problem.controller.surface_slope[:2])
@@ -297,6 +298,7 @@ def test_sampled_matches_solve_ivp(T, point, policy):
         np.testing.assert_allclose(tr.command[:, j], want[:, 2], atol=1e-12)
 
 
+@pytest.mark.slow
 def test_random_policy_matches_solve_ivp_with_the_same_signal():
     """random(i) is the seeded signal default_rng([seed, i]) redrawn every decision interval."""
     point, seed, di = (0.12, -0.08), 7, 0.5
@@ -648,6 +650,7 @@ def test_a_set_point_failing_only_near_rest_is_unsafe():
     assert simulate(F3, [JUST_OUTSIDE], S(F3, termination="horizon")).safe[0]
 
 
+@pytest.mark.slow
 def test_settled_minimum_matches_a_long_solve_ivp_reference():
     """The settled minimum is the minimum over all time: a solve_ivp reference over 300 s
     (by then at rest to 1e-13 m), the static tensions at rest included."""
@@ -807,15 +810,15 @@ def _reference(problem, point, policy, semantics, *, phi=None, T=None, horizon=N
     return Reference3(problem, _full(problem, point), semantics, values=signs * F, **kw)
 
 
-@pytest.mark.parametrize("problem, point, policy, semantics, par", [
+@pytest.mark.parametrize("problem, point, policy, semantics, par", slow_after(3, [
     (Z3, 1.6, "corner(+,-,-)", "ideal", None),
+    (XYZ, (-0.12, 0.1, 0.7), "late_flip(+,+,-;t=0.5)", "boundary_layer", 0.01),
+    (Z3, 1.5, "corner(+,+,-)", "sampled", 0.05),
     (ZF, 0.4, "corner(+,+,+)", "ideal", None),             # upward
     (Z3, 2.0, "late_flip(-,+,-;t=0.5)", "boundary_layer", 0.01),
-    (Z3, 1.5, "corner(+,+,-)", "sampled", 0.05),
     (XYZ, (0.1, -0.08, 1.3), "corner(+,-,-)", "ideal", None),
-    (XYZ, (-0.12, 0.1, 0.7), "late_flip(+,+,-;t=0.5)", "boundary_layer", 0.01),
     (XYZ, (0.15, 0.1, 1.4), "corner(-,+,+)", "sampled", 0.05),
-])
+]))
 def test_z_and_xyz_motion_match_solve_ivp(problem, point, policy, semantics, par):
     """The vertical axis moves (and is disturbed): states, commands and the minimum
     tension (6x6 statics at the varying depth) against an independent solve_ivp."""
@@ -909,8 +912,8 @@ def test_vertical_disturbance_lowers_the_minimum_tension():
     np.testing.assert_allclose(at.policy_min_tension[0], want, rtol=1e-12)
 
 
-@pytest.mark.parametrize("semantics, kw", [
-    ("ideal", {}), ("boundary_layer", {"layer_width": 0.01}), ("sampled", {"sample_time": 0.02})])
+@pytest.mark.parametrize("semantics, kw", slow_after(2, [
+    ("ideal", {}), ("boundary_layer", {"layer_width": 0.01}), ("sampled", {"sample_time": 0.02})]))
 def test_paper_eq33_pure_z_motion_down(semantics, kw):
     """Eq. 33: pure z motion from (0, 0, 1), F_x = F_y = 0: every N_i = a G, and the
     paper finds every depth safe for η ≤ g − 3F_z/m.  True here.  The exact condition is
@@ -940,7 +943,8 @@ def test_paper_eq33_pure_z_motion_down(semantics, kw):
     assert not simulate(Z3, [12.0]).safe[0]
 
 
-@pytest.mark.parametrize("force", [(3.0, 3.0, 0.0), (3.0, 3.0, 3.0), (3.0, 0.0, 0.0)])
+@pytest.mark.parametrize("force", slow_after(1, [(3.0, 3.0, 3.0), (3.0, 3.0, 0.0),
+                                                 (3.0, 0.0, 0.0)], one_argument=True))
 @pytest.mark.parametrize("semantics, kw", [
     ("ideal", {}), ("boundary_layer", {"layer_width": 0.002}), ("sampled", {"sample_time": 0.1})])
 def test_one_axis_motions_agree_with_xy_motion_on_the_axis(force, semantics, kw):
@@ -966,6 +970,7 @@ def test_one_axis_motions_agree_with_xy_motion_on_the_axis(force, semantics, kw)
         assert one.cable.tolist() == base.cable[rows].tolist()
 
 
+@pytest.mark.slow
 def test_xyz_slice_at_the_start_depth_is_the_xy_boundary():
     xy = F3
     xyz = _problem("xyz", force=(3.0, 3.0, 0.0))
@@ -981,6 +986,7 @@ def test_xyz_slice_at_the_start_depth_is_the_xy_boundary():
     assert "z_d = 1.8" in deep.method and deep.area > 0
 
 
+@pytest.mark.slow
 def test_safe_interval_of_x_motion_is_the_xy_boundary_on_the_axis():
     b = simulated_safe_boundary(F3, n_rays=4, tolerance=1e-3)
     iv = simulated_safe_interval(_problem("x", force=(3.0, 3.0, 0.0)), tolerance=1e-3)
@@ -994,6 +1000,7 @@ def test_safe_interval_of_x_motion_is_the_xy_boundary_on_the_axis():
     assert not iv.interval_violations.any() and "interval" in iv.interval_assumption
 
 
+@pytest.mark.slow
 def test_safe_interval_of_z_motion():
     # pure z, eta well below Eq. 33's bound: no failure on either side up to the caps
     iv = simulated_safe_interval(ZF, tolerance=1e-3)
