@@ -4,11 +4,17 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import pytest
+
+# One BLAS thread per test process: the run spreads over every core with pytest-xdist,
+# and the matrices are small (set before numpy is first imported by a test module).
+for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
 
 
 def toml_value(value: Any) -> str:

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import functools
 import itertools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -10,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from certify.polytope import Polytope
-from certify.problem import Problem
+from certify.problem import Problem, Robot
 from certify.robot import tension_model
 
 Orthant = tuple[int, ...]
@@ -259,7 +260,13 @@ def static_workspace_corners(problem: Problem) -> np.ndarray:
     """The corners (k, 2) of the static workspace {v : ν_i·v + a_i ≥ 0}: the
     horizontal positions where the platform can rest with every cable in tension
     (the seed's hexagon {v : n_i·v + a ≥ 0}).  Empty (0, 2) when there is none."""
-    workspace = Polytope.from_rows(*tension_model(problem.robot).rest_rows())
+    return _workspace_corners(problem.robot).copy()
+
+
+@functools.lru_cache(maxsize=512)
+def _workspace_corners(robot: Robot) -> np.ndarray:
+    # Every orthant of every bound asks for it: one vertex enumeration per robot.
+    workspace = Polytope.from_rows(*tension_model(robot).rest_rows())
     if workspace.is_empty:
         return np.zeros((0, 2))
     return workspace.vertices
@@ -270,7 +277,7 @@ def static_axis_reach(problem: Problem, axis: int, sigma: int) -> float:
     lie and stay in the static workspace (:func:`static_workspace_corners`),
     outside which no method certifies (every method's states include the rest at
     the set-point, where N_i ≥ 0 forces ν_i·p + a_i ≥ 0)."""
-    corners = static_workspace_corners(problem)
+    corners = _workspace_corners(problem.robot)
     if len(corners) == 0:
         return 0.0
     return float(max(np.max(sigma * (corners[:, axis] - problem.motion.start[axis])), 0.0))

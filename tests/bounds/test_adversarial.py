@@ -488,7 +488,7 @@ IDEAL_CASES = {
 
 
 @pytest.mark.parametrize("method", ["paper", "tight", "phase"])
-@pytest.mark.parametrize("case", slow_after(2, list(IDEAL_CASES)))
+@pytest.mark.parametrize("case", slow_after(1, list(IDEAL_CASES)))
 def test_ideal_problems_survive_optimised_disturbances(case: str, method: str) -> None:
     pr = make_problem(**IDEAL_CASES[case])
     if case == "lambda-T-near-1":

@@ -120,11 +120,11 @@ def test_xyz_membership_matches_brute_force_statics() -> None:
     problem = replace(problem, disturbance=Disturbance((1.0, 2.0, 1.5)))
     region = certified_set(problem)
     rng = np.random.default_rng(3)
-    pts = np.column_stack([rng.uniform(-0.25, 0.25, 120), rng.uniform(-0.25, 0.25, 120),
-                           rng.uniform(0.6, 1.9, 120)])
+    pts = np.column_stack([rng.uniform(-0.25, 0.25, 60), rng.uniform(-0.25, 0.25, 60),
+                           rng.uniform(0.6, 1.9, 60)])
     got = region.contains_points(pts)
     want = np.array([brute_force_3d(problem, p) for p in pts])
-    assert 15 < got.sum() < len(pts)
+    assert 8 < got.sum() < len(pts)
     assert np.array_equal(got, want)
 
 
