@@ -313,6 +313,25 @@ def test_membership_agrees_with_brute_force(seed: int, layout: str, kind: str) -
         assert want.any() and not want.all()
 
 
+@pytest.mark.parametrize("layout", ["6-6", "3-3"])
+def test_xyz_membership_of_a_layout_agrees_with_brute_force(layout: str) -> None:
+    """x-y-z motion of a random layout: the multilinear depth conditions of every
+    octant against the statics solved at every state vertex, random set-points
+    around the start (both methods whose bounds differ most)."""
+    robot = random_robot(7, layout)
+    problem = layout_problem(robot, "xyz", force=(2.0, 3.0, 1.0))
+    start = np.asarray(problem.motion.start, dtype=float)
+    rng = np.random.default_rng(11)
+    pts = start + np.column_stack([rng.uniform(-0.3, 0.3, 50), rng.uniform(-0.3, 0.3, 50),
+                                   rng.uniform(-0.5, 0.8, 50)])
+    for method in ("paper", "phase"):
+        case = problem.with_method(method)
+        got = certified_set(case).contains_points(pts)
+        want = Oracle(case, method).certified(pts)
+        assert np.array_equal(got, want), (method, pts[got != want])
+        assert 0 < got.sum() < len(pts), method
+
+
 # --------------------------------------------------------------------------- simulation
 
 
