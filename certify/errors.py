@@ -36,6 +36,11 @@ class NumericalError(CertifyError, ArithmeticError):
 
 class GeometryError(CertifyError, ValueError):
     """A cable layout the exact conditions do not cover (points off one plane, a
-    centre of mass off the platform's plane, no unique tensions, no static
-    workspace).  The problem reader turns it into a :class:`ProblemError` naming
-    the file and the field."""
+    centre of mass off the platform's plane, no unique tensions).  ``field`` is
+    the problem-file field at fault (``robot.base``, ``robot.platform``,
+    ``robot.center_of_mass`` or ``robot``); the problem reader turns the error into
+    a :class:`ProblemError` naming the file and that field."""
+
+    def __init__(self, message: str, field: str = "robot") -> None:
+        super().__init__(message)
+        self.field = field

@@ -402,10 +402,7 @@ def read_robot(where: str, value: Any) -> Robot:
     try:
         tension_model(robot)
     except GeometryError as exc:
-        field_name = "robot.center_of_mass" if "center_of_mass" in str(exc) else (
-            "robot.base" if "base points" in str(exc) else
-            "robot.platform" if "platform points" in str(exc) else "robot")
-        raise ProblemError(f"{where}: {field_name}: {exc}") from None
+        raise ProblemError(f"{where}: {exc.field}: {exc}") from None
     return robot
 
 

@@ -39,13 +39,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from certify.errors import GeometryError
-from certify.layout import SEED_CABLES, SQRT3, seed_base_triangle, seed_platform_triangle
+from certify.layout import SQRT3
 
 if TYPE_CHECKING:
     from certify.problem import Robot
-
-#: (base point, platform point) of each cable of the seed, zero-based: cable 1 is A1–B3.
-CABLES = SEED_CABLES
 
 #: n_i of the seed's tension numerators (reference page); its static workspace is the
 #: hexagon {v : n_i·v ≥ −a}.
@@ -59,16 +56,6 @@ PLANE_TOL = 1e-12
 FIT_TOL = 1e-9
 #: Largest condition number of the statics at the fitting poses.
 CONDITION_LIMIT = 1e10
-
-
-def base_points(a: float) -> np.ndarray:
-    """A1, A2, A3 of the seed as rows (m)."""
-    return np.array(seed_base_triangle(a))
-
-
-def platform_points(b: float) -> np.ndarray:
-    """B1, B2, B3 of the seed as rows, in the body frame (m)."""
-    return np.array(seed_platform_triangle(b))
 
 
 def cable_points(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
@@ -210,22 +197,24 @@ def tension_model(robot: Robot) -> TensionModel:
     if robot.base is None and not any(robot.center_of_mass):
         return seed_model(float(robot.base_half_edge))  # type: ignore[arg-type]
     A, B = cable_points(robot)
-    size = float(np.max(np.linalg.norm(A[:, :2] - A[:, :2].mean(axis=0), axis=1)))
+    size = robot.size
     if not size > 0:
-        raise GeometryError("the base points coincide in plan: no cable can pull sideways")
+        raise GeometryError("the base points coincide in plan: no cable can pull sideways",
+                            "robot.base")
     if np.ptp(A[:, 2]) > PLANE_TOL * size:
         raise GeometryError("the base points are not at one height (the tension "
-                            "conditions are linear in the set-point only when they are)")
+                            "conditions are linear in the set-point only when they are)",
+                            "robot.base")
     if np.ptp(B[:, 2]) > PLANE_TOL * size:
         raise GeometryError("the platform points are not at one height in the platform "
                             "frame (the tension conditions are linear in the set-point "
-                            "only when they are)")
+                            "only when they are)", "robot.platform")
     h, z_A = float(B[0, 2]), float(A[0, 2])
     if abs(robot.center_of_mass[2] - h) > PLANE_TOL * size:
         raise GeometryError(f"center_of_mass[2] must be {h:g}, the height of the platform "
                             "points: a centre of mass off their plane makes the moment of "
                             "a sideways force depend on the position, and the conditions "
-                            "non-linear")
+                            "non-linear", "robot.center_of_mass")
     depth_offset = h - z_A
     centre = A[:, :2].mean(axis=0)
     d0 = size

@@ -75,8 +75,10 @@ class ContainsAnswer(Answer):
             points = self.task.sample_points()
             if not np.all(self.region.contains_points(points, CHECK_TOL)):
                 return False
-            if self.clearance is None or not np.isfinite(self.clearance):
-                return self.clearance is not None
+            if self.clearance is None:
+                return False
+            if not np.isfinite(self.clearance):
+                return True                 # an unbounded set around the task
             for axis in range(min(points.shape[1], 2)):
                 for sign in (-1.0, 1.0):
                     moved = points.copy()

@@ -23,6 +23,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from functools import partial
 from typing import Any, ClassVar
 
 from certify.baseline import result_word
@@ -30,6 +31,7 @@ from certify.metrics import METRIC_NAMES, Metric
 from certify.problem import METHODS, Problem, Robot, TensionLimits
 from certify.report.facts import DisturbanceLevel, MethodFacts, ReportFacts
 from certify.report.markup import number, text
+from certify.report.plots import layout
 from certify.report.provenance import Provenance
 from certify.report.settings import solver_settings
 from certify.report.validation import Validation
@@ -293,10 +295,6 @@ class ReportView(ABC):
 
     def all_figures(self) -> list[FigureSpec]:
         """:meth:`figures`, with the robot's layout drawn after the region."""
-        from functools import partial
-
-        from certify.report.plots import layout
-
         specs = self.figures()
         robot = FigureSpec("robot", "region", "The robot seen from above: base points, "
                            "platform points with the platform at the start, the numbered "

@@ -286,13 +286,22 @@ class CertifiedSet(ABC):
         """How far ``task`` clears the set's boundary (m), when it is certified.
 
         The exact distance from ``task`` to the set-points the set does not
-        contain, where a kind computes it (one-axis and x-y sets, slices
-        included); otherwise, as here, the smallest slack of the conditions of
-        the orthants ``task`` meets (for x-y-z motion: the in-plane slack at the
-        task's top and bottom depths).  None when ``task`` is not certified.
+        contain, where the kind computes it (:meth:`distance_outside`: one-axis
+        and x-y sets, slices included); otherwise the smallest slack of the
+        conditions of the orthants ``task`` meets (for x-y-z motion: the
+        in-plane slack at the task's top and bottom depths).  None when ``task``
+        is not certified.
         """
         gap = self.violation(task)
-        return None if gap > CERTIFY_TOL else max(0.0, -gap)
+        if gap > CERTIFY_TOL:
+            return None
+        exact = self.distance_outside(task)
+        return max(0.0, -gap) if exact is None else exact
+
+    def distance_outside(self, task: TaskRegion) -> float | None:
+        """The exact distance (m) from a certified ``task`` to the set-points the set
+        does not contain; None for a kind that does not compute it."""
+        return None
 
     @property
     def kind(self) -> str:

@@ -101,11 +101,9 @@ class IntervalSet(CertifiedSet):
                 merged.append((lo, hi))
         return merged
 
-    def clearance(self, task: TaskRegion) -> float | None:
-        """Exact: min(a − lo, hi − b) for the task [a, b] inside the merged
-        certified interval [lo, hi] (infinite when both ends are)."""
-        if self.violation(task) > CERTIFY_TOL:
-            return None
+    def distance_outside(self, task: TaskRegion) -> float:
+        """min(a − lo, hi − b) for the task [a, b] inside the merged certified
+        interval [lo, hi] (infinite when both ends are)."""
         a, b = float(task.lower[0]), float(task.upper[0])  # type: ignore[union-attr]
         for lo, hi in self.intervals:
             if lo <= a and b <= hi:

@@ -122,21 +122,16 @@ class PlanarSet(CertifiedSet):
                  if p.is_bounded and shoelace(p.vertices) > 0]
         return shapely.union_all(polys) if polys else ShapelyPolygon()
 
-    def clearance(self, task: TaskRegion) -> float | None:
-        """Exact distance (m) from a certified ``task`` to what the set leaves out.
-
-        Outside the set lie, in each quadrant σ, the set-points of Q_σ that break
+    def distance_outside(self, task: TaskRegion) -> float:
+        """Outside the set lie, in each quadrant σ, the set-points of Q_σ that break
         a condition a_r · p ≤ b_r of P_σ (all of Q_σ when P_σ is empty), so
 
         .. math::  d(T, ∁U) = \\min_σ \\min_r d\\big(T,\\; Q_σ ∩ \\{a_r · p ≥ b_r\\}\\big),
 
         a distance between convex polygons, over the edges of P_σ only.  Each is
-        clipped to a square that
-        holds every bounded piece with a margin, which changes no distance that
-        could be the smallest.  None when ``task`` is not certified.
+        clipped to a square that holds every bounded piece with a margin, which
+        changes no distance that could be the smallest.
         """
-        if self.violation(task) > CERTIFY_TOL:
-            return None
         shape = task.to_shapely()  # type: ignore[union-attr]
         x0, y0, x1, y1 = shape.bounds
         for piece in self.nonempty_pieces:
