@@ -7,9 +7,13 @@ rays from the start, adversarial policies of ``certify.simulate``), their
 ratio, and how many probed certified set-points (edges and vertices nudged
 1e-7 m inward) failed in simulation.
 
-Run: ``python bench/bench_switching.py [--rays 32] [--phi 0.01] [--period 0.01]``.
+Run: ``python bench/bench_switching.py [--rays 32] [--phi 0.001 0.01] [--period 0.01]
+[--forces 0 3]``.  The policies are the default set of each semantics (corners, late
+flips, random bang-bang, greedy, and for a boundary layer or sampled switching
+``switch(±)``, which hold s at the layer's edge or chatter in phase with the samples).
 Sampled switching at T = 0.01 s simulates 6000 steps per set-point over the
-policy window, and as many again or more until its drift has died out: minutes.
+policy window, and as many again or more until its drift has died out: minutes;
+T = 0.001 s ten times that.
 """
 
 from __future__ import annotations
@@ -39,12 +43,13 @@ def probes(region) -> np.ndarray:  # type: ignore[no-untyped-def]
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rays", type=int, default=32)
-    parser.add_argument("--phi", type=float, default=0.01)
-    parser.add_argument("--period", type=float, default=0.01)
+    parser.add_argument("--phi", type=float, nargs="+", default=[0.001, 0.01])
+    parser.add_argument("--period", type=float, nargs="*", default=[0.01])
+    parser.add_argument("--forces", type=int, nargs="+", default=[0, 3])
     args = parser.parse_args()
-    semantics = (Switching(), Switching("boundary_layer", layer_width=args.phi),
-                 Switching("sampled", sample_time=args.period))
-    for force in (0, 3):
+    semantics = (Switching(), *(Switching("boundary_layer", layer_width=phi) for phi in args.phi),
+                 *(Switching("sampled", sample_time=T) for T in args.period))
+    for force in args.forces:
         base = load_problem(f"problems/acc2004-table1-xy-F{force}.toml")
         print(f"\nTable I, Fx = Fy = {force} N")
         for sw in semantics:
@@ -54,7 +59,7 @@ def main() -> None:
             safe = simulated_safe_boundary(problem, settings, n_rays=args.rays)
             took = time.perf_counter() - t0
             print(f"  {sw.describe()}: simulated-safe area {safe.area:.5f} m^2 "
-                  f"({args.rays} rays, {took:.0f} s)")
+                  f"({took:.0f} s; {safe.method})")
             for method in ("paper", "tight", "phase"):
                 if method == "paper" and sw.kind != "ideal":
                     continue

@@ -68,9 +68,11 @@ METHOD_REGISTRY: dict[MethodName, BoundMethod] = {
     MethodName.PHASE: BoundMethod(
         MethodName.PHASE,
         "bounds reaching (near the start) and sliding (acceleration tied to the distance "
-        "left, axes progressing together) separately, the worse kept per cable",
+        "left, axes progressing together) separately, the worse kept per cable; per "
+        "orthant never less than tight",
         COMMON_ASSUMPTIONS,
         phase_bounds,
+        alternatives=(tight_bounds,),
     ),
 }
 

@@ -23,7 +23,9 @@ class Band:
     - force per unit mass: σe ∈ [−λ²D − F/m − e_low, k + e_high];
     - once every axis is near its surface (the late window): σe = −λ² r + β with
       β ∈ [beta_low, beta_high], and r = ρ D e^{−λt} + ε with ε ∈ [eps_low, eps_high];
-    - the surface (or the layer) is reached at a rate of at least ``rate``.
+    - the surface (or the layer) is reached at a rate of at least ``rate``;
+    - the late window's β holds from ``settle`` seconds after every horizontal axis
+      has reached its surface (or entered its layer).
 
     Derivations, per semantics (f = F/m, k = f + η):
 
@@ -35,8 +37,15 @@ class Band:
     the start was nearer the surface).  Then ṙ = −λ r − s gives
     −s̄/λ ≤ r ≤ max(D, s̄/λ) ≤ D + s̄/λ (the axis may settle behind its start
     when D < s̄/λ), σẋ = s + λr ≤ λD + 2s̄, and e = −λ² r − (λ + k/φ)s, so
-    σe ∈ [−λ²D − 2λs̄ − f, k + λ(φ + s̄)], β ∈ [−λs̄ − f, λφ + k],
+    σe ∈ [−λ²D − 2λs̄ − f, k + λ(φ + s̄)] and
     ε ∈ [−s̄/λ, s̄/λ + φ²/k] (the transient in the layer decays at rate k/φ).
+    The switching term −(k/φ)s swings from k at the layer's edge to within ±f
+    once that transient has decayed: with t_e the entry time (σs(t_e) ∈ [−φ, 0])
+    and E = e^{−(k/φ)(t − t_e)}, σs(t) = σs(t_e)E + σ∫e^{−(k/φ)(t−τ)}d/m dτ ∈
+    [−s̄ − (φ − s̄)E, s̄].  So ``settle`` = τ = (φ/k) ln(1/E_τ) after the entry
+    (E ≤ E_τ = :data:`LAYER_DECAY`),
+    β = −(λ + k/φ)σs ∈ [−λs̄ − f, λs̄ + f + (λ + k/φ)(φ − s̄)E_τ]: the
+    disturbance's own ±f plus a remainder E_τ of the entry swing, not k.
 
     *sampled* T: over one sample, λ|ẋ(t) − ẋ(t_k)| ≤ ε_T = λT(λV + k + f) with
     V = max(λD̄ + s_T, 2 s_T) ≥ |ẋ|, so σṡ ≥ η − ε_T before the first crossing
@@ -58,6 +67,13 @@ class Band:
     eps_low: float = 0.0
     eps_high: float = 0.0
     rate: float = 0.0
+    settle: float = 0.0
+
+
+#: E_τ: the fraction of the layer-entry swing of the switching term left when the
+#: boundary layer's late window starts (:class:`Band`); smaller costs a longer early
+#: window, (φ/k) ln(1/E_τ) seconds more.
+LAYER_DECAY = 1e-3
 
 
 def axis_band(problem: Problem, axis: int, reach: float, t_bar: float | None = None) -> Band:
@@ -74,11 +90,13 @@ def axis_band(problem: Problem, axis: int, reach: float, t_bar: float | None = N
     if sw.kind == "boundary_layer":
         phi = float(sw.layer_width)  # type: ignore[arg-type]
         s_bar = phi * f / k
+        swing_left = (lam + k / phi) * (phi - s_bar) * LAYER_DECAY
         return Band(overshoot=s_bar / lam, undershoot=s_bar / lam, speed=2 * s_bar,
                     e_low=2 * lam * s_bar,
                     e_high=lam * (phi + s_bar), beta_low=-lam * s_bar - f,
-                    beta_high=lam * phi + k, eps_low=-s_bar / lam,
-                    eps_high=s_bar / lam + phi**2 / k, rate=eta)
+                    beta_high=lam * s_bar + f + swing_left, eps_low=-s_bar / lam,
+                    eps_high=s_bar / lam + phi**2 / k, rate=eta,
+                    settle=(phi / k) * np.log(1.0 / LAYER_DECAY))
     T = float(sw.sample_time)  # type: ignore[arg-type]
     if not np.isfinite(reach):
         raise ProblemError(f"{problem.path}: motion.depth_range must bound the depth from "

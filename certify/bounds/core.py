@@ -111,12 +111,21 @@ class QuadrantBounds:
 
 @dataclass(frozen=True)
 class BoundMethod:
-    """A named way of bounding the closed-loop states, with its assumptions."""
+    """A named way of bounding the closed-loop states, with its assumptions.
+
+    Attributes
+    ----------
+    alternatives : tuple of callables
+        Other bounds, sound under the same assumptions, that the method's own may be
+        looser than on some orthant (under non-ideal switching); a certified set keeps,
+        per orthant, whichever piece certifies more (:mod:`certify.sets.base`).
+    """
 
     name: str
     summary: str
     assumptions: tuple[str, ...]
     bound: Callable[[Problem, Orthant], QuadrantBounds]
+    alternatives: tuple[Callable[[Problem, Orthant], QuadrantBounds], ...] = ()
 
     def __call__(self, problem: Problem, quadrant: Orthant) -> QuadrantBounds:
         return self.bound(problem, quadrant)

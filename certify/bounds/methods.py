@@ -157,10 +157,12 @@ def phase_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
     every such axis is on its surface (or in its layer) by
     T̄ = max_j λ_j D̄_j / rate_j, and throughout σẋ ≤ λ_j D_j (+ the band's speed).
 
-    *Early* (t ≤ T̄): u_j ∈ [−undershoot, (λ_j D_j + speed) T̄] and σ e_j in
-    the interval of :func:`tight_bounds`.
+    *Early* (t ≤ T_late = T̄ + max_j settle_j, the band's settling time after the
+    surface is reached; T_late = T̄ in ideal sliding):
+    u_j ∈ [−undershoot, (λ_j D_j + speed) T_late] and σ e_j in the interval of
+    :func:`tight_bounds`.
 
-    *Late* (t ≥ T̄, every horizontal axis near its surface): σ e_j = −λ_j² r_j + β_j
+    *Late* (t ≥ T_late, every horizontal axis near its surface): σ e_j = −λ_j² r_j + β_j
     and r_j(t) = ρ_j D_j e^{−λ_j t} + ε_j with ρ_j ∈ [1 − λ_j T̄, e^{λ_j T̄}] (the
     reaching phase moved the axis at most λ_j T̄ D_j, at a time ≤ T̄), β and ε
     from the :class:`Band` (ideal sliding: β = −σ d/m, ε = 0).  With two
@@ -183,6 +185,8 @@ def phase_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
     lam = {f.axis: axis_terms(problem, f.axis)[0] for f in horizontal}
     t_bar = max(lam[j] * reach[j] / first[j].rate for j in lam)
     bands = {f.axis: axis_band(problem, f.axis, reach[f.axis], t_bar) for f in horizontal}
+    # The late window's β holds once every axis's switching term has settled.
+    t_late = t_bar + max(b.settle for b in bands.values())
 
     # Components that keep whole-motion intervals: held axes, a moving z axis.
     steady: list[tuple[int, Interval]] = []
@@ -210,12 +214,12 @@ def phase_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
     for frame in horizontal:
         j, band = frame.axis, bands[frame.axis]
         D = frame.distance
-        # Two valid bounds on the progress by T̄: (λD + speed)T̄, or the whole move
-        # D + overshoot; keep the smaller at the farthest allowed set-point.
-        by_time = D.scaled(lam[j] * t_bar).shifted(band.speed * t_bar)
+        # Two valid bounds on the progress by the late window: (λD + speed)t, or the
+        # whole move D + overshoot; keep the smaller at the farthest allowed set-point.
+        by_time = D.scaled(lam[j] * t_late).shifted(band.speed * t_late)
         whole = D.shifted(band.overshoot)
         far = reach[j]
-        u_hi = (by_time if lam[j] * t_bar * far + band.speed * t_bar <= far + band.overshoot
+        u_hi = (by_time if lam[j] * t_late * far + band.speed * t_late <= far + band.overshoot
                 else whole)
         pos = _moving_position(frame, frame.constant(-band.undershoot), u_hi)
         _, frc = _tight_axis(problem, frame, band)

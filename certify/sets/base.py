@@ -21,6 +21,7 @@ conditions are multilinear in the set-point (:mod:`certify.sets.volume`).
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import ClassVar, Self
@@ -130,6 +131,14 @@ class LinearPiece(Piece):
         return float(np.max(np.atleast_2d(vertices) @ A.T - b))
 
 
+def _certifies_more(piece: Piece, than: Piece) -> bool:
+    """``piece`` certifies a larger length or area than ``than`` (beyond rounding)."""
+    a, b = piece.measure, than.measure
+    if a is None or b is None:
+        return False
+    return a > b * (1 + 1e-12) + 1e-15
+
+
 @dataclass(frozen=True, eq=False)
 class CertifiedSet(ABC):
     """The set-points a bound method certifies for a problem.
@@ -165,9 +174,39 @@ class CertifiedSet(ABC):
         """The start, as a set-point of this set's coordinates."""
         return self.problem.motion.start_set_point[:self.dimension]
 
+    @property
+    def compares_pieces(self) -> bool:
+        """Whether a method's alternatives are compared piece by piece (by measure)."""
+        return True
+
+    def bounds_by(self, bound: Callable[[Problem, Orthant], QuadrantBounds],
+                  orthant: Orthant) -> QuadrantBounds:
+        """The states ``bound`` gives for ``orthant`` of this set, computed."""
+        return bound(self.problem, orthant)
+
     def method_bounds(self, orthant: Orthant) -> QuadrantBounds:
-        """The bound method's states for ``orthant``, computed."""
-        return self.method(self.problem, orthant)
+        """The bound method's states for ``orthant``, computed.
+
+        When the method has :attr:`~certify.bounds.BoundMethod.alternatives` and the
+        set's pieces have a measure, the bounds whose piece certifies more (larger
+        length or area; the method's own on a tie) are kept: every candidate is sound
+        under the method's assumptions, so the piece certified is the best sound
+        answer among them.  Under ideal sliding ``phase``'s states lie within
+        ``tight``'s (its early window is ``tight``'s box, its late one has σe within
+        [−λ²D − f, f] and positions between start and set-point), so only non-ideal
+        switching asks for the comparison.
+        """
+        own = self.bounds_by(self.method.bound, orthant)
+        if (not self.method.alternatives or not self.compares_pieces
+                or self.problem.switching.kind == "ideal"):
+            return own
+        best = self.make_piece(orthant, own)
+        for bound in self.method.alternatives:
+            other = self.make_piece(orthant, self.bounds_by(bound, orthant))
+            if _certifies_more(other, best):
+                best = other
+        self._pieces[orthant] = best
+        return best.bounds
 
     def bounds_for(self, orthant: Orthant) -> QuadrantBounds:
         """The bound method's states for ``orthant`` (computed once)."""
@@ -192,7 +231,9 @@ class CertifiedSet(ABC):
         builds only the pieces the task region meets)."""
         orthant = tuple(int(s) for s in orthant)
         if orthant not in self._pieces:
-            self._pieces[orthant] = self.make_piece(orthant, self.bounds_for(orthant))
+            bounds = self.bounds_for(orthant)  # may choose the piece itself
+            if orthant not in self._pieces:
+                self._pieces[orthant] = self.make_piece(orthant, bounds)
         return self._pieces[orthant]
 
     @property

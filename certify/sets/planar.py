@@ -14,6 +14,7 @@ slice is answered from the slice's own conditions.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 from typing import ClassVar
@@ -26,6 +27,7 @@ from shapely.geometry import Polygon as ShapelyPolygon
 from certify.bounds import Orthant, QuadrantBounds
 from certify.conditions import orthant_rows
 from certify.polytope import Polytope, shoelace
+from certify.problem import Problem
 from certify.sets.base import CertifiedSet, LinearPiece
 from certify.shapes import TaskRegion
 from certify.tolerance import CERTIFY_TOL, GEOMETRY_TOL
@@ -94,11 +96,17 @@ class PlanarSet(CertifiedSet):
 
     depth: float | None = None
 
-    def method_bounds(self, orthant: Orthant) -> QuadrantBounds:
+    @property
+    def compares_pieces(self) -> bool:
+        # A slice follows the x-y-z set's own pieces, which have no area to compare.
+        return self.depth is None
+
+    def bounds_by(self, bound: Callable[[Problem, Orthant], QuadrantBounds],
+                  orthant: Orthant) -> QuadrantBounds:
         if self.depth is None:
-            return self.method(self.problem, orthant)
+            return bound(self.problem, orthant)
         sigma_z = 1 if self.depth >= self.problem.motion.start[2] else -1
-        return self.method(self.problem, (*orthant, sigma_z)).at_depth(self.depth)
+        return bound(self.problem, (*orthant, sigma_z)).at_depth(self.depth)
 
     def make_piece(self, orthant: Orthant, bounds: QuadrantBounds) -> PolygonPiece:
         return PolygonPiece(orthant, bounds, self.problem, self.start)

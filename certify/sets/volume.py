@@ -87,6 +87,10 @@ class VolumeSet(CertifiedSet):
     measure_name: ClassVar[str] = "volume"
     measure_unit: ClassVar[str] = "m^3"
 
+    @property
+    def compares_pieces(self) -> bool:
+        return False
+
     def make_piece(self, orthant: Orthant, bounds: QuadrantBounds) -> VolumePiece:
         return VolumePiece(orthant, bounds, self.problem, self.start)
 

@@ -198,7 +198,7 @@ def run(model: ClosedLoopModel, kernel: Kernel, targets: np.ndarray, policies: P
         decision = int(schedule.decision[step])
         signs, changed = policies.signs_at(step, state[0], decision,
                                            greedy_choice if g is not None else None,
-                                           bool(transient))
+                                           bool(transient), kernel.surface(state))
         delta = signs * policies.fm
         ctx = kernel.prepare(state, delta, h)
         if observer is not None:

@@ -104,6 +104,10 @@ class Kernel:
     def initial(self, u: np.ndarray) -> State:
         raise NotImplementedError
 
+    def surface(self, state: State) -> np.ndarray:
+        """The switching function s (n, P, A) of a state."""
+        return state[1]
+
     def prepare(self, state: State, delta: np.ndarray, h: Any) -> dict[str, Any]:
         raise NotImplementedError
 
@@ -364,6 +368,9 @@ class Sampled(Kernel):
 
     def stored(self, state: State) -> State:
         return state[:2]
+
+    def surface(self, state: State) -> np.ndarray:
+        return state[1] + self.lam * state[0]
 
     def restored(self, kept: State) -> State:
         u, v = kept

@@ -37,6 +37,9 @@ POLICY_FORMS: tuple[str, ...] = (
     "from default_rng([seed, i, 2]), the same signal for every set-point",
     "greedy               at every step start, the corner whose exact one-step look-ahead "
     "gives the smallest tension over that step",
+    "switch(±)            at every step start d_j = ±F_j sgn(s_j) on every axis: with the "
+    "switch (+: the surface is regained at the slowest rate η, the widest chattering under "
+    "sampled switching, s held at the layer's edge) or against it (-)",
 )
 
 #: The four corners of the x-y names, in their historical order.
@@ -47,6 +50,7 @@ _SIGNS = r"([+-](?:,[+-])*)"
 _CORNER_RE = re.compile(rf"^corner\({_SIGNS}\)$")
 _FLIP_RE = re.compile(rf"^late_flip\({_SIGNS};([tr])=([0-9.eE+-]+)\)$")
 _RANDOM_RE = re.compile(r"^random\((\d+)\)$")
+_SWITCH_RE = re.compile(r"^switch\(([+-])\)$")
 
 
 @dataclass(frozen=True)
@@ -56,7 +60,8 @@ class ParsedPolicy:
     Attributes
     ----------
     kind : str
-        ``"corner"``, ``"flip_time"``, ``"flip_distance"``, ``"random"`` or ``"greedy"``.
+        ``"corner"``, ``"flip_time"``, ``"flip_distance"``, ``"random"``, ``"greedy"`` or
+        ``"switch"``.
     signs : tuple of float
         The signs written in the name (two or three; (x, y, z) once checked against a
         motion kind by :func:`parse_policies`); empty for random and greedy.
@@ -110,7 +115,8 @@ def default_policies(n_random: int = 2, flip_times: Sequence[float] = (0.5, 0.9,
     Returns
     -------
     tuple of str
-        The corners, the late flips, the random realizations and ``"greedy"``.
+        The corners, the late flips, the random realizations, ``"switch(+)"`` and
+        ``"switch(-)"`` when the problem's switching is not ideal, and ``"greedy"``.
     """
     corners = default_corners(problem)
     names = [corner_name(c) for c in corners]
@@ -118,6 +124,8 @@ def default_policies(n_random: int = 2, flip_times: Sequence[float] = (0.5, 0.9,
         names += [f"late_flip({','.join(_sign_text(v) for v in c)};{key}={f:g})"
                   for f in values for c in corners]
     names += [f"random({i})" for i in range(n_random)]
+    if problem is not None and problem.switching.kind != "ideal":
+        names += ["switch(+)", "switch(-)"]
     names.append("greedy")
     return tuple(names)
 
@@ -155,6 +163,8 @@ def parse_policy(name: str) -> ParsedPolicy:
         return ParsedPolicy(kind, _signs_of(name, mt[1]), value)
     if mt := _RANDOM_RE.match(text):
         return ParsedPolicy("random", (), float(int(mt[1])))
+    if mt := _SWITCH_RE.match(text):
+        return ParsedPolicy("switch", (), 1.0 if mt[1] == "+" else -1.0)
     forms = "; ".join(f.split()[0] for f in POLICY_FORMS)
     raise SimulationError(f"unknown disturbance policy {name!r}; expected one of: {forms}")
 
@@ -243,15 +253,18 @@ class PolicySigns:
             draws[:, 2] = np.random.default_rng([int(seed), i, 2]).choice(
                 [-1.0, 1.0], size=n_decisions)
             self.random_signs[:, j, :] = draws[:, act]
+        self.switch_cols = np.array([i for i, p in enumerate(parsed) if p.kind == "switch"], int)
+        self.switch_sense = np.array([parsed[i].value for i in self.switch_cols], dtype=float)
         greedy = [i for i, p in enumerate(parsed) if p.kind == "greedy"]
         self.greedy_col = greedy[0] if greedy else None
         self.current = np.broadcast_to(self.signs, (n, P, A)).copy()
 
     def signs_at(self, step: int, u: np.ndarray, decision: int,
                  greedy: Callable[[], np.ndarray] | None,
-                 track: bool) -> tuple[np.ndarray, np.ndarray]:
+                 track: bool, surface: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Signs (n, P, A) at a step start from the errors u (n, P, A), and (if ``track``)
-        the columns (indices into P) in which some set-point's signs changed."""
+        the columns (indices into P) in which some set-point's signs changed.
+        ``surface``: s (n, P, A) at the step start, for the ``switch`` policies."""
         cur = self.current
         old = cur.copy() if track else cur
         fc = self.flip_cols
@@ -264,6 +277,9 @@ class PolicySigns:
             cur[:, fc, :] = np.where(self.flipped[..., None], -base, base)
         if self.random_cols.size and decision >= 0:
             cur[:, self.random_cols, :] = self.random_signs[decision]
+        if self.switch_cols.size and surface is not None:
+            cur[:, self.switch_cols, :] = (np.sign(surface[:, self.switch_cols, :])
+                                           * self.switch_sense[None, :, None])
         if self.greedy_col is not None and greedy is not None:
             cur[:, self.greedy_col, :] = greedy()
         changed = np.flatnonzero(np.any(cur != old, axis=(0, 2))) if track else np.zeros(0, int)

@@ -555,7 +555,8 @@ def check_state_claims(problem: Problem, P: np.ndarray, rec: list, *, only: str 
     Per axis, σ = sign D, r = σ(x_d − x): σ(x − x_0) ∈ [−undershoot, D + overshoot];
     σẋ ≤ λD + speed; σe ∈ [−λ²D − f − e_low, k + e_high] (tight, phase early);
     ideal: σe ≤ 3f + η (paper); t ≤ T̄: σ(x − x_0) ≤ (λD + speed)T̄ (phase early);
-    t ≥ T̄: σe + λ²r ∈ [β_lo, β_hi] and r ∈ [ρ_lo D e^{−λt} + ε_lo, ρ_hi D e^{−λt} + ε_hi]
+    t ≥ T̄ + settle: σe + λ²r ∈ [β_lo, β_hi];
+    t ≥ T̄: r ∈ [ρ_lo D e^{−λt} + ε_lo, ρ_hi D e^{−λt} + ε_hi]
     with ρ ∈ [1 − λT̄, e^{λT̄}]; one λ and ideal sliding: the fractions r_j/D_j within a
     factor κ = e^{λT̄}/(1 − λT̄) of each other (the wedge)."""
     start = np.array(problem.motion.start[:2])
@@ -572,9 +573,11 @@ def check_state_claims(problem: Problem, P: np.ndarray, rec: list, *, only: str 
     qs = [tuple(int(v) for v in row) for row in sig]
     B = np.array([[[per_q[q][0][j].__getattribute__(n) for n in
                     ("undershoot", "overshoot", "speed", "e_low", "e_high", "beta_low",
-                     "beta_high", "eps_low", "eps_high")] for j in range(2)] for q in qs])
+                     "beta_high", "eps_low", "eps_high", "settle")] for j in range(2)]
+                  for q in qs])
     tb = np.array([per_q[q][1] for q in qs])
-    under, over, speed, e_low, e_high, b_lo, b_hi, eps_lo, eps_hi = np.moveaxis(B, 2, 0)
+    under, over, speed, e_low, e_high, b_lo, b_hi, eps_lo, eps_hi, settle = np.moveaxis(B, 2, 0)
+    t_late = tb + settle.max(axis=1)
     ideal = problem.switching.kind == "ideal"
     boxes = {q: tight_bounds(problem, q).position_box() for q in QUADS}
     # the held z axis: its wobble (box) and G = g − e_z (tight's vertices; G is constant in p)
@@ -602,14 +605,16 @@ def check_state_claims(problem: Problem, P: np.ndarray, rec: list, *, only: str 
         }
         if ideal:
             checks["paper"] = (se <= 3 * f + eta + tol) & (se >= -lam**2 * D - f - tol)
-        early = t <= tb[:, None]
-        checks["early"] = ~early | (prog <= (lam * D + speed) * tb[:, None] + tol)
+        early = t <= t_late[:, None]
+        checks["early"] = ~early | (prog <= (lam * D + speed) * t_late[:, None] + tol)
         late = t >= tb[:, None]
+        settled = t >= t_late[:, None]
         rho_lo, rho_hi = 1 - lam * tb[:, None], np.exp(lam * tb[:, None])
         decay = D * np.exp(-lam * t)
-        checks["late"] = ~late | ((se + lam**2 * r >= b_lo - tol) & (se + lam**2 * r <= b_hi + tol)
-                                  & (r >= np.minimum(rho_lo, 0) * decay + eps_lo - tol)
-                                  & (r <= rho_hi * decay + eps_hi + tol))
+        checks["late"] = ((~settled | ((se + lam**2 * r >= b_lo - tol)
+                                       & (se + lam**2 * r <= b_hi + tol)))
+                          & (~late | ((r >= np.minimum(rho_lo, 0) * decay + eps_lo - tol)
+                                      & (r <= rho_hi * decay + eps_hi + tol))))
         if ideal and np.isclose(lam[0], lam[1]):
             kap = np.exp(lam[0] * tb) / (1 - lam[0] * tb)
             frac = np.where(D > 1e-6, r / np.maximum(D, 1e-300), np.nan)

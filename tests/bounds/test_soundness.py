@@ -124,6 +124,40 @@ def test_chattering_semantics_are_covered(kind: str, value: float, method: str) 
     assert_sound(region, probe_points(region, per_edge=3, interior=8))
 
 
+@pytest.mark.parametrize("phi", [0.001, 0.01])
+def test_table1_boundary_layer_phase_is_sound(phi: float) -> None:
+    """The layer's late window (β within ±f once the entry swing has decayed) on
+    Table I, F = 3 N: the certified boundary simulated under that layer, with the
+    policies that hold s at the layer's edge (switch(±)), loses no tension."""
+    problem = load_problem("problems/acc2004-table1-xy-F3.toml").with_switching(
+        Switching("boundary_layer", layer_width=phi))
+    region = certified_region(problem, "phase")
+    settings = SimulationSettings.from_problem(problem)
+    assert {"switch(+)", "switch(-)"} <= set(settings.resolve(problem).policies)
+    assert_sound(region, probe_points(region, per_edge=3, interior=4))
+
+
+@pytest.mark.parametrize("switching", [Switching("boundary_layer", layer_width=0.01),
+                                       Switching("sampled", sample_time=0.005)])
+def test_phase_is_never_smaller_than_tight_on_a_quadrant(switching: Switching) -> None:
+    """Both bounds are sound under non-ideal switching; phase keeps, per quadrant, the
+    piece that certifies more, so no quadrant of phase is smaller than tight's (the
+    areas recomputed from the vertices by the shoelace formula)."""
+    for force in (0, 3):
+        problem = load_problem(f"problems/acc2004-table1-xy-F{force}.toml").with_switching(
+            switching)
+        tight, phase = certified_region(problem, "tight"), certified_region(problem, "phase")
+        for a, b in zip(tight.pieces, phase.pieces, strict=True):
+            assert shoelace_area(b.vertices) >= shoelace_area(a.vertices) * (1 - 1e-9)
+
+
+def shoelace_area(V: np.ndarray) -> float:
+    if len(V) < 3:
+        return 0.0
+    x, y = V[:, 0], V[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+
+
 @pytest.mark.parametrize("method", ["tight", "phase"])
 def test_ideal_bounds_do_not_claim_chattering(method: str) -> None:
     """The ideal-sliding region is larger than the sampled one: the widening is real."""

@@ -1043,3 +1043,64 @@ def test_api_of_the_other_kinds():
         simulated_safe_interval(F3)
     with pytest.raises(ValueError, match="depth"):
         simulated_safe_boundary(F3, depth=1.2)
+
+
+# --------------------------------------------------------------------------- switch(±)
+
+
+def _sampled_switch_loop(problem, set_point, sense: float, horizon: float) -> float:
+    """The smallest tension of a sampled run under d_j = sense F_j sgn(s_j), written out
+    here: per sample the held command and the disturbance give an exact parabola, and the
+    6×6 statics (:func:`certify.robot.tensions_numeric`) give the tensions at every sample
+    instant under the held command and the next one (the held one only at the horizon)."""
+    from certify.robot import tensions_numeric
+
+    r, c = problem.robot, problem.controller
+    T = problem.switching.sample_time
+    lam = np.array(c.surface_slope[:2])
+    f = np.array(problem.disturbance.force[:2]) / r.mass
+    k = f + np.array(c.reaching_rate[:2])
+    z = problem.motion.start[2]
+    u = np.array(problem.motion.start[:2]) - np.asarray(set_point)
+    v = np.zeros(2)
+
+    def command(u, v):
+        return -lam * v - k * np.sign(v + lam * u)
+
+    def tension(u, a):
+        pos = np.array([*(np.asarray(set_point) + u), z])
+        return tensions_numeric(r, pos, r.mass * np.array([a[0], a[1], -r.gravity])).min()
+
+    a = command(u, v)
+    worst = tension(u, a)
+    samples = int(round(horizon / T))
+    for i in range(samples):
+        w = a + sense * f * np.sign(v + lam * u)
+        u, v = u + v * T + 0.5 * w * T * T, v + w * T
+        nxt = command(u, v)
+        worst = min(worst, tension(u, a))
+        if i < samples - 1:  # at the horizon the next command no longer acts
+            worst = min(worst, tension(u, nxt))
+        a = nxt
+    return worst
+
+
+@pytest.mark.parametrize("sense", [1.0, -1.0])
+def test_switch_policies_match_a_hand_written_sampled_loop(sense: float) -> None:
+    problem = load_problem("problems/acc2004-table1-xy-F3.toml").with_switching(
+        Switching("sampled", sample_time=0.05))
+    name = "switch(+)" if sense > 0 else "switch(-)"
+    settings = SimulationSettings.from_problem(problem, policies=(name,), horizon=6.0,
+                                               termination="horizon", refine=0)
+    point = (0.12, -0.07)
+    result = simulate(problem, [point], settings)
+    expected = _sampled_switch_loop(problem, point, sense, 6.0)
+    assert result.min_tension[0] == pytest.approx(expected, abs=1e-9)
+
+
+def test_switch_policy_names_are_checked() -> None:
+    from certify.simulate.policies import parse_policy
+
+    assert parse_policy("switch(+)").kind == "switch"
+    with pytest.raises(SimulationError, match="unknown disturbance policy 'switch"):
+        parse_policy("switch(+,-)")
