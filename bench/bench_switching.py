@@ -43,7 +43,7 @@ def probes(region) -> np.ndarray:  # type: ignore[no-untyped-def]
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rays", type=int, default=32)
-    parser.add_argument("--phi", type=float, nargs="+", default=[0.001, 0.01])
+    parser.add_argument("--phi", type=float, nargs="*", default=[0.001, 0.01])
     parser.add_argument("--period", type=float, nargs="*", default=[0.01])
     parser.add_argument("--forces", type=int, nargs="+", default=[0, 3])
     args = parser.parse_args()

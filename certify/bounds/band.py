@@ -52,7 +52,9 @@ class Band:
     of s = 0 and afterwards |s| ≤ s_T = (k + f + ε_T) T.  Solving for each form of
     V and keeping the larger, s_T = max([(k + f)T(1 + λT) + λ³T²D̄] / (1 − λ²T²),
     (k + f)T(1 + λT) / (1 − 2λ²T²)).  Then |r| overshoots by at most
-    s_T/λ either way, e = −λẋ(t_k) − k sgn s(t_k) gives
+    s_T/λ either way, and by less: u = x − x_d obeys u̇ = −λu + s, so it
+    follows the *mean* of s, which the chattering keeps below s_T
+    (:func:`sampled_drift`: overshoot = undershoot = m̄/λ + C); e = −λẋ(t_k) − k sgn s(t_k) gives
     σe ∈ [−λ²D − 2λs_T − k, k + 2λs_T], β ∈ ±(λs_T + k + λ²VT) and
     ε ∈ [−s_T/λ − 2 s_T T̄, 2 s_T/λ].
     """
@@ -121,7 +123,45 @@ def axis_band(problem: Problem, axis: int, reach: float, t_bar: float | None = N
             f"sampling error {eps_rate:.3g} on axis {AXIS_NAMES[axis]} (got T = {T:g} s)")
     tb = 0.0 if t_bar is None else t_bar
     beta = lam * s_T + k + lam**2 * V * T
-    return Band(overshoot=s_T / lam, undershoot=s_T / lam, speed=2 * s_T,
+    drift = min(s_T / lam, sampled_drift(s_T, T, eta - eps_rate, f + eps_rate, lam))
+    return Band(overshoot=drift, undershoot=drift, speed=2 * s_T,
                 e_low=2 * lam * s_T + eta, e_high=2 * lam * s_T, beta_low=-beta,
                 beta_high=beta, eps_low=-s_T / lam - 2 * s_T * tb, eps_high=2 * s_T / lam,
                 rate=eta - eps_rate)
+
+
+def sampled_drift(s_T: float, T: float, rate: float, swing: float, lam: float) -> float:
+    r"""How far sampled switching can carry one axis past its set-point (or behind its
+    start): m̄/λ + C, with m̄ the largest long-run mean of s and C the largest excess of
+    ∫s over it on any interval.  ``inf`` when the argument does not apply.
+
+    After the first crossing of s = 0 (u = x − x_d ≤ 0 there, oriented along the
+    motion), per sample with s_k = s(t_k): s_k > 0 gives ṡ ∈ [−K', −η'],
+    s_k < 0 gives ṡ ∈ [η', K'], s_k = 0 gives |ṡ| ≤ f' (f' = f + ε_T), where
+    K' = s_T/T = k + f + ε_T and η' = η − ε_T (``rate``), and |s| ≤ s_T.  A storage
+    function W(s, mode), mode = sgn s_k, with W' ṡ ≤ m̄ − s in every mode and no
+    upward jump at the sample instants where the mode changes, gives
+    ∫_a^b s ≤ m̄ (b − a) + C, C = sup W − inf W.  With W_d (s_k > 0) =
+    (s − m̄)²/(2η') above m̄ and (m̄ − s)²/(2K') below, W_u (s_k ≤ 0) =
+    Δ − (s − m̄)²/(2η') above m̄ and Δ − (m̄ − s)²/(2K') below, the conditions
+    hold when Δ = m̄²/K' (down → up below 0, up → down just above 0) and
+    (s_T − m̄)²/η' ≤ Δ (up → down at the peak s ≤ K'T = s_T), i.e.
+
+    .. math::  \bar m = \frac{s_T}{1 + \sqrt{η'/K'}},
+
+    and s_k = 0 needs f'T ≤ m̄ (s stays below m̄ in that sample).  Then
+    u(t) ≤ ∫ e^{−λ(t−τ)} s dτ ≤ m̄/λ + C (Abel summation with the increasing
+    weight), and the same bound holds for −s behind the start.  The mean is
+    attained: the disturbance that descends slowly above m̄ and fast below it keeps
+    s near its peak (policy ``drift`` of :mod:`certify.simulate.policies`).
+    """
+    if not (rate > 0 and s_T > 0):
+        return float("inf")
+    K = s_T / T
+    mbar = s_T / (1.0 + np.sqrt(rate / K))
+    if swing * T > mbar:
+        return float("inf")
+    delta = mbar**2 / K
+    w_high = max((s_T - mbar) ** 2 / (2 * rate), (mbar + s_T) ** 2 / (2 * K), delta)
+    w_low = min(0.0, delta - (mbar + s_T) ** 2 / (2 * K), delta - (s_T - mbar) ** 2 / (2 * rate))
+    return float(mbar / lam + (w_high - w_low))

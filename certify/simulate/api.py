@@ -24,6 +24,7 @@ from certify.simulate.results import (
     SimulationResult,
     Trajectory,
 )
+from certify.simulate.sampled import run_sampled
 from certify.simulate.settings import SimulationSettings
 
 #: Relative rounding of an evaluated tension: a set-point is safe when its minimum
@@ -81,7 +82,10 @@ def _run_block(model: ClosedLoopModel, kernel: Kernel, targets: np.ndarray,
                settings: SimulationSettings, schedule: Schedule, **kw: Any) -> RunOutcome:
     """One run of the set-points whose targets are ``targets`` (n, A)."""
     signs = PolicySigns(settings.policies, model, model.start - targets,  # type: ignore[arg-type]
-                        settings.seed, int(schedule.decision.max()) + 1, schedule.grid)
+                        settings.seed, int(schedule.decision.max()) + 1, schedule.grid,
+                        settings.sample_time if settings.semantics == "sampled" else None)
+    if isinstance(kernel, Sampled) and not kw:
+        return run_sampled(model, kernel, targets, signs, schedule, settings)
     return run(model, kernel, targets, signs, schedule, settings, **kw)
 
 

@@ -40,6 +40,12 @@ POLICY_FORMS: tuple[str, ...] = (
     "switch(±)            at every step start d_j = ±F_j sgn(s_j) on every axis: with the "
     "switch (+: the surface is regained at the slowest rate η, the widest chattering under "
     "sampled switching, s held at the layer's edge) or against it (-)",
+    "drift(±,±,±)         sampled switching: pushes the mean of σ_j s_j up (σ_j the sign "
+    "given), so that the axis settles as far as it can toward σ_j: with σ_j s_j <= 0 at a "
+    "sample, d_j = σ_j F_j (the fastest rise); above θ_j, σ_j F_j (the slowest descent); "
+    "in (0, θ_j], the d_j that lands σ_j s_j just below 0 at the next sample, so that the "
+    "rise starts from the bottom; θ_j maximises the mean of that cycle; other semantics: "
+    "the corner; drift(±,±) for x-y motion",
 )
 
 #: The four corners of the x-y names, in their historical order.
@@ -51,6 +57,7 @@ _CORNER_RE = re.compile(rf"^corner\({_SIGNS}\)$")
 _FLIP_RE = re.compile(rf"^late_flip\({_SIGNS};([tr])=([0-9.eE+-]+)\)$")
 _RANDOM_RE = re.compile(r"^random\((\d+)\)$")
 _SWITCH_RE = re.compile(r"^switch\(([+-])\)$")
+_DRIFT_RE = re.compile(rf"^drift\({_SIGNS}\)$")
 
 
 @dataclass(frozen=True)
@@ -60,8 +67,8 @@ class ParsedPolicy:
     Attributes
     ----------
     kind : str
-        ``"corner"``, ``"flip_time"``, ``"flip_distance"``, ``"random"``, ``"greedy"`` or
-        ``"switch"``.
+        ``"corner"``, ``"flip_time"``, ``"flip_distance"``, ``"random"``, ``"greedy"``,
+        ``"switch"`` or ``"drift"``.
     signs : tuple of float
         The signs written in the name (two or three; (x, y, z) once checked against a
         motion kind by :func:`parse_policies`); empty for random and greedy.
@@ -116,7 +123,8 @@ def default_policies(n_random: int = 2, flip_times: Sequence[float] = (0.5, 0.9,
     -------
     tuple of str
         The corners, the late flips, the random realizations, ``"switch(+)"`` and
-        ``"switch(-)"`` when the problem's switching is not ideal, and ``"greedy"``.
+        ``"switch(-)"`` when the problem's switching is not ideal, ``drift`` toward every
+        corner when it is sampled, and ``"greedy"``.
     """
     corners = default_corners(problem)
     names = [corner_name(c) for c in corners]
@@ -126,6 +134,8 @@ def default_policies(n_random: int = 2, flip_times: Sequence[float] = (0.5, 0.9,
     names += [f"random({i})" for i in range(n_random)]
     if problem is not None and problem.switching.kind != "ideal":
         names += ["switch(+)", "switch(-)"]
+    if problem is not None and problem.switching.kind == "sampled":
+        names += [f"drift({','.join(_sign_text(v) for v in c)})" for c in corners]
     names.append("greedy")
     return tuple(names)
 
@@ -163,6 +173,8 @@ def parse_policy(name: str) -> ParsedPolicy:
         return ParsedPolicy(kind, _signs_of(name, mt[1]), value)
     if mt := _RANDOM_RE.match(text):
         return ParsedPolicy("random", (), float(int(mt[1])))
+    if mt := _DRIFT_RE.match(text):
+        return ParsedPolicy("drift", _signs_of(name, mt[1]), 0.0)
     if mt := _SWITCH_RE.match(text):
         return ParsedPolicy("switch", (), 1.0 if mt[1] == "+" else -1.0)
     forms = "; ".join(f.split()[0] for f in POLICY_FORMS)
@@ -194,12 +206,23 @@ def parse_policies(names: Sequence[str], kind: str | None = None) -> list[Parsed
     out = []
     for nm in names:
         parsed = parse_policy(nm)
-        if kind is not None and parsed.kind in ("corner", "flip_time", "flip_distance"):
+        if kind is not None and parsed.kind in ("corner", "flip_time", "flip_distance",
+                                                "drift"):
             parsed = ParsedPolicy(parsed.kind, _signs_xyz(nm, parsed.signs, kind), parsed.value)
         out.append(parsed)
     if sum(p.kind == "greedy" for p in out) > 1:
         raise SimulationError("'greedy' is listed more than once")
     return out
+
+
+def _drift_threshold(k_plus_f: np.ndarray, eta: np.ndarray, T: float) -> np.ndarray:
+    """θ = x s_T per axis (s_T = (k + f)T), x maximising the mean of s over the cycle
+    rise to s_T, slow descent at η to x s_T, one drop to 0: with κ = (k + f)/η, the mean
+    is s_T (1 + x)(κ(1 − x) + 1) / (2(κ(1 − x) + 2))."""
+    x = np.linspace(0.0, 1.0, 1001)[:, None]
+    kappa = k_plus_f / eta
+    mean = (1 + x) * (kappa * (1 - x) + 1) / (2 * (kappa * (1 - x) + 2))
+    return x[np.argmax(mean, axis=0), 0] * k_plus_f * T
 
 
 class PolicySigns:
@@ -218,10 +241,13 @@ class PolicySigns:
         Number of decision instants of the random policies.
     grid : ndarray (K + 1,)
         Step boundaries of the policy window (the time flips pick a step start).
+    sample_time : float, optional
+        T of sampled switching (the ``drift`` policies' thresholds); None otherwise.
     """
 
     def __init__(self, names: tuple[str, ...], model: ClosedLoopModel, u0: np.ndarray,
-                 seed: int, n_decisions: int, grid: np.ndarray) -> None:
+                 seed: int, n_decisions: int, grid: np.ndarray,
+                 sample_time: float | None = None) -> None:
         self.names = names
         parsed = parse_policies(names, model.kind)
         act = list(model.active)
@@ -255,6 +281,13 @@ class PolicySigns:
             self.random_signs[:, j, :] = draws[:, act]
         self.switch_cols = np.array([i for i, p in enumerate(parsed) if p.kind == "switch"], int)
         self.switch_sense = np.array([parsed[i].value for i in self.switch_cols], dtype=float)
+        self.drift_cols = np.array([i for i, p in enumerate(parsed) if p.kind == "drift"], int)
+        self.sample_time = sample_time
+        self.drift_threshold = (np.zeros(A) if sample_time is None
+                                else _drift_threshold(model.k + self.fm, model.eta, sample_time))
+        self.k = model.k
+        self.k_plus_f = model.k + self.fm
+        self.fm_safe = np.where(self.fm > 0, self.fm, 1.0)
         greedy = [i for i, p in enumerate(parsed) if p.kind == "greedy"]
         self.greedy_col = greedy[0] if greedy else None
         self.current = np.broadcast_to(self.signs, (n, P, A)).copy()
@@ -280,6 +313,17 @@ class PolicySigns:
         if self.switch_cols.size and surface is not None:
             cur[:, self.switch_cols, :] = (np.sign(surface[:, self.switch_cols, :])
                                            * self.switch_sense[None, :, None])
+        if self.drift_cols.size and surface is not None:
+            toward = self.signs[self.drift_cols][None]                 # σ_j
+            cur[:, self.drift_cols, :] = toward
+            if self.sample_time is not None:
+                s = toward * surface[:, self.drift_cols, :]
+                # s_{k+1} ≈ s_k + (−k + σd/m)T: land 0.1 % of the cycle's peak below 0
+                T = self.sample_time
+                peak = (self.k_plus_f * T)
+                land = np.clip((self.k - (s + 1e-3 * peak) / T) / self.fm_safe, -1.0, 1.0)
+                drop = (s > 0) & (s <= self.drift_threshold)
+                cur[:, self.drift_cols, :] = np.where(drop, toward * land, toward)
         if self.greedy_col is not None and greedy is not None:
             cur[:, self.greedy_col, :] = greedy()
         changed = np.flatnonzero(np.any(cur != old, axis=(0, 2))) if track else np.zeros(0, int)

@@ -285,3 +285,32 @@ def test_z_tension_limits_hold_in_simulation() -> None:
         pts = line_probes(region)
         result = simulate_kind(problem, pts)
         assert result.safe.all() and (result.max_tension <= 30.0).all(), method
+
+
+@pytest.mark.parametrize("period", [0.01, 0.005])
+def test_sampled_overshoot_holds_against_the_drift_adversary(period: float) -> None:
+    """The sampled band's overshoot m̄/λ + C (the mean of s, not its peak s_T) holds
+    against the policies that push the mean of s up (drift) and down, simulated; and the
+    drift adversary reaches more than 80 % of it, against about 60 % for a constant
+    disturbance: the bound is nearly attained."""
+    from certify.bounds import axis_band, static_reach
+    from certify.simulate import trajectory
+
+    problem = load_problem("problems/acc2004-table1-xy-F3.toml").with_switching(
+        Switching("sampled", sample_time=period))
+    target = np.array([0.05, 0.04])
+    reach = static_reach(problem, (1, 1))
+    band = axis_band(problem, 0, float(reach[0]))
+    assert band.overshoot < 0.75 * (band.speed / 2) / problem.controller.surface_slope[0]
+    reached = {}
+    for policy in ("drift(+,+)", "drift(-,-)", "corner(+,+)", "corner(-,-)"):
+        settings = SimulationSettings.from_problem(problem, policies=(policy,))
+        run = trajectory(problem, target, policy, settings)
+        window = run.times <= settings.resolve(problem).horizon
+        past = run.position_xyz[window, 0] - target[0]          # u = x − x_d (σ = +1)
+        assert past.max() <= band.overshoot + 1e-9, policy
+        behind = problem.motion.start[0] - run.position_xyz[window, 0]
+        assert behind.max() <= band.undershoot + 1e-9, policy
+        reached[policy] = past.max()
+    assert reached["drift(+,+)"] > 0.8 * band.overshoot
+    assert reached["corner(+,+)"] < 0.7 * band.overshoot

@@ -1073,7 +1073,7 @@ def _sampled_switch_loop(problem, set_point, sense: float, horizon: float) -> fl
 
     a = command(u, v)
     worst = tension(u, a)
-    samples = int(round(horizon / T))
+    samples = round(horizon / T)
     for i in range(samples):
         w = a + sense * f * np.sign(v + lam * u)
         u, v = u + v * T + 0.5 * w * T * T, v + w * T
@@ -1102,5 +1102,55 @@ def test_switch_policy_names_are_checked() -> None:
     from certify.simulate.policies import parse_policy
 
     assert parse_policy("switch(+)").kind == "switch"
+    assert parse_policy("drift(+,-)") == parse_policy("drift( +,- )")
+    assert parse_policy("drift(+,-)").signs == (1.0, -1.0)
     with pytest.raises(SimulationError, match="unknown disturbance policy 'switch"):
         parse_policy("switch(+,-)")
+    with pytest.raises(SimulationError, match="a corner has three signs"):
+        parse_policy("drift(+)")
+
+
+def test_drift_policies_are_in_the_sampled_default_set_only() -> None:
+    sampled = F3.with_switching(Switching("sampled", sample_time=0.01))
+    layer = F3.with_switching(Switching("boundary_layer", layer_width=0.01))
+    assert {"drift(+,+)", "drift(-,-)", "switch(+)"} <= set(default_policies(problem=sampled))
+    assert "switch(+)" in default_policies(problem=layer)
+    assert not any(p.startswith("drift") for p in default_policies(problem=layer))
+    assert not any(p.startswith(("drift", "switch")) for p in default_policies(problem=F3))
+
+
+# --------------------------------------------------------------------------- sampled loop
+
+
+@pytest.mark.parametrize("termination", ["settled", "horizon"])
+def test_sampled_block_loop_matches_the_general_loop(termination: str) -> None:
+    """The sampled semantics' own loop (one step per sample, tensions by the block) gives
+    the general loop's extremes, cables, times and stops: both step the same exact
+    parabolas, and the general loop's refinement inside a sample moves nothing here."""
+    from certify.simulate.integrate import make_schedule, run
+    from certify.simulate.kernels import make_kernel
+    from certify.simulate.model import ClosedLoopModel
+    from certify.simulate.policies import PolicySigns
+    from certify.simulate.sampled import run_sampled
+
+    problem = F3.with_switching(Switching("sampled", sample_time=0.05))
+    settings = SimulationSettings.from_problem(problem, termination=termination,
+                                               horizon=20.0).resolve(problem)
+    model = ClosedLoopModel(problem)
+    kernel = make_kernel(model, "sampled", None, 0.05)
+    schedule = make_schedule(settings)
+    points = np.random.default_rng(4).uniform(-0.2, 0.2, (7, 2))
+    targets = model.targets(points)
+
+    def outcome(loop):
+        signs = PolicySigns(settings.policies, model, model.start - targets, settings.seed,
+                            int(schedule.decision.max()) + 1, schedule.grid)
+        return loop(model, kernel, targets, signs, schedule, settings)
+
+    fast, general = outcome(run_sampled), outcome(run)
+    for a, b in ((fast.low, general.low), (fast.high, general.high)):
+        np.testing.assert_allclose(a.tension, b.tension, rtol=0, atol=1e-9)
+        assert np.array_equal(a.cable, b.cable)
+        np.testing.assert_allclose(a.time, b.time, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(fast.stop_time, general.stop_time, rtol=0, atol=1e-9)
+    assert np.array_equal(fast.settled, general.settled)
