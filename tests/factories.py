@@ -117,3 +117,16 @@ def slow_after(count: int, cases: list[Any], *, one_argument: bool = False) -> l
         return pytest.param(*values, marks=pytest.mark.slow)
 
     return [*cases[:count], *(param(c) for c in cases[count:])]
+
+
+def own_bound_set(problem: Problem, method: str | None = None) -> Any:
+    """The certified set of ``problem`` by the method's own bound alone, without the
+    alternatives it may keep per orthant (:attr:`certify.bounds.BoundMethod.alternatives`):
+    what an oracle that re-derives that one bound's states is to agree with."""
+    from dataclasses import replace
+
+    from certify.bounds import get_method
+    from certify.workspace import SET_KINDS
+
+    bound = replace(get_method(method or problem.method), alternatives=())
+    return SET_KINDS[problem.motion.dimension](problem, bound)

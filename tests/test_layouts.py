@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 import shapely
 from brute_force import Oracle, statics_tensions
-from factories import PROBLEMS, table1, table1_problem
+from factories import PROBLEMS, own_bound_set, table1, table1_problem
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Polygon as ShapelyPolygon
@@ -302,7 +302,8 @@ def test_membership_agrees_with_brute_force(seed: int, layout: str, kind: str) -
     rng = np.random.default_rng(seed)
     problem = layout_problem(robot, kind)
     for method in METHODS:
-        region = certified_set(problem.with_method(method))
+        # the oracle re-derives the method's own states: compare the set of that bound
+        region = own_bound_set(problem.with_method(method))
         assert region.status.value == "certified", (method, region.status)
         pts = boundary_points(region, rng)
         clear = clear_of_boundary(region, pts)

@@ -35,7 +35,16 @@ from certify.bounds.core import (
     reach_rows,
     static_reach,
 )
-from certify.bounds.methods import paper_bounds, phase_bounds, tight_bounds
+from certify.bounds.methods import (
+    CAP_WEIGHTS,
+    paper_bounds,
+    phase_bounds,
+    reaching_windows_bounds,
+    tight_bounds,
+    travel_capped_windows,
+    unless_ideal,
+    velocity_capped,
+)
 from certify.vocabulary import MethodName
 
 Quadrant = Orthant
@@ -64,6 +73,7 @@ METHOD_REGISTRY: dict[MethodName, BoundMethod] = {
         "bounds the force the cables carry, e = ẍ − d/m, not ẍ and d separately",
         COMMON_ASSUMPTIONS,
         tight_bounds,
+        alternatives=tuple(velocity_capped(tight_bounds, w) for w in CAP_WEIGHTS),
     ),
     MethodName.PHASE: BoundMethod(
         MethodName.PHASE,
@@ -72,7 +82,9 @@ METHOD_REGISTRY: dict[MethodName, BoundMethod] = {
         "orthant never less than tight",
         COMMON_ASSUMPTIONS,
         phase_bounds,
-        alternatives=(tight_bounds,),
+        alternatives=(unless_ideal(tight_bounds), reaching_windows_bounds, travel_capped_windows,
+                      *(velocity_capped(b, w) for b in (phase_bounds, tight_bounds)
+                        for w in CAP_WEIGHTS)),
     ),
 }
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from certify.polytope import Polytope
-from certify.problem import Problem, Robot
+from certify.problem import Problem, Robot, shallowest_depth
 from certify.robot import tension_model
 
 Orthant = tuple[int, ...]
@@ -116,16 +116,17 @@ class BoundMethod:
     Attributes
     ----------
     alternatives : tuple of callables
-        Other bounds, sound under the same assumptions, that the method's own may be
-        looser than on some orthant (under non-ideal switching); a certified set keeps,
-        per orthant, whichever piece certifies more (:mod:`certify.sets.base`).
+        Other bounds, sound under the same assumptions, that may certify more than the
+        method's own on some orthant; each returns None where it has nothing different
+        to offer.  A certified set keeps, per orthant, whichever piece certifies more
+        (:mod:`certify.sets.base`).
     """
 
     name: str
     summary: str
     assumptions: tuple[str, ...]
     bound: Callable[[Problem, Orthant], QuadrantBounds]
-    alternatives: tuple[Callable[[Problem, Orthant], QuadrantBounds], ...] = ()
+    alternatives: tuple[Callable[[Problem, Orthant], QuadrantBounds | None], ...] = ()
 
     def __call__(self, problem: Problem, quadrant: Orthant) -> QuadrantBounds:
         return self.bound(problem, quadrant)
@@ -299,11 +300,15 @@ def static_reach(problem: Problem, quadrant: Orthant) -> np.ndarray:
 
 def axis_reach(problem: Problem, frame: AxisFrame) -> float:
     """The largest D a moving axis may have: the static workspace for x and y, the
-    ``[motion] depth_range`` for z (possibly infinite downward)."""
+    ``[motion] depth_range`` for z (possibly infinite downward), never above the
+    shallowest depth the layout hangs at (:func:`certify.problem.shallowest_depth`)."""
     if frame.axis < 2:
         return static_axis_reach(problem, frame.axis, frame.sigma)
     z_min, z_max = problem.motion.depth_range
-    return (z_max - frame.start) if frame.sigma > 0 else (frame.start - z_min)
+    # A problem made in Python may ask about depths where the platform's points rise
+    # above the base (the problem file refuses them): nothing there is certified.
+    z_min = max(z_min, shallowest_depth(problem.robot))
+    return (z_max - frame.start) if frame.sigma > 0 else max(frame.start - z_min, 0.0)
 
 
 def reach_rows(problem: Problem, quadrant: Orthant) -> tuple[np.ndarray, np.ndarray]:

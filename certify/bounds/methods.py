@@ -27,6 +27,7 @@ axis enters the numerators as G = g − e_z.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable
 
 import numpy as np
 
@@ -74,13 +75,19 @@ def _moving_position(frame: AxisFrame, u_lo: Affine, u_hi: Affine) -> Interval:
     return lo.shifted(frame.start), hi.shifted(frame.start)
 
 
-def _tight_axis(problem: Problem, frame: AxisFrame, band: Band) -> tuple[Interval, Interval]:
+def _tight_axis(problem: Problem, frame: AxisFrame, band: Band,
+                weight: float = 1.0) -> tuple[Interval, Interval]:
+    """σ(x − x_0) ∈ [−undershoot, D + overshoot], σe ∈ [lo, k + e_high] with
+    lo = −λ²D − f − e_low; with ``weight`` θ < 1 (ideal sliding only),
+    lo = θ(−λ²D − f) + (1 − θ)(−(k + f) − f) (:func:`velocity_capped`)."""
     lam, _, f, k = axis_terms(problem, frame.axis)
     D = frame.distance
     position = _moving_position(frame, frame.constant(-band.undershoot),
                                 D.shifted(band.overshoot))
-    force = frame.oriented(D.scaled(-lam**2).shifted(-f - band.e_low),
-                           frame.constant(k + band.e_high))
+    lo = D.scaled(-lam**2).shifted(-f - band.e_low)
+    if weight < 1.0:
+        lo = lo.scaled(weight).shifted((1.0 - weight) * (-(k + f) - f))
+    force = frame.oriented(lo, frame.constant(k + band.e_high))
     return position, force
 
 
@@ -128,16 +135,18 @@ def paper_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
     return _assemble(problem, quadrant, (phase,), limits)
 
 
-def tight_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
+def tight_bounds(problem: Problem, quadrant: Orthant, weight: float = 1.0) -> QuadrantBounds:
     """Bounds on what the cables carry, e = −λẋ − k sgn(s) (reaching) or
     −λẋ − d/m (ideal sliding): σe ∈ [−λ²D − f, k], widened by the switching
-    semantics' :class:`Band`; positions σ(x − x_0) ∈ [−undershoot, D + overshoot]."""
+    semantics' :class:`Band`; positions σ(x − x_0) ∈ [−undershoot, D + overshoot].
+    ``weight`` < 1: the lower end of σe mixed with the velocity cap
+    (:func:`velocity_capped`)."""
     position, force, limits = [], [], []
     for frame in frames(problem, quadrant):
         if frame.moving:
             reach = axis_reach(problem, frame)
             band = axis_band(problem, frame.axis, reach)
-            pos, frc = _tight_axis(problem, frame, band)
+            pos, frc = _tight_axis(problem, frame, band, weight)
         else:
             pos, frc, band = _held(problem, frame)
             reach = 0.0
@@ -148,7 +157,7 @@ def tight_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
     return _assemble(problem, quadrant, (phase,), limits)
 
 
-def phase_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
+def phase_bounds(problem: Problem, quadrant: Orthant, weight: float = 1.0) -> QuadrantBounds:
     """Reaching and sliding bounded apart, each soundly.
 
     Per moving horizontal axis j, D_j ≤ D̄_j (the static workspace's reach, a row),
@@ -174,12 +183,14 @@ def phase_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
     from start to set-point, not at the corners of the box of positions.
 
     A moving vertical axis and the held axes keep :func:`tight_bounds`'s
-    intervals in both windows (valid at all times).
+    intervals in both windows (valid at all times).  ``weight`` < 1: the early
+    window's and a moving z axis's lower end of σe mixed with the velocity cap
+    (:func:`velocity_capped`).
     """
     fr = frames(problem, quadrant)
     horizontal = [f for f in fr if f.moving and f.axis < 2]
     if not horizontal:
-        return tight_bounds(problem, quadrant)
+        return tight_bounds(problem, quadrant, weight)
     reach = {f.axis: axis_reach(problem, f) for f in fr if f.moving}
     first = {f.axis: axis_band(problem, f.axis, reach[f.axis]) for f in horizontal}
     lam = {f.axis: axis_terms(problem, f.axis)[0] for f in horizontal}
@@ -197,7 +208,7 @@ def phase_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
             continue
         if frame.moving:
             band = axis_band(problem, frame.axis, reach[frame.axis])
-            pos, frc = _tight_axis(problem, frame, band)
+            pos, frc = _tight_axis(problem, frame, band, weight)
             limits.append(_box_limits(frame, band, reach[frame.axis]))
         else:
             pos, frc, band = _held(problem, frame)
@@ -222,7 +233,7 @@ def phase_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
         u_hi = (by_time if lam[j] * t_late * far + band.speed * t_late <= far + band.overshoot
                 else whole)
         pos = _moving_position(frame, frame.constant(-band.undershoot), u_hi)
-        _, frc = _tight_axis(problem, frame, band)
+        _, frc = _tight_axis(problem, frame, band, weight)
         early_parts += [(_POS[j], pos), (_E[j], frc)]
     early = product_phase("early: t <= T", [box_factor(early_parts), steady_factor], d)
 
@@ -259,3 +270,193 @@ def _late_factor(problem: Problem, horizontal: list[AxisFrame], bands: dict[int,
                     part[_E[j]] = r.scaled(-sigma * lam[j] ** 2).shifted(sigma * beta[n])
                 factor.append(part)
     return factor
+
+
+# --------------------------------------------------------------------------- alternatives
+
+Bound = Callable[..., QuadrantBounds]
+Alternative = Callable[[Problem, Orthant], "QuadrantBounds | None"]
+
+
+def velocity_capped(bound: Bound, weight: float) -> Alternative:
+    """``bound`` with the lower end of σe mixed with the velocity cap, where that can help.
+
+    Under ideal sliding σẋ < (k + f)/λ on a moving axis: while reaching
+    σẍ = −λσẋ + k + σd/m ≤ −λσẋ + k + f, and once sliding σẋ = λr only decreases.
+    With e = −λẋ − d/m (sliding) or σk − λẋ (reaching), σe ≥ −min(λ²D, k + f) − f
+    as well as ≥ −λ²D − f.  The minimum is not affine in the set-point, but every
+    θ-mixture lies below the larger of the two lower ends,
+    θ(−λ²D − f) + (1 − θ)(−(k + f) − f) ≤ −min(λ²D, k + f) − f, so each
+    θ ∈ [0, 1] is a sound affine bound (θ = 1 the unmixed one).  The certified set
+    keeps, per orthant, the best piece (:mod:`certify.sets.base`).
+
+    Returns None (nothing different) under non-ideal switching or when the cap
+    cannot bind: λ²D̄ ≤ k + f on every moving axis, D̄ its largest reach.
+    """
+    def alternative(problem: Problem, quadrant: Orthant) -> QuadrantBounds | None:
+        if problem.switching.kind != "ideal":
+            return None
+        binds = False
+        for frame in frames(problem, quadrant):
+            if frame.moving:
+                lam, _, f, k = axis_terms(problem, frame.axis)
+                binds |= lam**2 * axis_reach(problem, frame) > k + f
+        return bound(problem, quadrant, weight=weight) if binds else None
+    alternative.__name__ = f"{bound.__name__}(velocity cap, weight {weight:g})"
+    return alternative
+
+
+def unless_ideal(bound: Bound) -> Alternative:
+    """``bound`` as an alternative under non-ideal switching only.
+
+    Under ideal sliding ``phase``'s states lie within ``tight``'s (its early window
+    is ``tight``'s box; the late one has σe ∈ [−λ²r − f, −λ²r + f] ⊆ [−λ²D − f, f]
+    and positions between start and set-point), so ``tight`` never certifies more
+    there; under a boundary layer or sampled switching the bands' offsets can make
+    it do so.
+    """
+    def alternative(problem: Problem, quadrant: Orthant) -> QuadrantBounds | None:
+        return None if problem.switching.kind == "ideal" else bound(problem, quadrant)
+    alternative.__name__ = f"{bound.__name__} (non-ideal switching)"
+    return alternative
+
+
+#: The mixtures θ of the velocity-capped alternatives.
+CAP_WEIGHTS = (0.0, 0.5)
+
+#: Below this λT̄ (no moving z axis), phase's early window moves the axes at most
+#: λT̄D: the reaching windows have too little to gain to be tried.
+WINDOWS_FROM = 0.2
+#: Ends of the reaching windows of :func:`reaching_windows_bounds`, in time constants
+#: 1/λ_min of the moving axes (the windows stop at T̄).
+WINDOW_ENDS = (0.05, 0.15, 0.3, 0.5, 0.8, 1.2, 1.8, 2.7, 4.0)
+
+
+def travel_capped_windows(problem: Problem, quadrant: Orthant) -> QuadrantBounds | None:
+    """:func:`reaching_windows_bounds` with the travel cap u ≤ P(t_b) in every finite
+    window."""
+    return reaching_windows_bounds(problem, quadrant, cap_until=np.inf)
+
+
+def _window_factor(problem: Problem, frame: AxisFrame, far: float, t_a: float,
+                   t_b: float, cap_until: float) -> list[dict[int, Affine]]:
+    """The corners of one moving axis's box of states in the window [t_a, t_b]
+    (:func:`reaching_windows_bounds`)."""
+    lam, eta, f, k = axis_terms(problem, frame.axis)
+    D = frame.distance
+    speed = (k + f) / lam * (-np.expm1(-lam * t_b)) if np.isfinite(t_b) else (k + f) / lam
+    u_hi = D.scaled(lam * t_b) if lam * t_b < 1.0 else D
+    if np.isfinite(t_b) and lam * t_b <= cap_until:
+        # the constant cap also lets a near set-point's positions run past it: where
+        # that costs more than it gains is what the alternatives' comparison decides
+        travel = (k + f) / lam * (t_b + np.expm1(-lam * t_b) / lam)
+        if travel < min(1.0, lam * t_b) * far:
+            u_hi = frame.constant(travel)
+    # both lower ends hold; the one larger at the farthest set-point is kept
+    lo_options = [(-(lam**2) * far - f, D.scaled(-(lam**2)).shifted(-f)),
+                  (-lam * speed - f, frame.constant(-lam * speed - f))]
+    e_lo = max(lo_options, key=lambda o: o[0])[1]
+    e_hi = frame.constant(max(k + eta * np.expm1(-lam * t_a), f))
+    pos = _moving_position(frame, frame.constant(0.0), u_hi)
+    lo, hi = frame.oriented(e_lo, e_hi)
+    if frame.axis < 2:
+        return box_factor([(_POS[frame.axis], pos), (_E[frame.axis], (lo, hi))])
+    g = problem.robot.gravity
+    return box_factor([(_Z, pos), (_G, ((-hi).shifted(g), (-lo).shifted(g)))])
+
+
+def reaching_windows_bounds(problem: Problem, quadrant: Orthant,
+                            cap_until: float = 0.0) -> QuadrantBounds | None:
+    """``phase`` with its early window cut into windows [t_a, t_b] (ideal sliding only;
+    None otherwise), every moving axis z included.
+
+    Per moving axis, for all t, reaching or sliding (σ the direction, D = σ(x_d − x_0)):
+    σẋ ≥ 0 and σẋ ≤ V(t) = ((k + f)/λ)(1 − e^{−λt}) (while reaching
+    σẍ = −λσẋ + k + σd/m ≤ −λσẋ + k + f from rest; once sliding σẋ = λr only
+    decreases), and σẋ ≤ λD, so the progress u = σ(x − x_0) ≤ min(D, λDt), and
+    u ≤ P(t) = ∫V = ((k + f)/λ)(t − (1 − e^{−λt})/λ); the constant P puts the near
+    set-points' positions beyond them, so it is used only up to ``cap_until`` (the
+    variants are separate alternatives: the certified set keeps the better piece).
+    The windows end at :data:`WINDOW_ENDS`/λ_min.  While reaching
+    σẍ ≥ −λσẋ + η, so σẋ ≥ (η/λ)(1 − e^{−λt}) and σe = k − λσẋ ≤
+    k − η(1 − e^{−λt}); sliding σe = −λσẋ − σd/m ≤ f.  And σe ≥ −λσẋ − f ≥
+    −min(λ²D, λV(t)) − f.  In a window [t_a, t_b]:
+
+    - u ∈ [0, min(1, λt_b) D] (in the windows with λt_b ≤ ``cap_until``, [0, P(t_b)]
+      where that is less at the farthest set-point);
+    - σe ∈ [lo, max(k − η(1 − e^{−λt_a}), f)], lo the larger there of −λ²D − f and
+      −λV(t_b) − f (both hold; the hull needs one affine end).
+
+    So the force the reaching phase asks for at its start (σe = k at t = 0, at the
+    start) is no longer paired with positions near the set-point.  The windows end at
+    T̄ = max_j λ_j D̄_j/η_j (every axis slides from then on); after it the late window:
+    :func:`phase_bounds`'s wedge for the horizontal axes, and for a moving z axis
+    σe_z ∈ [−λ²D − f, f] (sliding), positions between start and set-point.  With an
+    unbounded reach (T̄ = ∞) the last window is [t_a, ∞).  None (not tried) when
+    no z axis moves and λT̄ < :data:`WINDOWS_FROM` on every axis.
+    """
+    if problem.switching.kind != "ideal":
+        return None
+    fr = frames(problem, quadrant)
+    moving = [f for f in fr if f.moving]
+    if not moving:
+        return None
+    reach = {f.axis: axis_reach(problem, f) for f in moving}
+    terms = {f.axis: axis_terms(problem, f.axis) for f in moving}
+    t_all = max(terms[j][0] * reach[j] / terms[j][1] for j in terms)
+    if 2 not in terms and max(terms[j][0] for j in terms) * t_all < WINDOWS_FROM:
+        return None
+    lam_min = min(t[0] for t in terms.values())
+    ends = [c / lam_min for c in WINDOW_ENDS if c / lam_min < t_all] + [t_all]
+
+    steady: list[tuple[int, Interval]] = []
+    limits: list[tuple[float, float]] = []
+    g = problem.robot.gravity
+    for frame in fr:
+        if frame.moving:
+            limits.append(_box_limits(frame, Band(rate=terms[frame.axis][1]), reach[frame.axis]))
+            continue
+        pos, frc, band = _held(problem, frame)
+        limits.append(_box_limits(frame, band, 0.0))
+        if frame.axis < 2:
+            steady += [(_POS[frame.axis], pos), (_E[frame.axis], frc)]
+        else:
+            steady += [(_Z, pos), (_G, ((-frc[1]).shifted(g), (-frc[0]).shifted(g)))]
+    steady_factor = box_factor(steady)
+    d = problem.motion.dimension
+
+    def placed(frame: AxisFrame, pos: Interval, frc: Interval) -> list[tuple[int, Interval]]:
+        if frame.axis < 2:
+            return [(_POS[frame.axis], pos), (_E[frame.axis], frc)]
+        return [(_Z, pos), (_G, ((-frc[1]).shifted(g), (-frc[0]).shifted(g)))]
+
+    phases = []
+    t_a = 0.0
+    for t_b in ends:
+        per_axis = [_window_factor(problem, frame, reach[frame.axis], t_a, t_b, cap_until)
+                    for frame in moving]
+        phases.append(product_phase(f"reaching window {t_a:.3g} <= t <= {t_b:.3g} s",
+                                    [*per_axis, steady_factor], d))
+        t_a = t_b
+    if np.isfinite(t_all):
+        horizontal = [f for f in moving if f.axis < 2]
+        factors = [steady_factor]
+        if horizontal:
+            lam = {f.axis: terms[f.axis][0] for f in horizontal}
+            bands = {f.axis: Band(beta_low=-terms[f.axis][2], beta_high=terms[f.axis][2],
+                                  rate=terms[f.axis][1]) for f in horizontal}
+            t_bar = max(lam[j] * reach[j] / terms[j][1] for j in lam)
+            factors.append(_late_factor(problem, horizontal, bands, lam, t_bar))
+        vertical: list[tuple[int, Interval]] = []
+        for frame in moving:
+            if frame.axis == 2:
+                lam, _, f, k = terms[2]
+                D = frame.distance
+                pos = _moving_position(frame, frame.constant(0.0), D)
+                lo = max([(-(lam**2) * reach[2] - f, D.scaled(-(lam**2)).shifted(-f)),
+                          (-(k + f) - f, frame.constant(-(k + f) - f))], key=lambda o: o[0])[1]
+                vertical += placed(frame, pos, frame.oriented(lo, frame.constant(f)))
+        if vertical:
+            factors.append(box_factor(vertical))
+        phases.append(product_phase("late: every moving axis sliding", factors, d))
+    return _assemble(problem, quadrant, tuple(phases), limits)

@@ -179,30 +179,34 @@ class CertifiedSet(ABC):
         """Whether a method's alternatives are compared piece by piece (by measure)."""
         return True
 
-    def bounds_by(self, bound: Callable[[Problem, Orthant], QuadrantBounds],
-                  orthant: Orthant) -> QuadrantBounds:
-        """The states ``bound`` gives for ``orthant`` of this set, computed."""
+    def bounds_by(self, bound: Callable[[Problem, Orthant], QuadrantBounds | None],
+                  orthant: Orthant) -> QuadrantBounds | None:
+        """The states ``bound`` gives for ``orthant`` of this set, computed (None from
+        an alternative with nothing different to offer)."""
         return bound(self.problem, orthant)
 
     def method_bounds(self, orthant: Orthant) -> QuadrantBounds:
         """The bound method's states for ``orthant``, computed.
 
-        When the method has :attr:`~certify.bounds.BoundMethod.alternatives` and the
-        set's pieces have a measure, the bounds whose piece certifies more (larger
-        length or area; the method's own on a tie) are kept: every candidate is sound
-        under the method's assumptions, so the piece certified is the best sound
-        answer among them.  Under ideal sliding ``phase``'s states lie within
-        ``tight``'s (its early window is ``tight``'s box, its late one has σe within
-        [−λ²D − f, f] and positions between start and set-point), so only non-ideal
-        switching asks for the comparison.
+        When the method has :attr:`~certify.bounds.BoundMethod.alternatives` with
+        something to offer for this problem and the set's pieces have a measure, the
+        bounds whose piece certifies more (larger length or area; the method's own on
+        a tie) are kept: every candidate is sound under the method's assumptions, so
+        the piece certified is the best sound answer among them.
         """
         own = self.bounds_by(self.method.bound, orthant)
-        if (not self.method.alternatives or not self.compares_pieces
-                or self.problem.switching.kind == "ideal"):
+        assert own is not None  # a method's own bound always answers
+        if not self.method.alternatives or not self.compares_pieces:
             return own
         best = self.make_piece(orthant, own)
-        for bound in self.method.alternatives:
-            other = self.make_piece(orthant, self.bounds_by(bound, orthant))
+        self._pieces[orthant] = best
+        if best.measure is None or not np.isfinite(best.measure):
+            return own  # nothing certifies more than an unbounded piece
+        for alternative in self.method.alternatives:
+            bounds = self.bounds_by(alternative, orthant)
+            if bounds is None:
+                continue
+            other = self.make_piece(orthant, bounds)
             if _certifies_more(other, best):
                 best = other
         self._pieces[orthant] = best

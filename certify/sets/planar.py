@@ -101,12 +101,13 @@ class PlanarSet(CertifiedSet):
         # A slice follows the x-y-z set's own pieces, which have no area to compare.
         return self.depth is None
 
-    def bounds_by(self, bound: Callable[[Problem, Orthant], QuadrantBounds],
-                  orthant: Orthant) -> QuadrantBounds:
+    def bounds_by(self, bound: Callable[[Problem, Orthant], QuadrantBounds | None],
+                  orthant: Orthant) -> QuadrantBounds | None:
         if self.depth is None:
             return bound(self.problem, orthant)
         sigma_z = 1 if self.depth >= self.problem.motion.start[2] else -1
-        return bound(self.problem, (*orthant, sigma_z)).at_depth(self.depth)
+        bounds = bound(self.problem, (*orthant, sigma_z))
+        return None if bounds is None else bounds.at_depth(self.depth)
 
     def make_piece(self, orthant: Orthant, bounds: QuadrantBounds) -> PolygonPiece:
         return PolygonPiece(orthant, bounds, self.problem, self.start)

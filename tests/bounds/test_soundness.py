@@ -287,7 +287,7 @@ def test_z_tension_limits_hold_in_simulation() -> None:
         assert result.safe.all() and (result.max_tension <= 30.0).all(), method
 
 
-@pytest.mark.parametrize("period", [0.01, 0.005])
+@pytest.mark.parametrize("period", [0.01, pytest.param(0.005, marks=pytest.mark.slow)])
 def test_sampled_overshoot_holds_against_the_drift_adversary(period: float) -> None:
     """The sampled band's overshoot m̄/λ + C (the mean of s, not its peak s_T) holds
     against the policies that push the mean of s up (drift) and down, simulated; and the
@@ -314,3 +314,39 @@ def test_sampled_overshoot_holds_against_the_drift_adversary(period: float) -> N
         reached[policy] = past.max()
     assert reached["drift(+,+)"] > 0.8 * band.overshoot
     assert reached["corner(+,+)"] < 0.7 * band.overshoot
+
+
+FAST_Z = Controller((0.1, 0.1, 2.0, 0.1, 0.1, 0.1), (0.1, 0.1, 6.0, 0.1, 0.1, 0.1))
+
+
+@pytest.mark.parametrize("controller", [None, FAST_Z], ids=["table1", "fast-z"])
+def test_vertical_reach_is_tight_and_sound(controller: Controller | None) -> None:
+    """Vertical motion, F = (3, 3, 3) N: the reaching windows pair σe_z = k_z only with
+    depths near the start, so phase certifies at least 0.98 of the simulated-safe
+    downward reach (was 0.37 with λ_z = 2, η_z = 6), and its deepest certified
+    set-point survives the adversarial simulation."""
+    from certify.simulate import simulated_safe_interval
+    from certify.workspace import certified_set
+
+    base = load_problem("problems/acc2004-table1-z-F3.toml")
+    problem = replace(base, disturbance=Disturbance((3.0, 3.0, 3.0)),
+                      controller=controller or base.controller)
+    region = certified_set(problem, "phase")
+    (_, hi), = region.intervals
+    start = problem.motion.start[2]
+    safe = simulated_safe_interval(problem, max_distance=(0.999, 8.0))
+    safe_reach = safe.upper - start
+    assert hi - start >= 0.98 * safe_reach, (hi, safe.upper)
+    result = simulate_kind(problem, np.array([[hi - 1e-7], [0.5 * (start + hi)]]))
+    assert result.safe.all()
+
+
+def test_large_gain_reaching_windows_are_sound() -> None:
+    """λ = 3, η = 1, F = 2 N (λT̄ ≈ 2.5, where phase's wedge is off): the reaching windows
+    certify more than tight (at least 3x), and nothing they certify fails."""
+    base = load_problem("problems/acc2004-table1-xy-F3.toml")
+    problem = replace(base, controller=Controller((3.0,) * 6, (1.0,) * 6),
+                      disturbance=Disturbance((2.0, 2.0, 0.0)))
+    phase, tight = certified_region(problem, "phase"), certified_region(problem, "tight")
+    assert phase.area > 3 * tight.area
+    assert_sound(phase, probe_points(phase, per_edge=3, interior=8))
