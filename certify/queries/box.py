@@ -239,14 +239,16 @@ def _best_over_depths(region: VolumeSet, depths: np.ndarray,
 
 
 def slice_intersection(region: VolumeSet, za: float, zb: float) -> dict[Orthant, Polytope]:
-    """Per x-y quadrant, the set-points certified at every face depth of [za, zb]."""
+    """Per x-y quadrant, the set-points certified at every face depth of [za, zb], each
+    by the vertical octant of the part of the box it bounds."""
     z0 = region.problem.motion.start[2]
     slices = []
-    for z in _face_depths(z0, za, zb):
-        slices.append(region.slice(z))
-        if z == z0 and za < z0:
-            # The face at the start depth also bounds the part above it.
-            slices.append(region.slice(float(np.nextafter(z0, -np.inf))))
+    faces = _face_depths(z0, za, zb)
+    for top, bottom in itertools.pairwise(faces):
+        # Between consecutive faces the box lies in one vertical octant, where its
+        # conditions are multilinear: both faces must lie in that octant's faces.
+        sigma_z = 1 if top >= z0 else -1
+        slices += [region.face(top, sigma_z), region.face(bottom, sigma_z)]
     out = {}
     for q in slices[0].orthants:
         A = np.vstack([s.piece(q).polytope.A for s in slices])

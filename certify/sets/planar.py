@@ -15,7 +15,7 @@ slice is answered from the slice's own conditions.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import ClassVar
 
@@ -27,11 +27,11 @@ from shapely.geometry import Polygon as ShapelyPolygon
 from certify.bounds import Orthant, QuadrantBounds
 from certify.conditions import orthant_rows
 from certify.polytope import Polytope, shoelace
-from certify.problem import Problem
+from certify.problem import Motion, Problem
 from certify.sets.base import CertifiedSet, LinearPiece
 from certify.shapes import TaskRegion
 from certify.tolerance import CERTIFY_TOL, GEOMETRY_TOL
-from certify.vocabulary import Status
+from certify.vocabulary import MotionKind, Status
 
 #: Relative area defect below which a union of pieces counts as convex.
 CONVEXITY_TOL = 1e-9
@@ -88,6 +88,13 @@ class PlanarSet(CertifiedSet):
     depth : float or None
         None for x-y motion; the set-point depth z_d for a slice of an x-y-z
         set, whose ``problem`` is then the x-y-z problem.
+    octant_z : {0, 1, -1}
+        For a slice: the vertical direction of the octants whose conditions it takes.
+        0 (a slice proper): downward below the start depth, upward above it, and at
+        exactly the start depth the x-y motion's own bounds (z_d = z_0 starts the z
+        axis on its sliding surface, so it is held); ±1 (a *face*): that octant's
+        conditions at ``depth``, what a 3-D box reaching to ``depth`` from that side
+        must meet (:meth:`certify.sets.VolumeSet.face`).
     """
 
     dimension: ClassVar[int] = 2
@@ -95,6 +102,7 @@ class PlanarSet(CertifiedSet):
     measure_unit: ClassVar[str] = "m^2"
 
     depth: float | None = None
+    octant_z: int = 0
 
     @property
     def compares_pieces(self) -> bool:
@@ -105,9 +113,18 @@ class PlanarSet(CertifiedSet):
                   orthant: Orthant) -> QuadrantBounds | None:
         if self.depth is None:
             return bound(self.problem, orthant)
-        sigma_z = 1 if self.depth >= self.problem.motion.start[2] else -1
+        z0 = self.problem.motion.start[2]
+        sigma_z = self.octant_z or (1 if self.depth > z0 else -1 if self.depth < z0 else 0)
+        if sigma_z == 0:
+            return bound(self.held_depth_problem, orthant)
         bounds = bound(self.problem, (*orthant, sigma_z))
         return None if bounds is None else bounds.at_depth(self.depth)
+
+    @property
+    def held_depth_problem(self) -> Problem:
+        """The x-y motion at the start depth of this slice's x-y-z problem."""
+        motion = self.problem.motion
+        return replace(self.problem, motion=Motion(MotionKind.XY, motion.start))
 
     def make_piece(self, orthant: Orthant, bounds: QuadrantBounds) -> PolygonPiece:
         return PolygonPiece(orthant, bounds, self.problem, self.start)

@@ -100,8 +100,28 @@ class VolumeSet(CertifiedSet):
 
     def slice(self, depth: float) -> PlanarSet:
         """The certified (x_d, y_d) at set-point depth z_d = ``depth``: a union of
-        four polygons (empty outside the motion's depth range)."""
+        four polygons (empty outside the motion's depth range).  At exactly the start
+        depth the z axis starts on its sliding surface and is held there: the slice is
+        the x-y motion's set, which holds what either vertical octant certifies there
+        under ideal sliding."""
         return PlanarSet(self.problem, self.method, depth=float(depth))
+
+    def face(self, depth: float, sigma_z: int) -> PlanarSet:
+        """The (x_d, y_d) that the octants of vertical direction ``sigma_z`` (+1 down,
+        −1 up) certify at z_d = ``depth``: what the face at ``depth`` of a 3-D box on
+        that side must lie in (its conditions are multilinear within the octant)."""
+        return PlanarSet(self.problem, self.method, depth=float(depth), octant_z=int(sigma_z))
+
+    def contains_points(self, points: np.ndarray, tol: float = CERTIFY_TOL) -> np.ndarray:
+        """As for every set, except at exactly the start depth, where the answer is the
+        slice's (:meth:`slice`)."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 3)
+        inside = super().contains_points(pts, tol)
+        at_start = pts[:, 2] == self.problem.motion.start[2]
+        if at_start.any():
+            inside[at_start] = self.slice(float(self.problem.motion.start[2])).contains_points(
+                pts[at_start, :2], tol)
+        return inside
 
     def slices(self, depths: np.ndarray) -> list[tuple[float, PlanarSet]]:
         return [(float(z), self.slice(float(z))) for z in depths]

@@ -20,11 +20,10 @@ tested with a small tension tolerance.
 
 Regressions: defect 1 (a slice answering from other conditions than its own
 points), defect 2 (an x-y-z set with every slice empty) and projections within
-~1 mm of the set.  A known gap, left to issue #11 (which lists it) and marked
-``xfail(strict=True)``: the slice at exactly the start depth takes the
-downward octant only, a conservative slice of what the x-y-z set certifies
-there.  Regressions too: the largest x-y-z box of a set certified only in a
-thin band of depths, and a margin answer without a number claimed certified.
+~1 mm of the set.  Regressions too: the slice at exactly the start depth (the
+x-y motion's set, once the downward octant's only); the largest x-y-z box of a
+set certified only in a thin band of depths, and a margin answer without a
+number claimed certified.
 """
 
 from __future__ import annotations
@@ -699,12 +698,10 @@ def test_xyz_set_with_every_slice_empty_is_empty_everywhere(method: str,
     assert not np.any(region.contains_points(grid))
 
 
-@pytest.mark.xfail(strict=True, reason="VolumeSet.slice(z0) takes only the downward octant "
-                   "(sigma_z = +1 when depth >= z0): set-points at the start depth that the "
-                   "upward octant certifies, which VolumeSet.contains_points and brute force "
-                   "accept, are missing from the slice (area 0.173155 vs 0.173357 just above "
-                   "z0 for xyz-F0 paper)")
 def test_slice_at_the_start_depth_holds_the_sets_points_there() -> None:
+    """At z_d = z0 the z axis starts on its surface: the slice is the x-y motion's set,
+    which holds what the upward octant certifies there (it once took the downward
+    octant only), and the set's own membership at z0 agrees with it."""
     region = whole_set(XYZ, "paper")
     assert isinstance(region, VolumeSet)
     z0 = region.problem.motion.start[2]
