@@ -144,7 +144,9 @@ class Termination:
             need = spread > self.tolerance
             if not need.any():
                 break
-            tau = np.where(need, tau + np.log(spread / self.tolerance) / lam_min, tau)
+            # only the columns that still need time take the log (a zero spread has none)
+            step = np.log(np.where(need, spread, self.tolerance) / self.tolerance) / lam_min
+            tau = np.where(need, tau + step, tau)
             spread = np.where(need, self._spread(tau), spread)
         return tau
 

@@ -328,8 +328,12 @@ def test_html_tables_hold_the_recomputed_values(committed: Path, problem: str) -
     assert prov["SHA-256"] == p.sha256
     assert prov["problem file"] == problem
     assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", prov["date"])
-    for name, version in versions():
-        assert prov[f"{name} version"] == version
+    # the committed report records the versions it was made with (a newer release may be
+    # installed now): the page shows those, one per dependency
+    recorded = _recorded_versions(folder(committed, problem))
+    assert {name for name, _ in versions()} <= set(recorded)
+    for name, _ in versions():
+        assert prov[f"{name} version"] == recorded[name]
     reqs = page.table_with("requirement")
     header, rows = reqs[0], reqs[1:]
     expected = check_problem(p).results
@@ -1256,3 +1260,9 @@ def test_inapplicable_method_is_listed_not_fatal(write_toml: Any, tmp_path: Path
     assert rows[0][0] == "paper" and rows[0][1].startswith("not applicable: ")
     params = {r[0]: r[1] for r in page.table_with("parameter")[1:]}
     assert params["certify.switching"] == p.switching.describe()
+
+
+@FRESH_GROUP
+def test_a_fresh_report_records_the_installed_versions(fresh: Path) -> None:
+    for problem in FRESH:
+        assert _recorded_versions(folder(fresh, problem)) == dict(versions())
