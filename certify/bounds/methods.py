@@ -69,6 +69,26 @@ def _held(problem: Problem, frame: AxisFrame) -> tuple[Interval, Interval, Band]
             (frame.constant(-spread), frame.constant(spread)), band)
 
 
+def _components(problem: Problem, frame: AxisFrame, position: Interval,
+                force: Interval) -> list[tuple[int, Interval]]:
+    """An axis's position and force-per-unit-mass intervals as state components: (x, e_x)
+    or (y, e_y), and for z (z, G) with G = g − e_z."""
+    if frame.axis < 2:
+        return [(_POS[frame.axis], position), (_E[frame.axis], force)]
+    g = problem.robot.gravity
+    return [(_Z, position), (_G, ((-force[1]).shifted(g), (-force[0]).shifted(g)))]
+
+
+def _sliding_lower_end(frame: AxisFrame, lam: float, f: float, far: float,
+                       speed: float) -> Affine:
+    """A lower end of σe valid while σẋ ≤ min(λD, speed): the one larger at the
+    farthest set-point (D = ``far``) of −λ²D − f and −λ·speed − f (the hull needs one
+    affine end; both hold)."""
+    by_distance = frame.distance.scaled(-(lam**2)).shifted(-f)
+    by_speed = -lam * speed - f
+    return by_distance if -(lam**2) * far - f >= by_speed else frame.constant(by_speed)
+
+
 def _moving_position(frame: AxisFrame, u_lo: Affine, u_hi: Affine) -> Interval:
     """x = x_0 + σu for u ∈ [u_lo, u_hi]."""
     lo, hi = frame.oriented(u_lo, u_hi)
@@ -213,11 +233,7 @@ def phase_bounds(problem: Problem, quadrant: Orthant, weight: float = 1.0) -> Qu
         else:
             pos, frc, band = _held(problem, frame)
             limits.append(_box_limits(frame, band, 0.0))
-        if frame.axis < 2:
-            steady += [(_POS[frame.axis], pos), (_E[frame.axis], frc)]
-        else:
-            g = problem.robot.gravity
-            steady += [(_Z, pos), (_G, ((-frc[1]).shifted(g), (-frc[0]).shifted(g)))]
+        steady += _components(problem, frame, pos, frc)
     steady_factor = box_factor(steady)
     d = problem.motion.dimension
 
@@ -352,17 +368,10 @@ def _window_factor(problem: Problem, frame: AxisFrame, far: float, t_a: float,
         travel = (k + f) / lam * (t_b + np.expm1(-lam * t_b) / lam)
         if travel < min(1.0, lam * t_b) * far:
             u_hi = frame.constant(travel)
-    # both lower ends hold; the one larger at the farthest set-point is kept
-    lo_options = [(-(lam**2) * far - f, D.scaled(-(lam**2)).shifted(-f)),
-                  (-lam * speed - f, frame.constant(-lam * speed - f))]
-    e_lo = max(lo_options, key=lambda o: o[0])[1]
+    e_lo = _sliding_lower_end(frame, lam, f, far, speed)
     e_hi = frame.constant(max(k + eta * np.expm1(-lam * t_a), f))
     pos = _moving_position(frame, frame.constant(0.0), u_hi)
-    lo, hi = frame.oriented(e_lo, e_hi)
-    if frame.axis < 2:
-        return box_factor([(_POS[frame.axis], pos), (_E[frame.axis], (lo, hi))])
-    g = problem.robot.gravity
-    return box_factor([(_Z, pos), (_G, ((-hi).shifted(g), (-lo).shifted(g)))])
+    return box_factor(_components(problem, frame, pos, frame.oriented(e_lo, e_hi)))
 
 
 def reaching_windows_bounds(problem: Problem, quadrant: Orthant,
@@ -411,24 +420,15 @@ def reaching_windows_bounds(problem: Problem, quadrant: Orthant,
 
     steady: list[tuple[int, Interval]] = []
     limits: list[tuple[float, float]] = []
-    g = problem.robot.gravity
     for frame in fr:
         if frame.moving:
             limits.append(_box_limits(frame, Band(rate=terms[frame.axis][1]), reach[frame.axis]))
             continue
         pos, frc, band = _held(problem, frame)
         limits.append(_box_limits(frame, band, 0.0))
-        if frame.axis < 2:
-            steady += [(_POS[frame.axis], pos), (_E[frame.axis], frc)]
-        else:
-            steady += [(_Z, pos), (_G, ((-frc[1]).shifted(g), (-frc[0]).shifted(g)))]
+        steady += _components(problem, frame, pos, frc)
     steady_factor = box_factor(steady)
     d = problem.motion.dimension
-
-    def placed(frame: AxisFrame, pos: Interval, frc: Interval) -> list[tuple[int, Interval]]:
-        if frame.axis < 2:
-            return [(_POS[frame.axis], pos), (_E[frame.axis], frc)]
-        return [(_Z, pos), (_G, ((-frc[1]).shifted(g), (-frc[0]).shifted(g)))]
 
     phases = []
     t_a = 0.0
@@ -447,16 +447,12 @@ def reaching_windows_bounds(problem: Problem, quadrant: Orthant,
                                   rate=terms[f.axis][1]) for f in horizontal}
             t_bar = max(lam[j] * reach[j] / terms[j][1] for j in lam)
             factors.append(_late_factor(problem, horizontal, bands, lam, t_bar))
-        vertical: list[tuple[int, Interval]] = []
         for frame in moving:
-            if frame.axis == 2:
+            if frame.axis == 2:  # sliding: σẋ = λr ≤ λD and < (k + f)/λ
                 lam, _, f, k = terms[2]
-                D = frame.distance
-                pos = _moving_position(frame, frame.constant(0.0), D)
-                lo = max([(-(lam**2) * reach[2] - f, D.scaled(-(lam**2)).shifted(-f)),
-                          (-(k + f) - f, frame.constant(-(k + f) - f))], key=lambda o: o[0])[1]
-                vertical += placed(frame, pos, frame.oriented(lo, frame.constant(f)))
-        if vertical:
-            factors.append(box_factor(vertical))
+                pos = _moving_position(frame, frame.constant(0.0), frame.distance)
+                lo = _sliding_lower_end(frame, lam, f, reach[2], (k + f) / lam)
+                factors.append(box_factor(_components(
+                    problem, frame, pos, frame.oriented(lo, frame.constant(f)))))
         phases.append(product_phase("late: every moving axis sliding", factors, d))
     return _assemble(problem, quadrant, tuple(phases), limits)

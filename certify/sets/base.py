@@ -199,16 +199,14 @@ class CertifiedSet(ABC):
         if not self.method.alternatives or not self.compares_pieces:
             return own
         best = self.make_piece(orthant, own)
-        self._pieces[orthant] = best
-        if best.measure is None or not np.isfinite(best.measure):
-            return own  # nothing certifies more than an unbounded piece
-        for alternative in self.method.alternatives:
-            bounds = self.bounds_by(alternative, orthant)
-            if bounds is None:
-                continue
-            other = self.make_piece(orthant, bounds)
-            if _certifies_more(other, best):
-                best = other
+        # nothing certifies more than an unbounded piece
+        if best.measure is not None and np.isfinite(best.measure):
+            for alternative in self.method.alternatives:
+                bounds = self.bounds_by(alternative, orthant)
+                if bounds is not None:
+                    other = self.make_piece(orthant, bounds)
+                    if _certifies_more(other, best):
+                        best = other
         self._pieces[orthant] = best
         return best.bounds
 

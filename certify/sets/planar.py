@@ -120,7 +120,7 @@ class PlanarSet(CertifiedSet):
         bounds = bound(self.problem, (*orthant, sigma_z))
         return None if bounds is None else bounds.at_depth(self.depth)
 
-    @property
+    @cached_property
     def held_depth_problem(self) -> Problem:
         """The x-y motion at the start depth of this slice's x-y-z problem."""
         motion = self.problem.motion

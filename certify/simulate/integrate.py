@@ -39,7 +39,7 @@ from certify.simulate.model import ClosedLoopModel
 from certify.simulate.policies import PolicySigns, parse_policies
 from certify.simulate.refine import refine_extreme
 from certify.simulate.settings import SimulationSettings
-from certify.simulate.termination import Termination, tail_steps
+from certify.simulate.termination import Termination, drift_window, tail_steps
 
 #: observer(step, t0, h, ctx, signs): called at every step start with its context.
 Observer = Callable[[int, float, float, dict[str, Any], np.ndarray], None]
@@ -175,8 +175,7 @@ def run(model: ClosedLoopModel, kernel: Kernel, targets: np.ndarray, policies: P
     K = len(grid) - 1
     signs = policies.current
     # sampled drift rule: the mean of u over the window's last half time constant
-    window = 0 if fixed or kernel.exact_limit else max(1, min(K, round(
-        0.5 / (float(np.min(model.lam)) * float(settings.sample_time)))))  # type: ignore[arg-type]
+    window = drift_window(kernel, settings, K)
     total = np.zeros_like(u)
     for step in range(K):
         t0 = float(grid[step])

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from certify.errors import SimulationError
+from certify.polytope import shoelace
 from certify.problem import MIN_DEPTH, Problem
 from certify.simulate.api import simulate
 from certify.simulate.results import SafeBoundary, SafeInterval, SimulationResult
@@ -26,12 +27,6 @@ STAR_CHECK = (0.2, 0.4, 0.6, 0.8, 0.95)
 #: Default cap of the downward search of a vertical motion (m).
 DEPTH_CAP = 10.0
 AXIS_NAMES = ("x", "y", "z")
-
-
-def shoelace(v: np.ndarray) -> float:
-    """Area of the polygon with vertices ``v`` (k, 2), in order."""
-    x, y = v[:, 0], v[:, 1]
-    return float(0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
 
 
 def bisect(run: Callable[[np.ndarray, np.ndarray | None], SimulationResult], caps: np.ndarray,

@@ -37,7 +37,7 @@ from certify.simulate.kernels import Sampled
 from certify.simulate.model import ClosedLoopModel
 from certify.simulate.policies import PolicySigns
 from certify.simulate.settings import SimulationSettings
-from certify.simulate.termination import Termination
+from certify.simulate.termination import Termination, drift_window
 
 #: Samples whose tensions are evaluated together.
 BLOCK = 64
@@ -168,8 +168,7 @@ def run_sampled(model: ClosedLoopModel, kernel: Sampled, targets: np.ndarray,
     fixed = settings.termination == "horizon"
     grid = schedule.grid
     K = len(grid) - 1
-    window = 0 if fixed else max(1, min(K, round(
-        0.5 / (float(np.min(lam)) * float(settings.sample_time)))))  # type: ignore[arg-type]
+    window = drift_window(kernel, settings, K)
     total = np.zeros_like(u)
     signs = policies.current
     needs_state = g is not None or policies.switch_cols.size + policies.drift_cols.size > 0

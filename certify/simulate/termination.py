@@ -54,11 +54,23 @@ import numpy as np
 
 from certify.simulate.kernels import Kernel, State
 from certify.simulate.model import ClosedLoopModel
+from certify.simulate.settings import SimulationSettings
 
 #: Growth factor of the tail's steps (ideal, boundary layer).
 TAIL_GROWTH = 1.25
 #: Cap of the tail's steps, in time constants 1/min(λ).
 TAIL_STEP = 0.5
+
+
+def drift_window(kernel: Kernel, settings: SimulationSettings, steps: int) -> int:
+    """W: how many sample instants at the end of the policy window (of ``steps``) the
+    sampled drift rule averages u over, those of its last half time constant
+    0.5/min(λ); 0 when no drift rule applies (termination ``"horizon"``, or a semantics
+    with an exact limit)."""
+    if settings.termination == "horizon" or kernel.exact_limit:
+        return 0
+    T = float(settings.sample_time)  # type: ignore[arg-type]
+    return max(1, min(steps, round(0.5 / (float(np.min(kernel.lam)) * T))))
 
 
 def tail_steps(kernel: Kernel, model: ClosedLoopModel, first: float,
