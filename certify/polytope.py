@@ -102,21 +102,17 @@ class Polytope:
     def vertices(self) -> np.ndarray:
         """The vertices, counter-clockwise, as (v, 2); empty (0, 2) if the set is empty.
 
-        A bounded set is clipped out of a large square one half-plane at a time
-        (Sutherland–Hodgman), each new vertex then polished to the exact
-        intersection of the two rows tight at it; an unbounded one (or a
-        bounded one reaching the square) falls back to intersecting every pair
-        of boundary lines and keeping the feasible points.
+        A bounded set's vertices are the ends of its edges, each the exact
+        intersection of two rows (:func:`_edge_vertices`: every row at once, no
+        loop); an unbounded or degenerate one (a segment, a point) falls back to
+        intersecting every pair of boundary lines and keeping the feasible points.
         """
-        pts = _clip(self.A, self.b) if self.is_bounded else None
+        pts = _bounded_vertices(self.A, self.b) if self.is_bounded else None
         if pts is None:
             pts = _pairwise_vertices(self.A, self.b)
         if len(pts) == 0:
             return np.zeros((0, 2))
-        pts = _unique_points(pts)
-        centre = pts.mean(axis=0)
-        order = np.argsort(np.arctan2(pts[:, 1] - centre[1], pts[:, 0] - centre[0]))
-        out = pts[order]
+        out = _ccw(_unique_points(pts))
         out.setflags(write=False)
         return out
 
@@ -158,11 +154,10 @@ class Polytope:
         rows = np.column_stack([self.A[idx], self.b[idx]])
         _, first = np.unique(np.round(rows, 10), axis=0, return_index=True)
         idx = idx[np.sort(first)]
-        return Polytope.from_rows(self.A[idx], self.b[idx])
-
-
-#: Half-width of the square bounded polytopes are clipped from (m).
-_CLIP_BOX = 1e4
+        pruned = Polytope.from_rows(self.A[idx], self.b[idx])
+        # the same set, so the same vertices: not computed twice
+        pruned.__dict__["vertices"] = V
+        return pruned
 
 
 def _pairwise_vertices(A: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -184,48 +179,96 @@ def _pairwise_vertices(A: np.ndarray, b: np.ndarray) -> np.ndarray:
     return pts[keep]
 
 
-def _clip(A: np.ndarray, b: np.ndarray) -> np.ndarray | None:
-    """Clip a square by each half-plane; None when the result reaches the square."""
-    R = _CLIP_BOX
-    poly = np.array([[-R, -R], [R, -R], [R, R], [-R, R]])
-    for a, beta in zip(A, b, strict=True):
-        d = poly @ a - beta
-        inside = d <= 0
-        if inside.all():
-            continue
-        if not inside.any():
-            return np.zeros((0, 2))
-        d_next = np.roll(d, -1)
-        nxt = np.roll(poly, -1, axis=0)
-        out = []
-        for k in range(len(poly)):
-            if inside[k]:
-                out.append(poly[k])
-            if (d[k] < 0 < d_next[k]) or (d[k] > 0 > d_next[k]):
-                t = d[k] / (d[k] - d_next[k])
-                out.append(poly[k] + t * (nxt[k] - poly[k]))
-        poly = np.array(out)
-    if np.any(np.abs(poly) >= 0.5 * R) or shoelace(poly) <= 1e-18:
-        # Reaching the square, or degenerate (a segment or a point): clipping
-        # loses vertices there, the pairwise intersection does not.
+#: Rows beyond which vertices are found on a subset first (:func:`_bounded_vertices`).
+_SUBSET_FROM = 64
+
+
+def _bounded_vertices(A: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+    """:func:`_edge_vertices` of a bounded polytope, most rows never looked at twice.
+
+    The polytope P(S) of a subset S of the rows contains P; when every vertex of
+    a bounded P(S) meets every row, P(S) ⊆ P, so the two are equal.  S starts as
+    the tightest row in each of :data:`_SUBSET_FROM` directions of the normal and
+    takes in the rows a vertex breaks until none does: two or three rounds of
+    O(|S|²) instead of one of O(n²) (pieces have hundreds of rows, a few edges).
+    """
+    n = len(b)
+    if n <= _SUBSET_FROM:
+        return _edge_vertices(A, b)
+    angle = np.arctan2(A[:, 1], A[:, 0])
+    sector = np.floor((angle + np.pi) / (2 * np.pi) * _SUBSET_FROM).astype(int)
+    order = np.lexsort((b, sector))
+    first = np.ones(n, dtype=bool)
+    first[1:] = sector[order][1:] != sector[order][:-1]
+    chosen = np.zeros(n, dtype=bool)
+    chosen[order[first]] = True
+    tol = 1e-9 * (1.0 + float(np.abs(b).max(initial=0.0)))
+    while True:
+        sub = Polytope(A[chosen], b[chosen])
+        if not sub.is_bounded or chosen.all():
+            return _edge_vertices(A, b)
+        pts = _edge_vertices(sub.A, sub.b)
+        if pts is None:
+            return _edge_vertices(A, b)        # degenerate: decide on every row
+        if len(pts) == 0:
+            return pts                         # P ⊆ P(S) = ∅
+        broken = np.any(pts @ A.T - b > tol, axis=0) & ~chosen
+        if not broken.any():
+            return pts
+        chosen |= broken
+
+
+def _edge_vertices(A: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+    """The vertices of a bounded polytope as the ends of its edges (none when it is
+    empty); None when it is degenerate (a segment or a point), where the pairwise
+    intersection is kept.
+
+    Row i's line is p = p_i + t u_i (p_i = b_i a_i, u_i = a_i rotated by 90°);
+    every other row j bounds t by t (a_j · u_i) ≤ b_j − a_j · p_i, so the part of
+    the line inside the polytope is the interval [t⁻_i, t⁺_i] of the tightest of
+    these, all rows at once.  Row i is an edge when the interval has length; its
+    ends are the intersections of line i with the two rows bounding it, solved
+    exactly from that pair.  A point of some line's interval lies in the
+    polytope, so when no line has one (beyond rounding) the polytope is empty.
+    """
+    n = len(b)
+    U = np.column_stack([-A[:, 1], A[:, 0]])
+    P = A * b[:, None]
+    rate = U @ A.T                                   # [i, j] = a_j · u_i
+    room = b[None, :] - P @ A.T                      # [i, j] = b_j − a_j · p_i
+    scale = 1.0 + float(np.abs(b).max(initial=0.0))
+    tol = 1e-12 * scale
+    parallel = np.abs(rate) <= 1e-14
+    np.fill_diagonal(parallel, True)
+    np.fill_diagonal(room, 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(parallel, np.nan, room / np.where(parallel, 1.0, rate))
+    upper = np.where(~parallel & (rate > 0), t, np.inf)
+    lower = np.where(~parallel & (rate < 0), t, -np.inf)
+    hi_j, lo_j = np.argmin(upper, axis=1), np.argmax(lower, axis=1)
+    rows = np.arange(n)
+    t_hi, t_lo = upper[rows, hi_j], lower[rows, lo_j]
+    # a parallel row that the whole line breaks leaves no edge on it
+    blocked = np.any(parallel & (room < -tol), axis=1)
+    length = np.where(blocked, -np.inf, t_hi - t_lo)
+    if np.all(length < -tol):
+        return np.zeros((0, 2))
+    edge = (length > tol) & np.isfinite(t_hi) & np.isfinite(t_lo)
+    if edge.sum() < 3:
         return None
-    return _polish(A, b, poly)
+    i = np.concatenate([rows[edge], rows[edge]])
+    j = np.concatenate([hi_j[edge], lo_j[edge]])
+    det = A[i, 0] * A[j, 1] - A[i, 1] * A[j, 0]
+    pts = np.column_stack([(b[i] * A[j, 1] - b[j] * A[i, 1]) / det,
+                           (A[i, 0] * b[j] - A[j, 0] * b[i]) / det])
+    if shoelace(_ccw(pts)) <= 1e-18:
+        return None
+    return pts
 
 
-def _polish(A: np.ndarray, b: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Move each vertex to the intersection of the two rows tightest at it, when
-    that intersection is feasible, so vertices are exact to rounding."""
-    out = pts.copy()
-    slack = np.abs(pts @ A.T - b)
-    for n, row in enumerate(slack):
-        i, j = np.argsort(row)[:2]
-        M = np.array([A[i], A[j]])
-        if abs(np.linalg.det(M)) < 1e-12:
-            continue
-        p = np.linalg.solve(M, np.array([b[i], b[j]]))
-        if np.all(A @ p - b <= 1e-9 * (1 + np.abs(p).max())):
-            out[n] = p
-    return out
+def _ccw(pts: np.ndarray) -> np.ndarray:
+    centre = pts.mean(axis=0)
+    return pts[np.argsort(np.arctan2(pts[:, 1] - centre[1], pts[:, 0] - centre[0]))]
 
 
 def _unique_points(pts: np.ndarray, tol: float = 1e-10) -> np.ndarray:

@@ -72,13 +72,19 @@ def write_toml(tmp_path: Path) -> Callable[..., Path]:
 
 @pytest.fixture
 def inaccurate_solver(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Every solve reports cvxpy's "optimal_inaccurate" (after really solving)."""
+    """Every solve, through cvxpy or directly, reports "optimal_inaccurate" (after
+    really solving)."""
     import certify.queries.solver as solver
 
-    real = solver.solve
+    real, real_conic = solver.solve, solver.solve_conic
 
     def fake(prob: Any) -> str:
         real(prob)
         return "optimal_inaccurate"
 
+    def fake_conic(*args: Any, **kwargs: Any) -> tuple[str, None]:
+        real_conic(*args, **kwargs)
+        return "optimal_inaccurate", None
+
     monkeypatch.setattr(solver, "solve", fake)
+    monkeypatch.setattr(solver, "solve_conic", fake_conic)

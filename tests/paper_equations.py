@@ -7,6 +7,8 @@ the paper certifies, for a start (x0, y0) at depth z_c.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from certify.problem import Problem
@@ -31,6 +33,26 @@ def printed_rows(m, a, g, z, lam, eta, Fx, Fy, x0, y0) -> tuple[np.ndarray, np.n
     A = [[-alpha, 1.0] for alpha, _ in slopes_offsets] + [[-1.0, 0.0], [0.0, -1.0]]
     b = [beta for _, beta in slopes_offsets] + [-x0, -y0]
     return np.array(A), np.array(b)
+
+
+def printed_quadrant(m, a, g, z, lam, eta, Fx, Fy) -> Any:
+    """The first-quadrant region of Eqs. 36-41 (start at the origin) as a shapely
+    polygon: a square clipped by each printed half-plane."""
+    import shapely
+    from shapely.geometry import Polygon as ShapelyPolygon
+
+    A, b = printed_rows(m, a, g, z, lam, eta, Fx, Fy, 0.0, 0.0)
+    shape = shapely.box(-2, -2, 2, 2)
+    for a_, b_ in zip(A, b, strict=True):
+        u = a_ / np.linalg.norm(a_)
+        off = b_ / np.linalg.norm(a_)
+        if off > 4:
+            continue                      # beyond the square: cuts nothing
+        t = np.array([-u[1], u[0]])
+        foot = u * off
+        shape = shape.intersection(ShapelyPolygon(
+            [foot + 50 * t, foot + 50 * t - 50 * u, foot - 50 * t - 50 * u, foot - 50 * t]))
+    return shape
 
 
 def printed_rhs(p: Problem, xd: np.ndarray) -> tuple[np.ndarray, ...]:

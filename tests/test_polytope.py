@@ -308,3 +308,43 @@ def test_polygon_with_nearly_parallel_copies_of_its_edges(n, tilt, seed):
     assert P.area == pytest.approx(hull.area, rel=1e-9)
     assert ShapelyPolygon(P.vertices).hausdorff_distance(hull) <= 1e-9
     assert len(P.pruned().b) == n
+
+
+@settings(derandomize=True, max_examples=60, deadline=None)
+@given(st.integers(65, 1500), st.floats(0.0, 3.0), st.integers(0, 10_000))
+def test_polytopes_of_hundreds_of_rows_match_qhull(n, spread, seed):
+    """Pieces have hundreds of rows and a few edges: vertices are found on a subset
+    of the rows first (certify.polytope._bounded_vertices); qhull's half-space
+    intersection, seeded with scipy's Chebyshev centre, is the independent oracle."""
+    from scipy.optimize import linprog
+    from scipy.spatial import ConvexHull, HalfspaceIntersection
+
+    rng = np.random.default_rng(seed)
+    angle = rng.uniform(0, 2 * np.pi, n)
+    A = np.column_stack([np.cos(angle), np.sin(angle)])
+    b = rng.uniform(0.05, 1.0, n) + rng.uniform(0.0, spread, n)
+    P = Polytope.from_rows(A, b)
+    if not P.is_bounded:
+        return
+    lp = linprog([0, 0, -1], A_ub=np.column_stack([A, np.ones(n)]), b_ub=b,
+                 bounds=[(None, None)] * 2 + [(0, None)], method="highs")
+    assert lp.status == 0 and lp.x[2] > 1e-6          # every offset is positive
+    qhull = HalfspaceIntersection(np.column_stack([A, -b]), lp.x[:2])
+    hull = ConvexHull(qhull.intersections)
+    assert P.area == pytest.approx(hull.volume, rel=1e-9)
+    assert len(P.vertices) == len(hull.vertices)
+    assert np.all(P.slack(P.vertices) >= -1e-9)
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_empty_polytopes_of_many_rows_are_empty(seed):
+    from scipy.optimize import linprog
+
+    rng = np.random.default_rng(seed)
+    n = 300
+    angle = rng.uniform(0, 2 * np.pi, n)
+    A = np.column_stack([np.cos(angle), np.sin(angle)])
+    b = rng.uniform(-0.6, 0.4, n)
+    P = Polytope.from_rows(A, b)
+    lp = linprog([0, 0], A_ub=A, b_ub=b, bounds=[(None, None)] * 2, method="highs")
+    assert P.is_empty == (lp.status == 2)

@@ -7,24 +7,21 @@ written), 3 an answer is inconclusive.
 
 from __future__ import annotations
 
+import importlib
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
-from certify.cli import baseline, check, query, report, simulate
-from certify.cli.common import ExitCode, Parser
+from certify.cli.common import ExitCode
+from certify.cli.parsers import build_parser
 from certify.errors import CertifyError, NumericalError
 
 __all__ = ["ExitCode", "build_parser", "main"]
 
 
-def build_parser() -> Parser:
-    parser = Parser(prog="certify", description=(
-        "Certify the set-points a sliding-mode controlled cable-suspended robot reaches with "
-        "every cable in tension."))
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
-    for module in (query, check, report, baseline, simulate):
-        module.add_parser(sub)
-    return parser
+def _command(name: str) -> Callable[..., ExitCode]:
+    """The function running subcommand ``name``: ``certify.cli.<name>.run``,
+    imported only now, so a command loads only what it uses."""
+    return importlib.import_module(f"certify.cli.{name}").run  # type: ignore[no-any-return]
 
 
 #: Options whose values may start with a minus sign ("--point -0.5,0.1").
@@ -51,7 +48,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(_join_signed_values(sys.argv[1:] if argv is None else argv))
-        return int(args.run(args))
+        return int(_command(args.command)(args))
     except NumericalError as exc:
         # Out of double precision's reach: nothing is claimed, as for a failed solve.
         print(f"inconclusive: {exc}", file=sys.stderr)

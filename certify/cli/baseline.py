@@ -5,14 +5,13 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
 
 from certify.cli.common import ExitCode
-from certify.problem import METHODS, load_problem
+from certify.problem import load_problem
 from certify.vocabulary import Status
 
 
-def cmd_baseline(args: argparse.Namespace) -> ExitCode:
+def run(args: argparse.Namespace) -> ExitCode:
     from certify import __version__
     from certify.baseline import baseline_document, entry_dict
     from certify.metrics import design_metrics
@@ -37,12 +36,3 @@ def cmd_baseline(args: argparse.Namespace) -> ExitCode:
     atomic_write(output, dumps(baseline_document(entries, f"certify {__version__}")))
     print(f"wrote {output}")
     return ExitCode.INCONCLUSIVE if inconclusive else ExitCode.OK
-
-
-def add_parser(sub: Any) -> None:
-    b = sub.add_parser("baseline", help="store the metrics check --baseline compares against")
-    b.add_argument("problems", nargs="+", metavar="PROBLEM")
-    b.add_argument("-o", "--output", required=True, metavar="FILE",
-                   help="the baseline JSON file to write")
-    b.add_argument("--method", choices=METHODS, help="override every file's bound method")
-    b.set_defaults(run=cmd_baseline)

@@ -17,7 +17,7 @@ from typing import Any
 from certify.check import DesignCheck, ProblemCheck, design_check, overall_status
 from certify.cli.common import ExitCode, exit_for
 from certify.errors import CertifyError
-from certify.problem import METHODS, load_problem
+from certify.problem import load_problem
 from certify.vocabulary import Status
 
 
@@ -95,7 +95,7 @@ def _outputs(args: argparse.Namespace) -> dict[str, Path]:
     return outputs
 
 
-def cmd_check(args: argparse.Namespace) -> ExitCode:
+def run(args: argparse.Namespace) -> ExitCode:
     # Read every input and validate every option first: bad input means exit 2
     # and no output file touched.
     problems = [load_problem(p) for p in args.problems]
@@ -145,20 +145,3 @@ def _render(results: Sequence[DesignCheck], outputs: dict[str, Path], code: Exit
         out["--summary"] = summary_markdown(results, baseline=baseline,
                                             tolerance=tolerance).encode()
     return out
-
-
-def add_parser(sub: Any) -> None:
-    c = sub.add_parser("check", help="enforce every file's [requirements]")
-    c.add_argument("problems", nargs="+", metavar="PROBLEM")
-    c.add_argument("--method", choices=METHODS, help="override every file's bound method")
-    c.add_argument("--json", metavar="FILE", help="write the verdict as JSON")
-    c.add_argument("--junit", metavar="FILE",
-                   help="write JUnit XML: one test case per requirement per problem")
-    c.add_argument("--summary", metavar="FILE",
-                   help="write a Markdown summary for a CI job page (e.g. $GITHUB_STEP_SUMMARY)")
-    c.add_argument("--baseline", metavar="FILE",
-                   help="fail when a metric drops below this certificate.json / baseline")
-    c.add_argument("--tolerance", metavar="REL",
-                   help="relative drop allowed against --baseline (default 0: none beyond "
-                        "numerical noise)")
-    c.set_defaults(run=cmd_check)

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
-from typing import Any
 
 from certify import jsonout
 from certify.cli.common import ExitCode, exit_for
 from certify.errors import CertifyError, NumericalError
-from certify.problem import METHODS, Problem, load_problem
+from certify.problem import Problem, load_problem
 from certify.queries import (
     Answer,
     chebyshev,
@@ -26,8 +25,6 @@ from certify.shapes import TaskRegion, parse_point, parse_region
 from certify.vocabulary import Status
 from certify.workspace import certified_set
 
-QUERY_KINDS = ("region", "chebyshev", "box", "max-eta", "max-disturbance", "margin",
-               "project", "contains")
 NEEDS_TASK = {"max-eta", "max-disturbance", "margin", "contains"}
 #: Queries for which an unbounded answer is a positive one: a certified set
 #: that is unbounded, a tolerated gain or disturbance larger than any.
@@ -59,7 +56,7 @@ def _answer(args: argparse.Namespace, problem: Problem, region: CertifiedSet) ->
     return simple[kind](region)
 
 
-def cmd_query(args: argparse.Namespace) -> ExitCode:
+def run(args: argparse.Namespace) -> ExitCode:
     problem = load_problem(args.problem)
     if args.method:
         problem = problem.with_method(args.method)
@@ -88,14 +85,3 @@ def cmd_query(args: argparse.Namespace) -> ExitCode:
     if answer.status is Status.UNBOUNDED and args.kind in UNBOUNDED_IS_POSITIVE:
         return ExitCode.OK
     return exit_for(answer.status)
-
-
-def add_parser(sub: Any) -> None:
-    q = sub.add_parser("query", help="answer one question about the certified region")
-    q.add_argument("kind", choices=QUERY_KINDS)
-    q.add_argument("problem", help="a TOML problem file")
-    q.add_argument("--region", help="box:xmin,xmax,ymin,ymax or polygon:x1,y1;x2,y2;...")
-    q.add_argument("--point", help="x,y (for project)")
-    q.add_argument("--method", choices=METHODS, help="bound method (default: the file's)")
-    q.add_argument("--json", action="store_true", help="one JSON object on stdout")
-    q.set_defaults(run=cmd_query)

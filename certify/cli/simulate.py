@@ -13,7 +13,7 @@ import numpy as np
 from certify.bounds.core import static_axis_reach
 from certify.cli.common import ExitCode
 from certify.errors import CertifyError
-from certify.problem import METHODS, SWITCHING, Problem, Switching, load_problem
+from certify.problem import Problem, Switching, load_problem
 from certify.simulate import (
     SimulationSettings,
     simulate,
@@ -71,7 +71,7 @@ def _switching(args: argparse.Namespace, problem: Problem) -> Switching:
                      args.sample_time if args.semantics == "sampled" else None)
 
 
-def cmd_simulate(args: argparse.Namespace) -> ExitCode:
+def run(args: argparse.Namespace) -> ExitCode:
     problem = load_problem(args.problem)
     if args.method:
         problem = problem.with_method(args.method)
@@ -133,24 +133,3 @@ def _safe_set(problem: Problem, rays: int, settings: SimulationSettings) -> Any:
 def _measure(safe: Any) -> float | None:
     value = getattr(safe, "length", None) if hasattr(safe, "length") else safe.area
     return None if value is None or not np.isfinite(value) else float(value)
-
-
-def add_parser(sub: Any) -> None:
-    s = sub.add_parser("simulate", help="adversarial closed-loop simulation vs the certificate")
-    s.add_argument("problem", help="a TOML problem file")
-    group = s.add_mutually_exclusive_group()
-    group.add_argument("--points", type=int, default=200,
-                       help="random set-points around the start (default 200)")
-    group.add_argument("--grid", help="NX[,NY[,NZ]]: a grid of set-points around the start, "
-                       "one count per moving axis")
-    s.add_argument("--seed", type=int, default=0, help="seed of points and random policies")
-    s.add_argument("--semantics", choices=SWITCHING,
-                   help="switching semantics (default: the file's [certify] switching)")
-    s.add_argument("--layer-width", type=float, help="phi for --semantics boundary_layer")
-    s.add_argument("--sample-time", type=float, help="T for --semantics sampled")
-    s.add_argument("--rays", type=int, default=0,
-                   help="estimate the simulated-safe set (boundary along this many rays; "
-                        "any positive value for an interval of a one-axis motion)")
-    s.add_argument("--method", choices=METHODS, help="bound method (default: the file's)")
-    s.add_argument("--json", action="store_true", help="one JSON object on stdout")
-    s.set_defaults(run=cmd_simulate)

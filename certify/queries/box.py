@@ -7,7 +7,9 @@ the log-area concave: nine convex problems
 
 .. math::  \\max \\textstyle\\sum_j \\log(u_j − l_j)
 
-whose best optimum is the exact answer.
+whose best optimum is the exact answer.  Each is stated for Clarabel directly
+(:func:`box_pattern_direct`, exponential cones t_j ≤ log(u_j − l_j));
+:func:`box_pattern` states it for cvxpy, the reference the tests compare with.
 
 x-y-z: within one orthant the conditions are multilinear in the set-point, so
 a box [x] × [y] × [z_a, z_b] on one side of the start depth is certified
@@ -38,7 +40,7 @@ from certify.problem import Problem
 from certify.queries import solver
 from certify.queries.answer import Answer, as_list, as_set, no_interior
 from certify.queries.chebyshev import longest_interval
-from certify.queries.solver import SOLVED_WITH
+from certify.queries.solver import SOLVED_DIRECTLY
 from certify.sets import CertifiedSet, IntervalSet, PlanarSet, VolumeSet
 from certify.shapes import Box
 from certify.tolerance import CERTIFY_TOL, CHECK_TOL
@@ -96,10 +98,78 @@ class BoxAnswer(Answer):
         return f"largest {word} {sides}, {measure} {self.area:.6g} {unit}"
 
 
+def box_pattern_direct(polytopes: dict[Orthant, Polytope], start: np.ndarray,
+                       sides: tuple[str, str],
+                       ) -> tuple[str, np.ndarray | None, np.ndarray | None]:
+    """:func:`box_pattern`, stated for Clarabel without a modelling layer.
+
+    x = (l₁, l₂, u₁, u₂, t₁, t₂); minimise −t₁ − t₂ subject to the side pattern's
+    bounds on l and u, A⁺ hi − A⁻ lo ≤ b for each quadrant the box meets (hi_j,
+    lo_j the start where the box is cut there, else u_j, l_j), and
+    (t_j, 1, u_j − l_j) ∈ K_exp, i.e. t_j ≤ log(u_j − l_j).
+    """
+    L, U = (0, 1), (2, 3)
+    rows: list[np.ndarray] = []
+    rhs: list[float] = []
+
+    def leq(coef: dict[int, float], bound: float) -> None:
+        row = np.zeros(6)
+        for k, v in coef.items():
+            row[k] += v
+        rows.append(row)
+        rhs.append(bound)
+
+    signs: list[tuple[int, ...]] = []
+    for j, side in enumerate(sides):
+        if side == "below":
+            leq({U[j]: 1.0}, start[j])
+            signs.append((-1,))
+        elif side == "above":
+            leq({L[j]: -1.0}, -start[j])
+            signs.append((1,))
+        else:
+            leq({L[j]: 1.0}, start[j])
+            leq({U[j]: -1.0}, -start[j])
+            signs.append((-1, 1))
+    for quadrant in itertools.product(*signs):
+        poly = polytopes[quadrant]
+        if poly.is_empty:
+            return "infeasible", None, None
+        Ap, Am = np.maximum(poly.A, 0), np.maximum(-poly.A, 0)
+        G = np.zeros((len(poly.b), 6))
+        h = poly.b.copy()
+        for j in range(2):
+            cut_hi = sides[j] == "across" and quadrant[j] < 0
+            cut_lo = sides[j] == "across" and quadrant[j] > 0
+            if cut_hi:
+                h -= Ap[:, j] * start[j]
+            else:
+                G[:, U[j]] += Ap[:, j]
+            if cut_lo:
+                h += Am[:, j] * start[j]
+            else:
+                G[:, L[j]] -= Am[:, j]
+        rows.extend(G)
+        rhs.extend(h)
+    cone = np.zeros((6, 6))
+    cone_rhs = np.zeros(6)
+    for j in range(2):
+        cone[3 * j, 4 + j] = -1.0                       # s = t_j
+        cone_rhs[3 * j + 1] = 1.0                       # s = 1
+        cone[3 * j + 2, U[j]], cone[3 * j + 2, L[j]] = -1.0, 1.0   # s = u_j − l_j
+    raw, x = solver.solve_conic(np.array([0, 0, 0, 0, -1.0, -1.0]),
+                                np.vstack([np.array(rows), cone]),
+                                np.concatenate([np.array(rhs), cone_rhs]), exp_cones=2)
+    if x is None:
+        return raw, None, None
+    return raw, x[0:2], x[2:4]
+
+
 def box_pattern(polytopes: dict[Orthant, Polytope], start: np.ndarray,
                 sides: tuple[str, str]) -> tuple[str, np.ndarray | None, np.ndarray | None]:
     """Largest box with the given side pattern: max Σ log(u − l) s.t. every part of
-    the box in quadrant σ lies in the polytope of σ, written A⁺ hi − A⁻ lo ≤ b."""
+    the box in quadrant σ lies in the polytope of σ, written A⁺ hi − A⁻ lo ≤ b
+    (stated for cvxpy: the reference :func:`box_pattern_direct` is tested against)."""
     import cvxpy as cp
 
     lower, upper = cp.Variable(2), cp.Variable(2)
@@ -138,7 +208,7 @@ def largest_planar_box(polytopes: dict[Orthant, Polytope], start: np.ndarray,
     """The nine side patterns solved; (raw statuses, (area, lower, upper) of the best)."""
     best, raws = None, []
     for sides in itertools.product(SIDES, repeat=2):
-        raw, lo, hi = box_pattern(polytopes, start, sides)
+        raw, lo, hi = box_pattern_direct(polytopes, start, sides)
         raws.append(raw)
         if lo is not None and hi is not None:
             area = float(np.prod(hi - lo))
@@ -173,14 +243,14 @@ def _answer(region: CertifiedSet, how: str, raws: list[str],
     if failed or best is None:
         return BoxAnswer(status=Status.INCONCLUSIVE if failed or not no_interior(region)
                          else Status.EMPTY, region=region, lower=None, upper=None, how=how,
-                         solver=SOLVED_WITH, solver_status=raw_text)
+                         solver=SOLVED_DIRECTLY, solver_status=raw_text)
     lo, hi = verified(region, best[1], best[2])
     if lo is None:
         return BoxAnswer(status=Status.INCONCLUSIVE, region=region, lower=None, upper=None,
                          how=how + "; the solver's box failed verification",
-                         solver=SOLVED_WITH, solver_status=raw_text)
+                         solver=SOLVED_DIRECTLY, solver_status=raw_text)
     return BoxAnswer(status=Status.CERTIFIED, region=region, lower=lo, upper=hi, how=how,
-                     solver=SOLVED_WITH, solver_status=raw_text)
+                     solver=SOLVED_DIRECTLY, solver_status=raw_text)
 
 
 @singledispatch

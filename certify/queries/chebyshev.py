@@ -2,7 +2,10 @@
 
 For a polygon {p : A p ≤ b} with unit rows it is the linear program
 
-.. math::  \\max_{c, r} r \\quad \\text{s.t.}\\quad A c + r \\mathbf 1 ≤ b,\\; r ≥ 0.
+.. math::  \\max_{c, r} r \\quad \\text{s.t.}\\quad A c + r \\mathbf 1 ≤ b,\\; r ≥ 0,
+
+solved exactly from its vertices (:func:`certify.polygon_queries.chebyshev_disc`);
+:func:`chebyshev_lp` states it for cvxpy, the reference the tests compare with.
 
 Where the union of pieces is convex it is one polygon and the answer is
 exact; where it is not, the best disc of any single piece is returned (a
@@ -20,11 +23,11 @@ import numpy as np
 import shapely
 
 from certify.errors import CertifyError
+from certify.polygon_queries import chebyshev_disc
 from certify.polytope import Polytope
 from certify.problem import Problem
 from certify.queries import solver
-from certify.queries.answer import Answer, as_list, as_set, no_interior
-from certify.queries.solver import SOLVED_WITH
+from certify.queries.answer import EXACT, Answer, as_list, as_set, no_interior
 from certify.sets import CertifiedSet, IntervalSet, PlanarSet, VolumeSet
 from certify.tolerance import CHECK_TOL
 from certify.vocabulary import Status
@@ -65,9 +68,10 @@ class ChebyshevAnswer(Answer):
 
 
 def chebyshev_lp(poly: Polytope) -> tuple[str, np.ndarray | None, float | None]:
-    """max r s.t. a_i·c + r ≤ b_i (unit rows): the classic LP.  Returns the raw
-    status, the centre and the radius the centre actually has (its smallest
-    slack, not the solver's r: sound)."""
+    """max r s.t. a_i·c + r ≤ b_i (unit rows): the classic LP, stated for cvxpy (the
+    reference :func:`~certify.polygon_queries.chebyshev_disc` is tested against).
+    Returns the raw status, the centre and the radius the centre actually has (its
+    smallest slack, not the solver's r: sound)."""
     import cvxpy as cp
 
     c = cp.Variable(2)
@@ -107,24 +111,24 @@ def _(region: PlanarSet) -> ChebyshevAnswer:
                                how="no interior: no disc")
     if region.hull is not None:
         candidates = [region.hull]
-        how = "Chebyshev LP on the union, which is convex: exact"
+        how = "Chebyshev LP on the union, which is convex, solved by its vertices: exact"
     else:
         candidates = [p.polytope for p in region.nonempty_pieces]
-        how = ("the union is not convex: Chebyshev LP per piece, best kept "
-               "(a certified disc; the union may hold a larger one)")
+        how = ("the union is not convex: Chebyshev LP per piece, solved by its vertices, "
+               "best kept (a certified disc; the union may hold a larger one)")
     raws: list[str] = []
     best: tuple[np.ndarray | None, float] = (None, -np.inf)
     for poly in candidates:
-        raw, centre, radius = chebyshev_lp(poly)
+        raw, centre, radius = chebyshev_disc(poly)
         raws.append(raw)
         if centre is not None and radius is not None and radius > best[1]:
             best = (centre, radius)
     raw_text = ", ".join(raws)
     if any(r != "optimal" for r in raws) or best[0] is None or best[1] < 0:
         return ChebyshevAnswer(status=Status.INCONCLUSIVE, region=region, center=None,
-                               radius=None, how=how, solver=SOLVED_WITH, solver_status=raw_text)
+                               radius=None, how=how, solver=EXACT, solver_status=raw_text)
     return ChebyshevAnswer(status=Status.CERTIFIED, region=region, center=best[0],
-                           radius=float(best[1]), how=how, solver=SOLVED_WITH,
+                           radius=float(best[1]), how=how, solver=EXACT,
                            solver_status=raw_text)
 
 

@@ -1,15 +1,19 @@
 """The certified set-point nearest to a requested one.
 
-x-y: one projection (a second-order cone program) per non-empty piece,
+x-y: one projection per non-empty piece,
 
 .. math::  \\min_p \\lVert p − p_{req} \\rVert \\quad \\text{s.t.}\\quad A_σ p ≤ b_σ,
 
-nearest kept (exact: the union's nearest point is some piece's).  One-axis:
+nearest kept (exact: the union's nearest point is some piece's), each the
+nearest point of a convex polygon's edges
+(:func:`certify.polygon_queries.nearest_point`); :func:`projection_socp` states
+it as a second-order cone program for cvxpy, the reference the tests compare with.  One-axis:
 a clamp into each interval.  The point reported is verified certified.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import singledispatch
 from typing import Any, ClassVar
@@ -18,12 +22,12 @@ import numpy as np
 import shapely
 
 from certify.errors import CertifyError
+from certify.polygon_queries import nearest_point
 from certify.polytope import Polytope
 from certify.problem import Problem
 from certify.queries import solver
 from certify.queries.answer import Answer, as_list, as_set
-from certify.queries.solver import SOLVED_WITH, status_of
-from certify.sets import CertifiedSet, IntervalSet, PlanarSet, VolumeSet
+from certify.sets import CertifiedSet, IntervalSet, PlanarSet, PolygonPiece, VolumeSet
 from certify.tolerance import CERTIFY_TOL, CHECK_TOL
 from certify.vocabulary import Status
 
@@ -96,21 +100,34 @@ def _(region: IntervalSet, point: np.ndarray) -> ProjectAnswer:
                          point=np.array([best]), distance=abs(best - x), how=how)
 
 
-def _into(poly: Polytope, point: np.ndarray) -> np.ndarray | None:
-    """Move a solver's point onto the exact feasible side, toward the vertex mean,
-    by the smallest step that gets it there."""
-    inner = poly.vertices.mean(axis=0)
+def _into(piece: PolygonPiece, point: np.ndarray) -> np.ndarray | None:
+    """Move a boundary point onto the exact feasible side of the piece's own
+    conditions (every row, as membership decides), toward the vertex mean, by the
+    smallest step that gets it there."""
+    inner = piece.vertices.mean(axis=0)
     t = solver.smallest_step(
-        lambda t: bool(poly.contains(point + t * (inner - point), tol=CERTIFY_TOL)[0]))
+        lambda t: bool(piece.contains(point + t * (inner - point), tol=CERTIFY_TOL)[0]))
     return None if t is None else point + t * (inner - point)
+
+
+def projection_socp(poly: Polytope, point: np.ndarray) -> tuple[str, np.ndarray | None]:
+    """min ‖p − point‖ s.t. A p ≤ b, stated for cvxpy (the reference
+    :func:`~certify.polygon_queries.nearest_point` is tested against)."""
+    import cvxpy as cp
+
+    p = cp.Variable(2)
+    # The distance itself, not its square: its optimum is accurate in metres.
+    prob = cp.Problem(cp.Minimize(cp.norm(p - point)), [poly.A @ p <= poly.b])
+    raw = solver.solve(prob)
+    if raw != "optimal" or p.value is None or not np.all(np.isfinite(p.value)):
+        return raw, None
+    return raw, np.asarray(p.value, float)
 
 
 @project.register
 def _(region: PlanarSet, point: np.ndarray) -> ProjectAnswer:
-    import cvxpy as cp
-
     requested = np.asarray(point, dtype=float).reshape(2)
-    how = "Euclidean projection onto each non-empty piece, nearest kept: exact"
+    how = "nearest point of each non-empty piece's edges, nearest kept: exact"
     if region.status is not Status.CERTIFIED:
         return ProjectAnswer(status=region.status, region=region, requested=requested,
                              point=None, distance=None, how=how)
@@ -118,26 +135,21 @@ def _(region: PlanarSet, point: np.ndarray) -> ProjectAnswer:
         return ProjectAnswer(status=Status.CERTIFIED, region=region, requested=requested,
                              point=requested, distance=0.0,
                              how="the requested set-point is certified")
-    raws, best = [], None
+    best = None
     for piece in region.nonempty_pieces:
-        p = cp.Variable(2)
-        # The distance itself, not its square: its optimum is accurate in metres.
-        prob = cp.Problem(cp.Minimize(cp.norm(p - requested)),
-                          [piece.polytope.A @ p <= piece.polytope.b])
-        raw = solver.solve(prob)
-        raws.append(raw)
-        if raw == "optimal" and p.value is not None and np.all(np.isfinite(p.value)):
-            candidate = _into(piece.polytope, np.asarray(p.value, float))
-            if candidate is not None:
-                d = float(np.linalg.norm(candidate - requested))
-                if best is None or d < best[0]:
-                    best = (d, candidate)
-    raw_text = ", ".join(raws)
-    status = status_of(raw_text) if len(set(raws)) == 1 else None
-    if any(r != "optimal" for r in raws) or best is None:
-        return ProjectAnswer(status=status or Status.INCONCLUSIVE, region=region,
-                             requested=requested, point=None, distance=None, how=how,
-                             solver=SOLVED_WITH, solver_status=raw_text)
+        nearest = nearest_point(piece.polytope, requested)
+        candidate = None if nearest is None else _into(piece, nearest)
+        if candidate is not None:
+            d = math.hypot(*(candidate - requested))
+            if best is None or d < best[0]:
+                best = (d, candidate)
+    if best is not None and not math.isfinite(best[0]):
+        return ProjectAnswer(status=Status.INCONCLUSIVE, region=region, requested=requested,
+                             point=None, distance=None,
+                             how=how + "; the distance exceeds double precision")
+    if best is None:
+        return ProjectAnswer(status=Status.INCONCLUSIVE, region=region, requested=requested,
+                             point=None, distance=None,
+                             how=how + "; no nearest point could be moved inside exactly")
     return ProjectAnswer(status=Status.CERTIFIED, region=region, requested=requested,
-                         point=best[1], distance=best[0], how=how, solver=SOLVED_WITH,
-                         solver_status=raw_text)
+                         point=best[1], distance=best[0], how=how)

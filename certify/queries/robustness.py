@@ -68,9 +68,32 @@ def largest_certified(holds: Callable[[float], bool], smallest: float) -> Search
     return _bisect(holds, lo, hi, n)
 
 
-def largest_on_grid(holds: Callable[[float], bool], grid: np.ndarray) -> Search:
+def largest_on_grid(holds: Callable[[float], bool], grid: np.ndarray,
+                    inside: float | None = None) -> Search:
     """The largest x certified, for a property certified on an interval of x:
-    the largest certified grid value, then bisection up to the next one."""
+    the largest certified grid value, then bisection up to the next one.
+
+    ``inside``, a value likely certified (the design's own): when it is, and lies
+    within the grid, the interval holds it, so the grid values above it are
+    certified up to the largest one and not beyond, and that one is found by
+    bisection over the grid (six tests instead of the whole grid); the bisection
+    then refines from there as after a full scan.
+    """
+    if inside is not None and grid[0] < inside < grid[-1] and holds(inside):
+        above = np.flatnonzero(grid > inside)
+        lo, hi = -1, len(above)          # above[lo] certified (or inside), above[hi] not
+        n = 1
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            n += 1
+            if holds(float(grid[above[mid]])):
+                lo = mid
+            else:
+                hi = mid
+        if hi == len(above):
+            return Search(Status.CERTIFIED, float(grid[-1]), n, at_ceiling=True)
+        start = inside if lo < 0 else float(grid[above[lo]])
+        return _bisect(holds, start, float(grid[above[hi]]), n)
     ok = [bool(holds(float(x))) for x in grid]
     n = len(grid)
     if not any(ok):
@@ -191,13 +214,16 @@ def max_eta(region: CertifiedSet | Problem, task: TaskRegion) -> MaxEtaAnswer:
     """The largest η, one value on every axis, for which ``task`` stays certified."""
     region = as_set(region)
     problem = region.problem
+    own = problem.controller.reaching_rate
     search = largest_on_grid(
-        lambda eta: certifies(region, problem.with_reaching_rate(eta), task), ETA_GRID)
+        lambda eta: certifies(region, problem.with_reaching_rate(eta), task), ETA_GRID,
+        inside=float(own[0]) if len(set(own)) == 1 else None)
     return MaxEtaAnswer(
         status=search.status, region=region, task=task, eta=search.value,
         at_ceiling=search.at_ceiling,
-        how=f"η scanned on a logarithmic grid from {ETA_GRID[0]:g} to {ETA_GRID[-1]:g}, then "
-            f"bisection above the largest certified grid value, over exact containment tests "
+        how=f"η on a logarithmic grid from {ETA_GRID[0]:g} to {ETA_GRID[-1]:g} (scanned, or "
+            f"searched above the design's own η when that is certified), then bisection "
+            f"above the largest certified grid value, over exact containment tests "
             f"({search.iterations} tests, relative resolution {RELATIVE_RESOLUTION:g})")
 
 

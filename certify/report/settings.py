@@ -7,7 +7,7 @@ from typing import Any
 
 from certify.polytope import FEASIBILITY_TOL
 from certify.queries.robustness import CEILING, RELATIVE_RESOLUTION
-from certify.queries.solver import SOLVER
+from certify.queries.solver import DIRECT_TOLERANCE, SOLVER
 from certify.sets.planar import CONVEXITY_TOL
 
 
@@ -17,12 +17,14 @@ def solver_settings() -> dict[str, Any]:
         import clarabel
 
         s = clarabel.DefaultSettings()
-        clarabel_tol = {"tol_gap_abs": s.tol_gap_abs, "tol_gap_rel": s.tol_gap_rel,
-                        "tol_feas": s.tol_feas, "max_iter": s.max_iter}
+        clarabel_tol = {"tol_gap_abs": DIRECT_TOLERANCE, "tol_gap_rel": DIRECT_TOLERANCE,
+                        "tol_feas": DIRECT_TOLERANCE, "max_iter": s.max_iter,
+                        "tolerance_if_not_clean": s.tol_gap_abs}
     except (ImportError, AttributeError):  # pragma: no cover - clarabel is a dependency
         clarabel_tol = {}
     return {
-        "name": f"{SOLVER} (cvxpy)",
+        "name": f"{SOLVER} (direct) for the largest box; exact planar geometry for the "
+                "Chebyshev centre and the nearest point",
         "solver_defaults": clarabel_tol,
         "feasibility_tolerance_m": FEASIBILITY_TOL,
         "bisection_relative_resolution": RELATIVE_RESOLUTION,

@@ -205,9 +205,16 @@ class PlanarSet(CertifiedSet):
 
 
 def _hull_rows(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Half-planes of the convex hull of 2-D ``points``."""
-    from scipy.spatial import ConvexHull
+    """Half-planes of the convex hull of 2-D ``points`` (of positive area)."""
+    # shapely is loaded already; scipy.spatial would cost half a second of start-up.
+    ring = np.asarray(shapely.MultiPoint(points).convex_hull.exterior.coords)
+    if shoelace(ring[:-1]) and _signed_area(ring) < 0:
+        ring = ring[::-1]
+    edge = np.diff(ring, axis=0)
+    normal = np.column_stack([edge[:, 1], -edge[:, 0]])     # outward for a CCW ring
+    return normal, np.einsum("ij,ij->i", normal, ring[:-1])
 
-    hull = ConvexHull(points)
-    # qhull's equations are n·p + offset ≤ 0 with outward unit normals.
-    return hull.equations[:, :2], -hull.equations[:, 2]
+
+def _signed_area(ring: np.ndarray) -> float:
+    x, y = ring[:, 0], ring[:, 1]
+    return float(np.sum(x[:-1] * y[1:] - x[1:] * y[:-1]) / 2)

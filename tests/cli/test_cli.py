@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 import shapely
 from factories import BASE_HALF_EDGE, ETA, GRAVITY, LAMBDA, MASS, START_DEPTH, table1_robot
+from paper_equations import printed_quadrant
 from paper_equations import printed_rows as paper_rows
 from scipy.optimize import linprog, minimize
 from shapely.geometry import Polygon as ShapelyPolygon
@@ -55,18 +56,7 @@ def printed_rows(eta=ETA, Fx=3.0, Fy=3.0, m=M, a=A_HALF, g=G, z=Z, lam=LAM):
 
 
 def quadrant_one(F: float) -> ShapelyPolygon:
-    A, b = printed_rows(Fx=F, Fy=F)
-    shape = shapely.box(-2, -2, 2, 2)
-    for a_, b_ in zip(A, b, strict=True):
-        u = a_ / np.linalg.norm(a_)
-        off = b_ / np.linalg.norm(a_)
-        if off > 4:
-            continue
-        t = np.array([-u[1], u[0]])
-        foot = u * off
-        shape = shape.intersection(ShapelyPolygon(
-            [foot + 50 * t, foot + 50 * t - 50 * u, foot - 50 * t - 50 * u, foot - 50 * t]))
-    return shape
+    return printed_quadrant(M, A_HALF, G, Z, LAM, ETA, F, F)
 
 
 def union_of(F: float):
@@ -359,7 +349,7 @@ def test_query_needing_a_region_without_one(capsys, write_toml, kind):
 # --------------------------------------------------------------------------- exit 3: inconclusive
 
 
-@pytest.mark.parametrize("argv", [["chebyshev"], ["box"], ["project", "--point", "1,1"]])
+@pytest.mark.parametrize("argv", [["box"]])
 def test_inaccurate_solver_is_inconclusive(capsys, inaccurate_solver, argv):
     code, out, _ = run(capsys, "query", argv[0], F3, *argv[1:], "--json")
     assert code == 3

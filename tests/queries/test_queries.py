@@ -971,14 +971,15 @@ def test_nothing_certified_gives_empty_and_no_numbers(change, method):
 
 def test_inaccurate_solves_are_inconclusive(inaccurate_solver):
     reg = certified_region(problem("F3"))
-    for ans in (chebyshev(reg), largest_box(reg), project(reg, np.array([1.0, 1.0]))):
-        d = ans.to_dict()
-        assert d["status"] == "inconclusive", d["kind"]
-        for k in REQUIRED_KEYS[d["kind"]]:
-            assert d[k] is None, (d["kind"], k)
-        assert "optimal_inaccurate" in d["solver_status"]
-    # A certified requested point needs no solver.
-    assert project(reg, np.array([0.01, 0.01])).distance == 0.0
+    d = largest_box(reg).to_dict()
+    assert d["status"] == "inconclusive"
+    for k in REQUIRED_KEYS["box"]:
+        assert d[k] is None, k
+    assert "not clean" in d["solver_status"] or "optimal_inaccurate" in d["solver_status"]
+    # The Chebyshev disc and the nearest point need no solver: exact planar geometry.
+    for ans in (chebyshev(reg), project(reg, np.array([1.0, 1.0]))):
+        assert ans.status is Status.CERTIFIED and ans.solver.startswith("none"), ans.kind
+        assert ans.check()
 
 
 # --------------------------------------------------------------------------- vertical disturbance

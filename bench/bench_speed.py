@@ -1,0 +1,206 @@
+"""What each command, query and batch costs on this machine.
+
+Prints, in one run:
+
+1. the wall time of each command as a user runs it (a fresh process each,
+   median of ``--repeat``);
+2. the per-call cost of each query in-process, beside the cvxpy statement of the
+   same optimisation that the query replaced (the tests' reference), and the ratio;
+3. batch throughput (``certify.batch.evaluate``: area, chebyshev_radius, certified,
+   min_tension) beside a loop building one cvxpy problem per design;
+4. how cost grows with the number of designs and of simulated set-points, with
+   the log-log slope (1 = linear).
+
+Run: ``python bench/bench_speed.py [--repeat 5] [--designs 10 30 100 300]
+[--set-points 100 1000 10000] [--quick]``.  Byte-code is compiled first (an
+installed package has it; ``PYTHONDONTWRITEBYTECODE`` would charge every start
+for compiling).  Timings, not assertions: nothing here fails on a slow machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import compileall
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+XY = ROOT / "problems" / "acc2004-table1-xy-F3.toml"
+LAYOUT = ROOT / "problems" / "illustrative-robocrane-3-3-xy-F3.toml"
+
+
+def wall(argv: list[str], repeat: int) -> float:
+    """Median wall time (s) of running ``certify argv`` in a fresh process."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "certify", *argv], cwd=ROOT, env=env,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def per_call(fn: Callable[[], object], repeat: int) -> float:
+    """Median seconds per call of ``fn`` (after one warm-up call)."""
+    fn()
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def slope(sizes: list[int], seconds: list[float]) -> float:
+    return float(np.polyfit(np.log(sizes), np.log(seconds), 1)[0])
+
+
+def commands(repeat: int) -> None:
+    print("## Commands (fresh process, median wall time)")
+    rows = [
+        (["--help"], "certify --help"),
+        (["query", "region", str(XY)], "certify query region (Table I x-y)"),
+        (["query", "chebyshev", str(XY)], "certify query chebyshev"),
+        (["query", "box", str(XY)], "certify query box"),
+        (["query", "project", str(XY), "--point", "0.3,0.3"], "certify query project"),
+        (["query", "max-eta", str(XY)], "certify query max-eta"),
+        (["check", *sorted(str(p) for p in (ROOT / "problems").glob("acc2004-*.toml"))],
+         "certify check problems/acc2004-*.toml (9)"),
+        (["check", *sorted(str(p) for p in (ROOT / "problems").glob("*.toml"))],
+         "certify check problems/*.toml (11)"),
+    ]
+    for argv, label in rows:
+        print(f"  {label:48s} {wall(argv, repeat):8.3f} s")
+
+
+def queries(repeat: int) -> None:
+    print("## Queries (in-process, median per call)")
+    for path in (XY, LAYOUT):
+        query_costs(path, repeat)
+
+
+def query_costs(path: Path, repeat: int) -> None:
+    """Each query's cost on one problem, beside its cvxpy formulation where it had one."""
+    from certify.problem import load_problem
+    from certify.queries import chebyshev, contains, largest_box, margin, max_eta, project
+    from certify.queries.box import SIDES, box_pattern
+    from certify.queries.chebyshev import chebyshev_lp
+    from certify.queries.project import projection_socp
+    from certify.workspace import certified_set
+
+    problem = load_problem(path)
+    region = certified_set(problem)
+    task = problem.requirements.region
+    polys = {p.orthant: p.polytope for p in region.pieces}
+    point = np.array([0.6, 0.6])
+    hull = region.hull if region.hull is not None else region.nonempty_pieces[0].polytope
+
+    def cvxpy_box() -> None:
+        for a in SIDES:
+            for b in SIDES:
+                box_pattern(polys, region.start, (a, b))
+
+    def cvxpy_project() -> None:
+        for piece in region.nonempty_pieces:
+            projection_socp(piece.polytope, point)
+
+    rows: list[tuple[str, Callable[[], object], Callable[[], object] | None]] = [
+        (f"certified set ({problem.method})", lambda: certified_set(problem), None),
+        ("Chebyshev centre", lambda: chebyshev(region), lambda: chebyshev_lp(hull)),
+        ("largest box", lambda: largest_box(region), cvxpy_box),
+        ("nearest certified point", lambda: project(region, point), cvxpy_project),
+        ("contains (requirement region)", lambda: contains(region, task), None),
+        ("margin (min tension)", lambda: margin(region, task), None),
+        ("max-eta", lambda: max_eta(region, task), None),
+    ]
+    print(f"  {path.name}")
+    for label, fn, reference in rows:
+        n = max(1, repeat if label != "max-eta" else 1)
+        cost = per_call(fn, n)
+        line = f"    {label:34s} {cost * 1e3:9.3f} ms"
+        if reference is not None:
+            ref = per_call(reference, n)
+            line += f"   cvxpy formulation {ref * 1e3:9.3f} ms   ratio {ref / cost:6.1f}x"
+        print(line)
+
+
+def batch(designs: list[int]) -> None:
+    from certify.batch import evaluate
+    from certify.problem import load_problem
+    from certify.queries.chebyshev import chebyshev_lp
+    from certify.workspace import certified_set
+
+    problem = load_problem(XY)
+    metrics = ["area", "chebyshev_radius", "certified", "min_tension"]
+    print("## Batch: certify.batch.evaluate(area, chebyshev_radius, certified, min_tension)")
+    seconds = []
+    for n in designs:
+        etas = np.linspace(0.05, 0.5, n)
+        t = time.perf_counter()
+        evaluate(problem, {"controller.eta": etas}, metrics)
+        seconds.append(time.perf_counter() - t)
+        print(f"  {n:7d} designs  {seconds[-1]:9.3f} s   {n / seconds[-1]:9.1f} designs/s")
+    if len(designs) > 1:
+        print(f"  log-log slope {slope(designs, seconds):.2f}")
+    n = designs[0]
+    t = time.perf_counter()
+    for eta in np.linspace(0.05, 0.5, n):
+        region = certified_set(problem.with_reaching_rate(float(eta)))
+        if region.hull is not None:
+            chebyshev_lp(region.hull)          # one cvxpy problem per design
+    loop = time.perf_counter() - t
+    print(f"  loop building one cvxpy problem per design ({n}): {n / loop:9.1f} designs/s; "
+          f"batch / loop = {(n / seconds[0]) / (n / loop):.2f}")
+
+
+def simulation(set_points: list[int]) -> None:
+    from certify.problem import load_problem
+    from certify.simulate import SimulationSettings, simulate
+
+    problem = load_problem(XY)
+    settings = SimulationSettings.from_problem(problem)
+    rng = np.random.default_rng(0)
+    print("## Simulation: certify.simulate (default policies, ideal sliding)")
+    seconds = []
+    for n in set_points:
+        pts = rng.uniform(-0.15, 0.15, (n, 2))
+        t = time.perf_counter()
+        simulate(problem, pts, settings)
+        seconds.append(time.perf_counter() - t)
+        print(f"  {n:7d} set-points  {seconds[-1]:9.3f} s   "
+              f"{seconds[-1] / n * 1e3:8.3f} ms per set-point")
+    if len(set_points) > 1:
+        print(f"  log-log slope {slope(set_points, seconds):.2f}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--designs", type=int, nargs="+", default=[10, 30, 100, 300])
+    parser.add_argument("--set-points", type=int, nargs="+", default=[100, 1000, 10000])
+    parser.add_argument("--quick", action="store_true",
+                        help="fewer repeats, designs and set-points (a smoke run)")
+    args = parser.parse_args()
+    if args.quick:
+        args.repeat, args.designs, args.set_points = 2, [10, 30], [100, 300]
+    compileall.compile_dir(ROOT / "certify", quiet=1)
+    print(f"# certify speed: {platform.processor() or platform.machine()}, "
+          f"{os.cpu_count()} cores, Python {platform.python_version()}, "
+          f"numpy {np.__version__}")
+    commands(args.repeat)
+    queries(args.repeat)
+    batch(args.designs)
+    simulation(args.set_points)
+
+
+if __name__ == "__main__":
+    main()

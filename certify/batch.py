@@ -1,0 +1,220 @@
+"""Many designs at once: one problem, fields varied per design, a table of answers.
+
+:func:`evaluate` takes a base problem and, per dotted problem-file path
+(``"robot.mass"``, ``"controller.eta"``, ``"disturbance.force"``, ...), one value
+per design, and returns one row per design: the varied fields, then each metric
+asked for with its status.  Every design is validated as a problem file is,
+before any is evaluated, and a refusal names the design's index and the field.
+A metric that has no number (an empty or unbounded set, an inconclusive solve,
+a question the motion kind does not ask) is missing (``NA``), never a number;
+its status column says which.
+
+The metrics are those of the single-problem path (:mod:`certify.queries`,
+:mod:`certify.check`), evaluated design by design, so a row equals what
+``certify query`` / ``certify check`` answer for that design.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from certify.errors import ProblemError
+from certify.overrides import problem_document, with_overrides
+from certify.problem import Problem
+from certify.vocabulary import METHODS, Status
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from certify.sets import CertifiedSet
+
+#: The status of a metric the design does not define (an x-y-z set's Chebyshev
+#: disc, any requirement metric without ``requirements.region``).
+NOT_APPLICABLE = "not_applicable"
+
+
+@dataclass(frozen=True)
+class Value:
+    """One metric of one design: the number (or flag) when there is one, and its status."""
+
+    value: float | bool | None
+    status: str
+
+
+def _task_or_none(region: CertifiedSet) -> Any:
+    return region.problem.requirements.region
+
+
+def _area(region: CertifiedSet) -> Value:
+    from certify.queries import region_summary
+
+    ans = region_summary(region)
+    if ans.area is None:
+        return Value(None, ans.status.value if ans.status is not Status.CERTIFIED
+                     else NOT_APPLICABLE)
+    return Value(float(ans.area), ans.status.value)
+
+
+def _chebyshev_radius(region: CertifiedSet) -> Value:
+    from certify.queries import chebyshev
+    from certify.sets import VolumeSet
+
+    if isinstance(region, VolumeSet):
+        return Value(None, NOT_APPLICABLE)
+    ans = chebyshev(region)
+    return Value(ans.radius, ans.status.value)
+
+
+def _box_area(region: CertifiedSet) -> Value:
+    from certify.queries import largest_box
+
+    ans = largest_box(region)
+    return Value(ans.area, ans.status.value)
+
+
+def _needs_task(query: Callable[[CertifiedSet, Any], Value]) -> Callable[[CertifiedSet], Value]:
+    def metric(region: CertifiedSet) -> Value:
+        task = _task_or_none(region)
+        return Value(None, NOT_APPLICABLE) if task is None else query(region, task)
+    metric.__doc__ = query.__doc__
+    return metric
+
+
+def _certified(region: CertifiedSet, task: Any) -> Value:
+    from certify.queries import contains
+
+    ans = contains(region, task)
+    if ans.status is Status.INCONCLUSIVE:
+        return Value(None, ans.status.value)
+    return Value(bool(ans.certified), ans.status.value)
+
+
+def _min_tension(region: CertifiedSet, task: Any) -> Value:
+    from certify.queries import margin
+
+    ans = margin(region, task)
+    return Value(ans.min_tension, ans.status.value)
+
+
+def _max_disturbance(region: CertifiedSet, task: Any) -> Value:
+    from certify.queries import max_disturbance
+
+    ans = max_disturbance(region, task)
+    return Value(ans.scale, ans.status.value)
+
+
+def _max_eta(region: CertifiedSet, task: Any) -> Value:
+    from certify.queries import max_eta
+
+    ans = max_eta(region, task)
+    return Value(ans.eta, ans.status.value)
+
+
+def _pass(region: CertifiedSet) -> Value:
+    from certify.check import check_problem, overall_status
+
+    status = overall_status(r.status for r in check_problem(region.problem, region).results)
+    if status is Status.INCONCLUSIVE:
+        return Value(None, status.value)
+    return Value(status is Status.CERTIFIED, status.value)
+
+
+#: The metrics :func:`evaluate` computes, each from a design's certified set:
+#: ``area`` (its length, area; NA for x-y-z), ``chebyshev_radius`` (m),
+#: ``box_area`` (the largest inscribed box's length, area or volume),
+#: ``certified`` (``requirements.region`` lies in the set), ``min_tension`` (the
+#: certified lower bound on every cable's tension over it, N),
+#: ``max_disturbance`` (the largest disturbance scale keeping it certified),
+#: ``max_eta`` (the largest reaching rate, m/s²), ``pass`` (every requirement).
+METRICS: dict[str, Callable[[CertifiedSet], Value]] = {
+    "area": _area,
+    "chebyshev_radius": _chebyshev_radius,
+    "box_area": _box_area,
+    "certified": _needs_task(_certified),
+    "min_tension": _needs_task(_min_tension),
+    "max_disturbance": _needs_task(_max_disturbance),
+    "max_eta": _needs_task(_max_eta),
+    "pass": _pass,
+}
+#: Metrics whose value is a flag, not a number.
+FLAGS = frozenset({"certified", "pass"})
+
+
+def design_problems(problem: Problem, overrides: Mapping[str, Sequence[Any]],
+                    ) -> list[Problem]:
+    """One validated problem per design: ``problem`` with row i of ``overrides``.
+
+    Raises
+    ------
+    ProblemError
+        When the sequences differ in length, or a design's value is refused
+        (the message names the design's index and the field).
+    """
+    lengths = {path: len(values) for path, values in overrides.items()}
+    if len(set(lengths.values())) > 1:
+        shown = ", ".join(f"{p}: {n}" for p, n in lengths.items())
+        raise ProblemError(f"overrides: every field needs one value per design, got {shown}")
+    count = next(iter(lengths.values()), 1)
+    document = problem_document(problem)
+    return [with_overrides(problem, {p: v[i] for p, v in overrides.items()},
+                           where=f"{problem.path} (design {i})", document=document)
+            for i in range(count)]
+
+
+def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
+             metrics: Sequence[str] = ("area",), method: str | None = None) -> pd.DataFrame:
+    """Evaluate ``metrics`` for every design of ``problem`` varied by ``overrides``.
+
+    Parameters
+    ----------
+    problem : Problem
+        The base design; every field not overridden comes from it.
+    overrides : mapping of dotted path to sequence
+        One value per design for each field varied (a vector field, such as
+        ``"disturbance.force"``, takes one vector per design).  Empty: the base
+        design alone, one row.
+    metrics : sequence of str
+        Names from :data:`METRICS`.
+    method : str, optional
+        A bound method for every design; default the problem's own.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per design: a column per override path (its values), then per
+        metric a value column (nullable: NA where there is no number) and a
+        ``<metric>_status`` column (a :class:`~certify.vocabulary.Status`
+        value or ``"not_applicable"``).
+
+    Raises
+    ------
+    ProblemError
+        An unknown metric or method, sequences of different lengths, or a
+        design's value refused (naming the design and the field); nothing is
+        evaluated then.
+    """
+    import pandas as pd
+
+    from certify.workspace import certified_set
+
+    unknown = [m for m in metrics if m not in METRICS]
+    if unknown:
+        raise ProblemError(f"metrics: unknown {', '.join(map(repr, unknown))}; expected any "
+                           f"of {', '.join(METRICS)}")
+    if method is not None and method not in METHODS:
+        raise ProblemError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+    designs = design_problems(problem, overrides)
+    columns: dict[str, list[Any]] = {path: list(values) for path, values in overrides.items()}
+    results: dict[str, list[Value]] = {m: [] for m in metrics}
+    for design in designs:
+        region = certified_set(design, method)
+        for m in metrics:
+            results[m].append(METRICS[m](region))
+    for m in metrics:
+        values = [r.value for r in results[m]]
+        dtype = "boolean" if m in FLAGS else "Float64"
+        columns[m] = pd.array(values, dtype=dtype)
+        columns[f"{m}_status"] = [r.status for r in results[m]]
+    return pd.DataFrame(columns, index=pd.RangeIndex(len(designs), name="design"))

@@ -1,0 +1,99 @@
+"""What the ``certify`` command line accepts: every subcommand's arguments.
+
+This module imports nothing heavier than :mod:`argparse` and the vocabularies,
+so ``certify --help`` and a usage error answer before numpy, the bound methods
+or a solver load.  Each subcommand's parser names, by ``command``, the module of
+:mod:`certify.cli` that runs it; :func:`certify.cli.main` imports that module
+only once the arguments parse.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from certify.cli.common import Parser
+from certify.vocabulary import METHODS, SWITCHING
+
+#: The questions ``certify query`` answers.
+QUERY_KINDS = ("region", "chebyshev", "box", "max-eta", "max-disturbance", "margin",
+               "project", "contains")
+
+
+def _query(sub: Any) -> None:
+    q = sub.add_parser("query", help="answer one question about the certified region")
+    q.add_argument("kind", choices=QUERY_KINDS)
+    q.add_argument("problem", help="a TOML problem file")
+    q.add_argument("--region", help="box:xmin,xmax,ymin,ymax or polygon:x1,y1;x2,y2;...")
+    q.add_argument("--point", help="x,y (for project)")
+    q.add_argument("--method", choices=METHODS, help="bound method (default: the file's)")
+    q.add_argument("--json", action="store_true", help="one JSON object on stdout")
+
+
+def _check(sub: Any) -> None:
+    c = sub.add_parser("check", help="enforce every file's [requirements]")
+    c.add_argument("problems", nargs="+", metavar="PROBLEM")
+    c.add_argument("--method", choices=METHODS, help="override every file's bound method")
+    c.add_argument("--json", metavar="FILE", help="write the verdict as JSON")
+    c.add_argument("--junit", metavar="FILE",
+                   help="write JUnit XML: one test case per requirement per problem")
+    c.add_argument("--summary", metavar="FILE",
+                   help="write a Markdown summary for a CI job page (e.g. $GITHUB_STEP_SUMMARY)")
+    c.add_argument("--baseline", metavar="FILE",
+                   help="fail when a metric drops below this certificate.json / baseline")
+    c.add_argument("--tolerance", metavar="REL",
+                   help="relative drop allowed against --baseline (default 0: none beyond "
+                        "numerical noise)")
+
+
+def _report(sub: Any) -> None:
+    r = sub.add_parser("report", help="write a certification report per problem")
+    r.add_argument("problems", nargs="+", metavar="PROBLEM")
+    r.add_argument("-o", "--output", default="reports",
+                   help="output folder; one sub-folder per problem (default: reports)")
+    r.add_argument("--method", choices=METHODS, help="override every file's bound method")
+    r.add_argument("-q", "--quiet", action="store_true", help="no status line on stderr")
+
+
+def _baseline(sub: Any) -> None:
+    b = sub.add_parser("baseline", help="store the metrics check --baseline compares against")
+    b.add_argument("problems", nargs="+", metavar="PROBLEM")
+    b.add_argument("-o", "--output", required=True, metavar="FILE",
+                   help="the baseline JSON file to write")
+    b.add_argument("--method", choices=METHODS, help="override every file's bound method")
+
+
+def _simulate(sub: Any) -> None:
+    s = sub.add_parser("simulate", help="adversarial closed-loop simulation vs the certificate")
+    s.add_argument("problem", help="a TOML problem file")
+    group = s.add_mutually_exclusive_group()
+    group.add_argument("--points", type=int, default=200,
+                       help="random set-points around the start (default 200)")
+    group.add_argument("--grid", help="NX[,NY[,NZ]]: a grid of set-points around the start, "
+                       "one count per moving axis")
+    s.add_argument("--seed", type=int, default=0, help="seed of points and random policies")
+    s.add_argument("--semantics", choices=SWITCHING,
+                   help="switching semantics (default: the file's [certify] switching)")
+    s.add_argument("--layer-width", type=float, help="phi for --semantics boundary_layer")
+    s.add_argument("--sample-time", type=float, help="T for --semantics sampled")
+    s.add_argument("--rays", type=int, default=0,
+                   help="estimate the simulated-safe set (boundary along this many rays; "
+                        "any positive value for an interval of a one-axis motion)")
+    s.add_argument("--method", choices=METHODS, help="bound method (default: the file's)")
+    s.add_argument("--json", action="store_true", help="one JSON object on stdout")
+
+
+#: Each subcommand's parser, in the order ``--help`` lists them.
+SUBCOMMANDS = {"query": _query, "check": _check, "report": _report, "baseline": _baseline,
+               "simulate": _simulate}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The parser of ``certify`` with every subcommand."""
+    parser = Parser(prog="certify", description=(
+        "Certify the set-points a sliding-mode controlled cable-suspended robot reaches with "
+        "every cable in tension."))
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+    for add in SUBCOMMANDS.values():
+        add(sub)
+    return parser

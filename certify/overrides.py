@@ -1,0 +1,116 @@
+"""A problem as the document it was read from, and variants of it by dotted path.
+
+:func:`problem_document` is the inverse of :func:`certify.problem.problem_from_dict`
+(same problem back, field for field), so a design varied by
+``{"robot.mass": 15.0, "controller.eta": 0.2}`` is validated exactly as a
+problem file is (:func:`with_overrides`): a bad value is refused with the field
+it is in and what was expected, and nothing else about the problem changes.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Mapping
+from typing import Any
+
+from certify.errors import ProblemError
+from certify.problem import Problem, problem_from_dict
+
+
+def _scalar_or_list(values: tuple[float, ...]) -> float | list[float]:
+    return values[0] if len(set(values)) == 1 else list(values)
+
+
+def problem_document(problem: Problem) -> dict[str, Any]:
+    """The problem-file document (as :func:`tomllib.loads` returns it) of ``problem``."""
+    r = problem.robot
+    robot: dict[str, Any] = {"mass": r.mass, "inertia": list(r.inertia), "gravity": r.gravity}
+    if r.base is not None and r.platform is not None:
+        robot["base"] = [list(p) for p in r.base]
+        robot["platform"] = [list(p) for p in r.platform]
+    else:
+        robot["base_half_edge"] = r.base_half_edge
+        robot["platform_half_edge"] = r.platform_half_edge
+    if any(r.center_of_mass):
+        robot["center_of_mass"] = list(r.center_of_mass)
+    motion: dict[str, Any] = {"kind": problem.motion.kind.value,
+                              "start": list(problem.motion.start)}
+    lo, hi = problem.motion.depth_range
+    if 2 in problem.motion.axes and not (math.isinf(hi) and lo == _default_shallowest(problem)):
+        motion["depth_range"] = [lo, hi]
+    limits, switching = problem.tension_limits, problem.switching
+    cert: dict[str, Any] = {"method": str(problem.method), "min_tension": limits.minimum,
+                            "switching": switching.kind.value}
+    if limits.maximum is not None:
+        cert["max_tension"] = limits.maximum
+    if switching.layer_width is not None:
+        cert["layer_width"] = switching.layer_width
+    if switching.sample_time is not None:
+        cert["sample_time"] = switching.sample_time
+    rq = problem.requirements
+    requirements: dict[str, Any] = {}
+    if rq.region is not None:
+        requirements["region"] = rq.region.as_dict()
+    for key in ("min_tension", "disturbance_scale", "reaching_rate", "area"):
+        if getattr(rq, key) is not None:
+            requirements[key] = getattr(rq, key)
+    return {
+        "name": problem.name, "source": problem.source, "robot": robot,
+        "controller": {"lambda": _scalar_or_list(problem.controller.surface_slope),
+                       "eta": _scalar_or_list(problem.controller.reaching_rate)},
+        "disturbance": {"force": list(problem.disturbance.force)},
+        "motion": motion, "certify": cert, "requirements": requirements,
+    }
+
+
+def _default_shallowest(problem: Problem) -> float:
+    from certify.problem import shallowest_depth
+
+    return shallowest_depth(problem.robot)
+
+
+def set_field(document: dict[str, Any], path: str, value: Any) -> None:
+    """Set the dotted ``path`` ("robot.mass", "motion.start", ...) of a document,
+    making the tables on the way (validation is :func:`problem_from_dict`'s)."""
+    keys = path.split(".")
+    if not path or any(not k for k in keys):
+        raise ProblemError(f"override {path!r}: expected a dotted field path such as "
+                           "'robot.mass'")
+    table = document
+    for key in keys[:-1]:
+        inner = table.setdefault(key, {})
+        if not isinstance(inner, dict):
+            raise ProblemError(f"override {path!r}: {key!r} is a value, not a table")
+        table = inner
+    table[keys[-1]] = _plain(value)
+
+
+def _plain(value: Any) -> Any:
+    """numpy scalars and arrays as the floats and lists a TOML document holds."""
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    if isinstance(value, tuple):
+        return [_plain(v) for v in value]
+    return value
+
+
+def with_overrides(problem: Problem, values: Mapping[str, Any], where: str | None = None,
+                   document: dict[str, Any] | None = None) -> Problem:
+    """``problem`` with the fields at the dotted paths of ``values`` replaced,
+    validated as a problem file named ``where`` is (default: the problem's own).
+
+    Parameters
+    ----------
+    document : dict, optional
+        :func:`problem_document` of ``problem``, when the caller has it already.
+
+    Raises
+    ------
+    ProblemError
+        Naming ``where``, the field, what was expected and what was found.
+    """
+    doc = copy.deepcopy(document if document is not None else problem_document(problem))
+    for path, value in values.items():
+        set_field(doc, path, value)
+    return problem_from_dict(doc, where or problem.path, problem.sha256)
