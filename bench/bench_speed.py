@@ -136,6 +136,7 @@ def query_costs(path: Path, repeat: int) -> None:
 def batch(designs: list[int]) -> None:
     from certify.batch import evaluate
     from certify.problem import load_problem
+    from certify.queries import contains, margin
     from certify.queries.chebyshev import chebyshev_lp
     from certify.workspace import certified_set
 
@@ -151,15 +152,20 @@ def batch(designs: list[int]) -> None:
         print(f"  {n:7d} designs  {seconds[-1]:9.3f} s   {n / seconds[-1]:9.1f} designs/s")
     if len(designs) > 1:
         print(f"  log-log slope {slope(designs, seconds):.2f}")
-    n = designs[0]
+    n = designs[-1]
+    task = problem.requirements.region
     t = time.perf_counter()
     for eta in np.linspace(0.05, 0.5, n):
+        # the same four metrics, the Chebyshev LP built as one cvxpy problem per design
         region = certified_set(problem.with_reaching_rate(float(eta)))
+        _ = region.area
         if region.hull is not None:
-            chebyshev_lp(region.hull)          # one cvxpy problem per design
+            chebyshev_lp(region.hull)
+        contains(region, task)
+        margin(region, task)
     loop = time.perf_counter() - t
     print(f"  loop building one cvxpy problem per design ({n}): {n / loop:9.1f} designs/s; "
-          f"batch / loop = {(n / seconds[0]) / (n / loop):.2f}")
+          f"batch / loop = {(n / seconds[-1]) / (n / loop):.2f}")
 
 
 def simulation(set_points: list[int]) -> None:

@@ -20,7 +20,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from certify.errors import ProblemError
+from certify.errors import NumericalError, ProblemError
 from certify.overrides import problem_document, with_overrides
 from certify.problem import Problem
 from certify.vocabulary import METHODS, Status
@@ -83,12 +83,13 @@ def _needs_task(query: Callable[[CertifiedSet, Any], Value]) -> Callable[[Certif
 
 
 def _certified(region: CertifiedSet, task: Any) -> Value:
-    from certify.queries import contains
+    """:func:`certify.queries.contains`'s verdict (the largest excess of a condition
+    over the task region ≤ the feasibility tolerance), without the exact clearance
+    and the witness the answer also carries."""
+    from certify.tolerance import CERTIFY_TOL
 
-    ans = contains(region, task)
-    if ans.status is Status.INCONCLUSIVE:
-        return Value(None, ans.status.value)
-    return Value(bool(ans.certified), ans.status.value)
+    ok = bool(region.violation(task) <= CERTIFY_TOL)
+    return Value(ok, (Status.CERTIFIED if ok else Status.NOT_CERTIFIED).value)
 
 
 def _min_tension(region: CertifiedSet, task: Any) -> Value:
@@ -211,7 +212,11 @@ def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
     for design in designs:
         region = certified_set(design, method)
         for m in metrics:
-            results[m].append(METRICS[m](region))
+            try:
+                results[m].append(METRICS[m](region))
+            except NumericalError:
+                # beyond double precision: nothing is claimed for this metric
+                results[m].append(Value(None, Status.INCONCLUSIVE.value))
     for m in metrics:
         values = [r.value for r in results[m]]
         dtype = "boolean" if m in FLAGS else "Float64"
