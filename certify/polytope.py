@@ -202,7 +202,6 @@ def _bounded_vertices(A: np.ndarray, b: np.ndarray) -> np.ndarray | None:
     first[1:] = sector[order][1:] != sector[order][:-1]
     chosen = np.zeros(n, dtype=bool)
     chosen[order[first]] = True
-    tol = 1e-9 * (1.0 + float(np.abs(b).max(initial=0.0)))
     while True:
         sub = Polytope(A[chosen], b[chosen])
         if not sub.is_bounded or chosen.all():
@@ -212,7 +211,9 @@ def _bounded_vertices(A: np.ndarray, b: np.ndarray) -> np.ndarray | None:
             return _edge_vertices(A, b)        # degenerate: decide on every row
         if len(pts) == 0:
             return pts                         # P ⊆ P(S) = ∅
-        broken = np.any(pts @ A.T - b > tol, axis=0) & ~chosen
+        # Any excess at all, rounding included: a row left out may not cut even a
+        # sliver off, or the pruned rows would miss it.
+        broken = np.any(pts @ A.T - b > 0.0, axis=0) & ~chosen
         if not broken.any():
             return pts
         chosen |= broken

@@ -460,3 +460,29 @@ def test_python_m_certify_bad_input():
                            "--region", "box:0,1"], capture_output=True, text=True, timeout=120,
                           cwd=ROOT)
     assert_usage_error(proc.returncode, proc.stdout, proc.stderr)
+
+
+# --------------------------------------------------------------------------- start-up
+
+
+def modules_loaded_by(code: str) -> set[str]:
+    """The top-level packages a fresh interpreter has imported after ``code``."""
+    out = subprocess.run([sys.executable, "-c", code + "\nimport sys\n"
+                          "print(' '.join(sorted({m.split('.')[0] for m in sys.modules})))"],
+                         capture_output=True, text=True, check=True, cwd=ROOT)
+    return set(out.stdout.split())
+
+
+def test_the_parser_loads_nothing_heavy():
+    """--help and usage errors answer before numpy, a solver or a plotting library load."""
+    loaded = modules_loaded_by("from certify.cli import build_parser\nbuild_parser()")
+    assert not loaded & {"numpy", "scipy", "cvxpy", "clarabel", "matplotlib", "shapely",
+                         "jinja2", "pandas"}
+
+
+def test_a_region_query_loads_no_solver_and_no_plotting():
+    loaded = modules_loaded_by(
+        "import contextlib, io\nfrom certify.cli import main\n"
+        f"with contextlib.redirect_stdout(io.StringIO()): main(['query', 'region', {F3!r}])")
+    assert "numpy" in loaded
+    assert not loaded & {"scipy", "cvxpy", "clarabel", "matplotlib", "jinja2", "pandas"}
