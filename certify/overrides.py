@@ -15,7 +15,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from certify.errors import ProblemError
-from certify.problem import Problem, problem_from_dict
+from certify.problem import Problem, problem_from_dict, shallowest_depth
 
 
 def _scalar_or_list(values: tuple[float, ...]) -> float | list[float]:
@@ -37,7 +37,7 @@ def problem_document(problem: Problem) -> dict[str, Any]:
     motion: dict[str, Any] = {"kind": problem.motion.kind.value,
                               "start": list(problem.motion.start)}
     lo, hi = problem.motion.depth_range
-    if 2 in problem.motion.axes and not (math.isinf(hi) and lo == _default_shallowest(problem)):
+    if 2 in problem.motion.axes and not (math.isinf(hi) and lo == shallowest_depth(problem.robot)):
         motion["depth_range"] = [lo, hi]
     limits, switching = problem.tension_limits, problem.switching
     cert: dict[str, Any] = {"method": str(problem.method), "min_tension": limits.minimum,
@@ -62,12 +62,6 @@ def problem_document(problem: Problem) -> dict[str, Any]:
         "disturbance": {"force": list(problem.disturbance.force)},
         "motion": motion, "certify": cert, "requirements": requirements,
     }
-
-
-def _default_shallowest(problem: Problem) -> float:
-    from certify.problem import shallowest_depth
-
-    return shallowest_depth(problem.robot)
 
 
 def set_field(document: dict[str, Any], path: str, value: Any) -> None:

@@ -3,16 +3,17 @@
 Both are one-parameter searches.  A larger disturbance bound widens every
 state interval every method uses (k = F/m + η grows with it), so certification
 is monotone in the disturbance scale: doubling brackets the largest certified
-value, bisection refines it.  In η it is monotone for ``paper`` and ``tight``
+value, bracketed secant steps on the excess of the containment test refine it
+(:func:`_refine`).  In η it is monotone for ``paper`` and ``tight``
 (η only enters k), but not for ``phase``, whose reaching-time bound
 T̄ = λD̄/η grows as η shrinks: there the certified η form an interval, so the
 search first scans a logarithmic grid of η for the largest certified value,
-then bisects between it and the next grid value.  The value reported is the
+then refines between it and the next grid value.  The value reported is the
 largest one *verified*
 certified (:meth:`certify.sets.CertifiedSet.violation` of the same kind of set,
 rebuilt for the varied problem — a slice stays a slice at its depth — ≤ the
 feasibility tolerance, 1e-9 m), so it is at most the supremum of the values certified to
-that tolerance, and within the bisection's resolution of it.
+that tolerance, and within the search's resolution of it.
 """
 
 from __future__ import annotations
@@ -54,80 +55,130 @@ class Search:
 ETA_GRID = np.logspace(-4, 3, 57)
 
 
-def largest_certified(holds: Callable[[float], bool], smallest: float) -> Search:
-    """The largest x ≥ ``smallest`` with ``holds(x)``, assuming monotonicity."""
-    if not holds(smallest):
+def largest_certified(excess: Callable[[float], float], smallest: float) -> Search:
+    """The largest x ≥ ``smallest`` with ``excess(x) ≤ 0``, assuming monotonicity:
+    doubling brackets it, :func:`_refine` narrows the bracket."""
+    f_lo = excess(smallest)
+    if not f_lo <= 0:
         return Search(Status.NOT_CERTIFIED, None, 1)
     lo, hi, n = smallest, max(2 * smallest, 1.0), 1
-    while holds(hi):
-        lo, hi, n = hi, 2 * hi, n + 1
+    f_hi = excess(hi)
+    while f_hi <= 0:
+        lo, f_lo, hi, n = hi, f_hi, 2 * hi, n + 1
         if hi > CEILING:
-            if holds(CEILING):
+            f_ceiling = excess(CEILING)
+            if f_ceiling <= 0:
                 return Search(Status.CERTIFIED, CEILING, n + 1, at_ceiling=True)
-            return _bisect(holds, lo, CEILING, n + 1)
-    return _bisect(holds, lo, hi, n)
+            return _refine(excess, lo, f_lo, CEILING, f_ceiling, n + 1)
+        f_hi = excess(hi)
+    return _refine(excess, lo, f_lo, hi, f_hi, n + 1)
 
 
-def largest_on_grid(holds: Callable[[float], bool], grid: np.ndarray,
+def largest_on_grid(excess: Callable[[float], float], grid: np.ndarray,
                     inside: float | None = None) -> Search:
-    """The largest x certified, for a property certified on an interval of x:
-    the largest certified grid value, then bisection up to the next one.
+    """The largest x with ``excess(x) ≤ 0``, for a property certified on an interval
+    of x: the largest certified grid value, then :func:`_refine` up to the next one.
 
     ``inside``, a value likely certified (the design's own): when it is, and lies
     within the grid, the interval holds it, so the grid values above it are
     certified up to the largest one and not beyond, and that one is found by
-    bisection over the grid (six tests instead of the whole grid); the bisection
-    then refines from there as after a full scan.
+    bisection over the grid (six tests instead of the whole grid); the refinement
+    then starts from there as after a full scan.
     """
-    if inside is not None and grid[0] < inside < grid[-1] and holds(inside):
-        above = np.flatnonzero(grid > inside)
-        lo, hi = -1, len(above)          # above[lo] certified (or inside), above[hi] not
-        n = 1
-        while hi - lo > 1:
-            mid = (lo + hi) // 2
-            n += 1
-            if holds(float(grid[above[mid]])):
-                lo = mid
-            else:
-                hi = mid
-        if hi == len(above):
-            return Search(Status.CERTIFIED, float(grid[-1]), n, at_ceiling=True)
-        start = inside if lo < 0 else float(grid[above[lo]])
-        return _bisect(holds, start, float(grid[above[hi]]), n)
-    ok = [bool(holds(float(x))) for x in grid]
+    if inside is not None and grid[0] < inside < grid[-1]:
+        f_inside = excess(inside)
+        if f_inside <= 0:
+            above = np.flatnonzero(grid > inside)
+            values = {-1: f_inside}
+            lo, hi = -1, len(above)      # above[lo] certified (or inside), above[hi] not
+            n = 1
+            while hi - lo > 1:
+                mid = (lo + hi) // 2
+                n += 1
+                values[mid] = excess(float(grid[above[mid]]))
+                if values[mid] <= 0:
+                    lo = mid
+                else:
+                    hi = mid
+            if hi == len(above):
+                return Search(Status.CERTIFIED, float(grid[-1]), n, at_ceiling=True)
+            start = inside if lo < 0 else float(grid[above[lo]])
+            return _refine(excess, start, values[lo], float(grid[above[hi]]), values[hi], n)
+    found = [excess(float(x)) for x in grid]
     n = len(grid)
+    ok = [f <= 0 for f in found]
     if not any(ok):
         return Search(Status.NOT_CERTIFIED, None, n)
     last = max(i for i, good in enumerate(ok) if good)
     if last == len(grid) - 1:
         return Search(Status.CERTIFIED, float(grid[-1]), n, at_ceiling=True)
-    return _bisect(holds, float(grid[last]), float(grid[last + 1]), n)
+    return _refine(excess, float(grid[last]), found[last], float(grid[last + 1]),
+                   found[last + 1], n)
 
 
-def _bisect(holds: Callable[[float], bool], lo: float, hi: float, n: int) -> Search:
-    """Shrink [lo, hi], lo certified and hi not, to the resolution; report lo."""
+def _refine(excess: Callable[[float], float], lo: float, f_lo: float, hi: float,
+            f_hi: float, n: int) -> Search:
+    """Shrink [lo, hi], lo certified (``f_lo`` = excess ≤ 0) and hi not (> 0), to the
+    resolution; report lo.
+
+    Each step tests the secant point of the excess, an affine function of the
+    parameter over much of the bracket (the Illinois variant of regula falsi: the
+    end that stays is given half its weight, so both ends close in), or the
+    midpoint when the excess is not finite there or two steps have not halved the
+    bracket; a step lands at least half the resolution inside either end.  Every
+    step keeps a certified lower end and an uncertified upper end, as bisection
+    does, whatever the excess does
+    between them (a jump where the best piece of an orthant changes); only the
+    number of tests changes: about ten for a smooth excess, against 33 bisections
+    for a bracket of ratio 1.33.
+    """
+    side, widths = 0, []
     while hi - lo > RELATIVE_RESOLUTION * hi:
-        mid = 0.5 * (lo + hi)
+        x = 0.5 * (lo + hi)
+        if (np.isfinite(f_lo) and np.isfinite(f_hi) and f_hi > f_lo
+                and (len(widths) < 2 or hi - lo <= 0.5 * widths[-2])):
+            secant = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+            # at least half the resolution from either end: a secant point that
+            # has found the edge is followed by one just past it, which closes
+            # the bracket
+            step = 0.5 * RELATIVE_RESOLUTION * hi
+            if lo + step < hi - step:
+                x = min(max(secant, lo + step), hi - step)
+        widths.append(hi - lo)
         n += 1
-        if holds(mid):
-            lo = mid
+        f_x = excess(x)
+        if f_x <= 0:
+            lo, f_lo = x, f_x
+            if side < 0:
+                f_hi *= 0.5
+            side = -1
         else:
-            hi = mid
+            hi, f_hi = x, f_x
+            if side > 0:
+                f_lo *= 0.5
+            side = 1
     return Search(Status.CERTIFIED, lo, n)
+
+
+def excess(region: CertifiedSet, problem: Problem, task: TaskRegion) -> float:
+    """How far (m) ``task`` pokes out of ``region``'s kind of set and method rebuilt
+    for the varied ``problem``, less the feasibility tolerance: ≤ 0 exactly when
+    it is certified; +inf for a parameter the method cannot bound soundly (a
+    sample time too long for that η or disturbance)."""
+    try:
+        return float(region.rebuilt(problem).violation(task)) - CERTIFY_TOL
+    except ProblemError:
+        return float("inf")
 
 
 def certifies(region: CertifiedSet, problem: Problem, task: TaskRegion) -> bool:
     """Whether ``task`` is certified by ``region``'s kind of set and method for the
-    varied ``problem``; a parameter the method cannot bound soundly (a sample
-    time too long for that η or disturbance) counts as not certified."""
-    try:
-        return bool(region.rebuilt(problem).violation(task) <= CERTIFY_TOL)
-    except ProblemError:
-        return False
+    varied ``problem`` (:func:`excess` ≤ 0)."""
+    return excess(region, problem, task) <= 0
 
 
 #: How far past a reported largest value certification must fail, relative
-#: (a few times the bisection's resolution).
+#: (a few times the search's resolution).
 BEYOND = 10 * RELATIVE_RESOLUTION
 
 
@@ -216,14 +267,14 @@ def max_eta(region: CertifiedSet | Problem, task: TaskRegion) -> MaxEtaAnswer:
     problem = region.problem
     own = problem.controller.reaching_rate
     search = largest_on_grid(
-        lambda eta: certifies(region, problem.with_reaching_rate(eta), task), ETA_GRID,
+        lambda eta: excess(region, problem.with_reaching_rate(eta), task), ETA_GRID,
         inside=float(own[0]) if len(set(own)) == 1 else None)
     return MaxEtaAnswer(
         status=search.status, region=region, task=task, eta=search.value,
         at_ceiling=search.at_ceiling,
         how=f"η on a logarithmic grid from {ETA_GRID[0]:g} to {ETA_GRID[-1]:g} (scanned, or "
-            f"searched above the design's own η when that is certified), then bisection "
-            f"above the largest certified grid value, over exact containment tests "
+            f"searched above the design's own η when that is certified), then bracketed "
+            f"secant steps above the largest certified grid value, over exact containment tests "
             f"({search.iterations} tests, relative resolution {RELATIVE_RESOLUTION:g})")
 
 
@@ -242,9 +293,10 @@ def max_disturbance(region: CertifiedSet | Problem, task: TaskRegion) -> MaxDist
     direction = disturbance_direction(problem)
     fhat = np.asarray(direction)
     search = largest_certified(
-        lambda s: certifies(region, problem.with_force(tuple(s * fhat)), task), smallest=0.0)
+        lambda s: excess(region, problem.with_force(tuple(s * fhat)), task), smallest=0.0)
     return MaxDisturbanceAnswer(
         status=search.status, region=region, task=task, scale=search.value, direction=direction,
         at_ceiling=search.at_ceiling,
-        how=f"doubling then bisection on the disturbance scale over exact containment tests "
+        how=f"doubling then bracketed secant steps on the disturbance scale over exact "
+            f"containment tests "
             f"({search.iterations} tests, relative resolution {RELATIVE_RESOLUTION:g})")
