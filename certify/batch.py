@@ -153,6 +153,10 @@ def design_problems(problem: Problem, overrides: Mapping[str, Sequence[Any]],
         When the sequences differ in length, or a design's value is refused
         (the message names the design's index and the field).
     """
+    for path, values in overrides.items():
+        if isinstance(values, str | bytes) or not hasattr(values, "__len__"):
+            raise ProblemError(f"overrides: {path}: expected a sequence with one value per "
+                               f"design, got {values!r}")
     lengths = {path: len(values) for path, values in overrides.items()}
     if len(set(lengths.values())) > 1:
         shown = ", ".join(f"{p}: {n}" for p, n in lengths.items())

@@ -19,6 +19,25 @@ from certify.polytope import Polytope
 
 #: Triples of rows solved at once (bounds the memory of a polygon with many rows).
 _CHUNK = 4096
+#: Beyond this many rows the triples (O(n³)) cost more than a simplex solve.
+MAX_ENUMERATED_ROWS = 40
+
+
+def _chebyshev_highs(poly: Polytope) -> tuple[str, np.ndarray | None, float | None]:
+    """The Chebyshev LP by scipy's HiGHS (dual simplex), for polygons of many rows."""
+    from scipy.optimize import linprog
+
+    n = len(poly.b)
+    res = linprog([0.0, 0.0, -1.0], A_ub=np.column_stack([poly.A, np.ones(n)]), b_ub=poly.b,
+                  bounds=[(None, None), (None, None), (0, None)], method="highs")
+    if res.status == 2:
+        return "infeasible", None, None
+    if res.status == 3:
+        return "unbounded", None, None
+    if res.status != 0 or res.x is None or not np.all(np.isfinite(res.x)):
+        return "error", None, None
+    centre = np.asarray(res.x[:2], dtype=float)
+    return "optimal", centre, float(np.min(poly.slack(centre)))
 
 
 def chebyshev_disc(poly: Polytope) -> tuple[str, np.ndarray | None, float | None]:
@@ -43,6 +62,8 @@ def chebyshev_disc(poly: Polytope) -> tuple[str, np.ndarray | None, float | None
         return "unbounded", None, None
     A, b = poly.A, poly.b
     n = len(b)
+    if n > MAX_ENUMERATED_ROWS:
+        return _chebyshev_highs(poly)
     best_r, best_c = -np.inf, None
     scale = 1.0 + float(np.abs(b).max(initial=0.0))
     triples = np.array(list(itertools.combinations(range(n), 3)), dtype=int).reshape(-1, 3)
@@ -58,9 +79,12 @@ def chebyshev_disc(poly: Polytope) -> tuple[str, np.ndarray | None, float | None
         feasible = (r >= -1e-12 * scale) & np.all(
             c @ A.T + r[:, None] <= b + 1e-9 * scale, axis=1)
         if feasible.any():
-            k = int(np.argmax(np.where(feasible, r, -np.inf)))
-            if r[k] > best_r:
-                best_r, best_c = float(r[k]), c[k]
+            # ranked by the radius each centre really has, not the solved r: on a
+            # sliver thinner than the tolerance the two differ
+            actual = np.where(feasible, np.min(b - c @ A.T, axis=1), -np.inf)
+            k = int(np.argmax(actual))
+            if actual[k] > best_r:
+                best_r, best_c = float(actual[k]), c[k]
     if best_c is None:
         return "infeasible", None, None
     return "optimal", best_c, float(np.min(poly.slack(best_c)))

@@ -112,7 +112,7 @@ class Polytope:
             pts = _pairwise_vertices(self.A, self.b)
         if len(pts) == 0:
             return np.zeros((0, 2))
-        out = _ccw(_unique_points(pts))
+        out = _convex_ccw(_unique_points(pts))
         out.setflags(write=False)
         return out
 
@@ -155,8 +155,13 @@ class Polytope:
         _, first = np.unique(np.round(rows, 10), axis=0, return_index=True)
         idx = idx[np.sort(first)]
         pruned = Polytope.from_rows(self.A[idx], self.b[idx])
-        # the same set, so the same vertices: not computed twice
-        pruned.__dict__["vertices"] = V
+        # The kept rows describe a superset; it is the same set exactly when the
+        # superset's own vertices meet every row.  A row wrongly judged redundant
+        # (vertices at an ill-conditioned corner) would otherwise enlarge the set.
+        W = pruned.vertices
+        if not pruned.is_bounded or len(W) == 0 or np.any(
+                self.slack(W) < -1e-9 * (1 + np.abs(W).max())):
+            return self
         return pruned
 
 
@@ -264,7 +269,39 @@ def _edge_vertices(A: np.ndarray, b: np.ndarray) -> np.ndarray | None:
                            (A[i, 0] * b[j] - A[j, 0] * b[i]) / det])
     if shoelace(_ccw(pts)) <= 1e-18:
         return None
+    # Two rows at a tiny angle through one vertex make t = room / rate ill-conditioned
+    # (rounding in room over a rate near 1e-14): a wrong end then shows as a point
+    # outside some row, and the pairwise intersection, which tests every candidate
+    # against every row, decides instead.
+    if np.any(pts @ A.T - b > 1e-9 * (1 + np.abs(pts).max(axis=1))[:, None]):
+        return None
     return pts
+
+
+def _convex_ccw(pts: np.ndarray) -> np.ndarray:
+    """The points in counter-clockwise order; of a set with area, only those on its
+    convex hull (Andrew's monotone chain), so that candidates a rounding error apart
+    (near-parallel rows, the pairwise fallback) cannot fold the polygon."""
+    ordered = _ccw(pts)
+    if len(pts) < 4 or shoelace(ordered) <= 1e-18:
+        return ordered
+    order = np.lexsort((pts[:, 1], pts[:, 0]))
+    P = [tuple(p) for p in pts[order]]
+
+    def turn(o: tuple[float, ...], a: tuple[float, ...], c: tuple[float, ...]) -> float:
+        return (a[0] - o[0]) * (c[1] - o[1]) - (a[1] - o[1]) * (c[0] - o[0])
+
+    lower: list[tuple[float, ...]] = []
+    for p in P:
+        while len(lower) >= 2 and turn(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: list[tuple[float, ...]] = []
+    for p in reversed(P):
+        while len(upper) >= 2 and turn(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return _ccw(np.array(lower[:-1] + upper[:-1]))
 
 
 def _ccw(pts: np.ndarray) -> np.ndarray:
@@ -283,5 +320,6 @@ def shoelace(vertices: np.ndarray) -> float:
     """Area of the polygon with ordered ``vertices`` (m²)."""
     if len(vertices) < 3:
         return 0.0
-    x, y = vertices[:, 0], vertices[:, 1]
+    # about the first vertex: coordinates of 1e5 m would otherwise cancel digits away
+    x, y = vertices[:, 0] - vertices[0, 0], vertices[:, 1] - vertices[0, 1]
     return float(0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))

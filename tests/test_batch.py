@@ -128,6 +128,14 @@ def test_an_unknown_field_is_refused_with_the_fields_allowed():
         evaluate(F3, {"robot..mass": [1.0]}, ["area"])
 
 
+def test_a_bare_value_is_not_a_list_of_designs():
+    with pytest.raises(ProblemError, match=r"overrides: robot\.mass: expected a sequence with "
+                                           r"one value per design, got 15\.0"):
+        evaluate(F3, {"robot.mass": 15.0}, ["area"])          # type: ignore[dict-item]
+    with pytest.raises(ProblemError, match=r"certify\.method: expected a sequence"):
+        evaluate(F3, {"certify.method": "tight"}, ["area"])    # type: ignore[dict-item]
+
+
 def test_sequences_of_different_lengths_are_refused():
     with pytest.raises(ProblemError, match=r"one value per design, got robot\.mass: 2, "
                                            r"controller\.eta: 3"):

@@ -103,3 +103,23 @@ def test_nearest_point_matches_the_cvxpy_reference(seed):
     np.testing.assert_allclose(nearest_point(poly, p), ref, atol=1e-7)
     assert np.linalg.norm(nearest_point(poly, p) - p) == pytest.approx(
         np.linalg.norm(ref - p), abs=1e-8)
+
+
+def test_a_sliver_thinner_than_the_tolerance_still_has_its_disc():
+    """A sliver about 8e-9 m wide (found in review): the centre is chosen by the radius
+    it really has, so the disc is inside, of the width HiGHS finds."""
+    A = np.array([[0.0, 1.0], [0.0, -1.0], [1.0, 0.0], [-1.0, 0.0]])
+    b = np.array([380.0 + 8.3e-9, -380.0, 10.0, 10.0])
+    poly = Polytope.from_rows(A, b)
+    raw, _, radius = chebyshev_disc(poly)
+    assert raw == "optimal" and radius > 0
+    assert radius == pytest.approx(highs_chebyshev_radius(poly), rel=1e-3)
+
+
+def test_many_rows_go_to_the_simplex():
+    poly = random_polygon(3, 120)
+    assert poly.is_bounded
+    raw, centre, radius = chebyshev_disc(poly)
+    assert raw == "optimal"
+    assert radius == pytest.approx(highs_chebyshev_radius(poly), abs=1e-9)
+    assert np.min(poly.slack(centre)) == pytest.approx(radius, abs=1e-15)

@@ -348,3 +348,60 @@ def test_empty_polytopes_of_many_rows_are_empty(seed):
     P = Polytope.from_rows(A, b)
     lp = linprog([0, 0], A_ub=A, b_ub=b, bounds=[(None, None)] * 2, method="highs")
     assert P.is_empty == (lp.status == 2)
+
+
+@pytest.mark.parametrize("angle", [5e-14, 1e-12, 1e-10, 1e-9])
+def test_a_redundant_row_at_a_tiny_angle_through_a_corner(angle):
+    """A row 1e-14 .. 1e-9 rad from an edge and through its corner makes the ends of
+    that edge ill-conditioned: the vertices must stay the square's (found in review:
+    an area of 1.0043 and a vertex 8.7e-3 m outside a row before the check)."""
+    th = 0.1
+    R = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+    A = np.array([[1, 0], [-1, 0], [0, 1], [0, -1], [np.sin(angle), -np.cos(angle)]]) @ R.T
+    b = np.array([1, 0, 1, 0, np.sin(angle)]) + A @ [0.0, 3.0]
+    from scipy.spatial import ConvexHull, HalfspaceIntersection
+
+    P = Polytope.from_rows(A, b)
+    inner = R @ np.array([0.5, 3.5])
+    truth = ConvexHull(HalfspaceIntersection(np.column_stack([P.A, -P.b]), inner)
+                       .intersections).volume
+    assert P.area == pytest.approx(truth, rel=1e-9)
+    # each vertex within the geometry tolerance, relative to its size
+    assert np.all(P.slack(P.vertices) >= -1e-9 * (1 + np.abs(P.vertices).max()))
+    Q = P.pruned()
+    assert Q.is_bounded and Q.area == pytest.approx(truth, rel=1e-9)
+
+
+def test_pruning_never_drops_a_row_that_bounds_the_set():
+    """Near-duplicate rows at a corner (found in review): whatever the vertices, the
+    pruned rows describe the same set, so the Chebyshev disc of the pruned polytope
+    is the LP optimum over every row (HiGHS)."""
+    from scipy.optimize import linprog
+
+    from certify.polygon_queries import chebyshev_disc
+
+    A = np.array([[0.6169132904862801, -0.7870311251922574],
+                  [0.3237423639911435, 0.9461452751863352],
+                  [0.32374236406759027, 0.9461452751601774],
+                  [-0.3582361173674849, -0.9336310214498389],
+                  [-0.9859134478098208, -0.1672563105767661],
+                  [0.9849045961816294, -0.17309805435157707],
+                  [0.9912876137135497, -0.1317150974569601],
+                  [0.9849045961815939, -0.17309805435177902],
+                  [0.6169132905120346, -0.7870311251720697],
+                  [-0.9859134478097634, -0.1672563105771047]])
+    b = np.array([490.1295551015613, 144.91649946670782, 144.9164994154836, 618.5461432751459,
+                  487.8689587861104, 650.3040253474821, 650.1363394540307, 650.3040253474841,
+                  490.12955511555083, 487.8689587859627])
+    P = Polytope.from_rows(A, b)
+    lp = linprog([0, 0, -1], A_ub=np.column_stack([P.A, np.ones(len(b))]), b_ub=P.b,
+                 bounds=[(None, None)] * 2 + [(0, None)], method="highs")
+    _, centre, radius = chebyshev_disc(P.pruned())
+    assert radius == pytest.approx(lp.x[2], rel=1e-9)
+    assert np.min(P.slack(centre)) == pytest.approx(radius, abs=1e-9)
+
+
+def test_shoelace_keeps_its_digits_far_from_the_origin():
+    angle = np.linspace(0, 2 * np.pi, 500, endpoint=False)
+    circle = np.column_stack([np.cos(angle), np.sin(angle)])
+    assert shoelace(circle + 1e6) == pytest.approx(shoelace(circle), rel=1e-9)

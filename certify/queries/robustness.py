@@ -137,12 +137,13 @@ def _refine(excess: Callable[[float], float], lo: float, f_lo: float, hi: float,
         x = 0.5 * (lo + hi)
         if (np.isfinite(f_lo) and np.isfinite(f_hi) and f_hi > f_lo
                 and (len(widths) < 2 or hi - lo <= 0.5 * widths[-2])):
-            secant = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+            with np.errstate(over="ignore", invalid="ignore"):
+                secant = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
             # at least half the resolution from either end: a secant point that
             # has found the edge is followed by one just past it, which closes
             # the bracket
             step = 0.5 * RELATIVE_RESOLUTION * hi
-            if lo + step < hi - step:
+            if lo + step < hi - step and np.isfinite(secant):
                 x = min(max(secant, lo + step), hi - step)
         widths.append(hi - lo)
         n += 1
