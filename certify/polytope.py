@@ -280,13 +280,19 @@ def _edge_vertices(A: np.ndarray, b: np.ndarray) -> np.ndarray | None:
 
 def _convex_ccw(pts: np.ndarray) -> np.ndarray:
     """The points in counter-clockwise order; of a set with area, only those on its
-    convex hull (Andrew's monotone chain), so that candidates a rounding error apart
-    (near-parallel rows, the pairwise fallback) cannot fold the polygon."""
+    convex hull, so that candidates a rounding error apart (near-parallel rows, the
+    pairwise fallback) cannot fold the polygon."""
     ordered = _ccw(pts)
     if len(pts) < 4 or shoelace(ordered) <= 1e-18:
         return ordered
-    order = np.lexsort((pts[:, 1], pts[:, 0]))
-    P = [tuple(p) for p in pts[order]]
+    return _ccw(convex_hull(pts))
+
+
+def convex_hull(points: np.ndarray) -> np.ndarray:
+    """The vertices of the convex hull of 2-D ``points`` (of positive area),
+    counter-clockwise, collinear points left out (Andrew's monotone chain)."""
+    order = np.lexsort((points[:, 1], points[:, 0]))
+    P = [tuple(p) for p in points[order]]
 
     def turn(o: tuple[float, ...], a: tuple[float, ...], c: tuple[float, ...]) -> float:
         return (a[0] - o[0]) * (c[1] - o[1]) - (a[1] - o[1]) * (c[0] - o[0])
@@ -301,7 +307,7 @@ def _convex_ccw(pts: np.ndarray) -> np.ndarray:
         while len(upper) >= 2 and turn(upper[-2], upper[-1], p) <= 0:
             upper.pop()
         upper.append(p)
-    return _ccw(np.array(lower[:-1] + upper[:-1]))
+    return np.array(lower[:-1] + upper[:-1])
 
 
 def _ccw(pts: np.ndarray) -> np.ndarray:

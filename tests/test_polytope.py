@@ -405,3 +405,18 @@ def test_shoelace_keeps_its_digits_far_from_the_origin():
     angle = np.linspace(0, 2 * np.pi, 500, endpoint=False)
     circle = np.column_stack([np.cos(angle), np.sin(angle)])
     assert shoelace(circle + 1e6) == pytest.approx(shoelace(circle), rel=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_convex_hull_is_qhulls(seed):
+    from scipy.spatial import ConvexHull
+
+    from certify.polytope import convex_hull
+
+    rng = np.random.default_rng(seed)
+    points = rng.normal(size=(int(rng.integers(3, 40)), 2))
+    points = np.vstack([points, points[:2].mean(axis=0)])   # a point on no corner
+    hull = convex_hull(points)
+    expected = points[ConvexHull(points).vertices]           # counter-clockwise
+    assert same_cycle(hull, expected, atol=0.0)
+    assert signed_area(hull) > 0

@@ -63,7 +63,7 @@ class ChebyshevAnswer(Answer):
     def summary(self) -> str:
         if self.center is None:
             return f"chebyshev: {self.status.value}"
-        c = ", ".join(f"{v:.6g}" for v in self.center)
+        c = ", ".join(f"{v + 0.0:.6g}" for v in self.center)      # + 0.0: no "-0"
         return f"Chebyshev centre ({c}), radius {self.radius:.6g} m"
 
 

@@ -127,10 +127,9 @@ def _refine(excess: Callable[[float], float], lo: float, f_lo: float, hi: float,
     midpoint when the excess is not finite there or two steps have not halved the
     bracket; a step lands at least half the resolution inside either end.  Every
     step keeps a certified lower end and an uncertified upper end, as bisection
-    does, whatever the excess does
-    between them (a jump where the best piece of an orthant changes); only the
-    number of tests changes: about ten for a smooth excess, against 33 bisections
-    for a bracket of ratio 1.33.
+    does, whatever the excess does between them (a jump where the best piece of an
+    orthant changes); only the number of tests changes: about ten for a smooth
+    excess, against 33 bisections for a bracket of ratio 1.33.
     """
     side, widths = 0, []
     while hi - lo > RELATIVE_RESOLUTION * hi:

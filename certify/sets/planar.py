@@ -26,7 +26,7 @@ from shapely.geometry import Polygon as ShapelyPolygon
 
 from certify.bounds import Orthant, QuadrantBounds
 from certify.conditions import orthant_rows
-from certify.polytope import Polytope, shoelace
+from certify.polytope import Polytope, convex_hull, shoelace
 from certify.problem import Motion, Problem
 from certify.sets.base import CertifiedSet, LinearPiece
 from certify.shapes import TaskRegion
@@ -206,15 +206,7 @@ class PlanarSet(CertifiedSet):
 
 def _hull_rows(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Half-planes of the convex hull of 2-D ``points`` (of positive area)."""
-    # shapely is loaded already; scipy.spatial would cost half a second of start-up.
-    ring = np.asarray(shapely.MultiPoint(points).convex_hull.exterior.coords)
-    if shoelace(ring[:-1]) and _signed_area(ring) < 0:
-        ring = ring[::-1]
-    edge = np.diff(ring, axis=0)
-    normal = np.column_stack([edge[:, 1], -edge[:, 0]])     # outward for a CCW ring
-    return normal, np.einsum("ij,ij->i", normal, ring[:-1])
-
-
-def _signed_area(ring: np.ndarray) -> float:
-    x, y = ring[:, 0], ring[:, 1]
-    return float(np.sum(x[:-1] * y[1:] - x[1:] * y[:-1]) / 2)
+    corners = convex_hull(points)
+    edge = np.roll(corners, -1, axis=0) - corners
+    normal = np.column_stack([edge[:, 1], -edge[:, 0]])     # outward: corners are CCW
+    return normal, np.einsum("ij,ij->i", normal, corners)
