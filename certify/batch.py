@@ -33,6 +33,9 @@ if TYPE_CHECKING:
 #: The status of a metric the design does not define (an x-y-z set's Chebyshev
 #: disc, any requirement metric without ``requirements.region``).
 NOT_APPLICABLE = "not_applicable"
+#: The status of every metric of a design refused as input (``refused="row"``): its
+#: ``reason`` column says why.
+REFUSED = "refused"
 
 
 @dataclass(frozen=True)
@@ -144,14 +147,19 @@ FLAGS = frozenset({"certified", "pass"})
 
 
 def design_problems(problem: Problem, overrides: Mapping[str, Sequence[Any]],
-                    ) -> list[Problem]:
+                    refused: str = "raise", first_design: int = 0,
+                    ) -> list[Problem | ProblemError]:
     """One validated problem per design: ``problem`` with row i of ``overrides``.
+
+    With ``refused="row"`` a design whose values are refused is its
+    :class:`~certify.errors.ProblemError` in the list instead.  Designs are
+    numbered from ``first_design`` in the messages.
 
     Raises
     ------
     ProblemError
-        When the sequences differ in length, or a design's value is refused
-        (the message names the design's index and the field).
+        When the sequences differ in length, or (``refused="raise"``) a design's
+        value is refused (the message names the design's index and the field).
     """
     for path, values in overrides.items():
         if isinstance(values, str | bytes) or not hasattr(values, "__len__"):
@@ -163,13 +171,22 @@ def design_problems(problem: Problem, overrides: Mapping[str, Sequence[Any]],
         raise ProblemError(f"overrides: every field needs one value per design, got {shown}")
     count = next(iter(lengths.values()), 1)
     document = problem_document(problem)
-    return [with_overrides(problem, {p: v[i] for p, v in overrides.items()},
-                           where=f"{problem.path} (design {i})", document=document)
-            for i in range(count)]
+    designs: list[Problem | ProblemError] = []
+    for i in range(count):
+        try:
+            designs.append(with_overrides(problem, {p: v[i] for p, v in overrides.items()},
+                                          where=f"{problem.path} (design {first_design + i})",
+                                          document=document))
+        except ProblemError as exc:
+            if refused != "row":
+                raise
+            designs.append(exc)
+    return designs
 
 
 def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
-             metrics: Sequence[str] = ("area",), method: str | None = None) -> pd.DataFrame:
+             metrics: Sequence[str] = ("area",), method: str | None = None,
+             refused: str = "raise", first_design: int = 0) -> pd.DataFrame:
     """Evaluate ``metrics`` for every design of ``problem`` varied by ``overrides``.
 
     Parameters
@@ -184,6 +201,14 @@ def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
         Names from :data:`METRICS`.
     method : str, optional
         A bound method for every design; default the problem's own.
+    refused : {"raise", "row"}
+        What a design refused as input gives: an error (default), or a row whose
+        every metric is missing with status :data:`REFUSED` and a ``reason``
+        column holding the message (empty for the designs evaluated), which a
+        sweep keeps so that no design is dropped.
+    first_design : int
+        The number of the first design (the table's index and the messages count
+        from it): a chunk of a larger sweep keeps the sweep's numbering.
 
     Returns
     -------
@@ -210,11 +235,26 @@ def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
                            f"of {', '.join(METRICS)}")
     if method is not None and method not in METHODS:
         raise ProblemError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
-    designs = design_problems(problem, overrides)
+    if refused not in ("raise", "row"):
+        raise ProblemError(f"refused: expected 'raise' or 'row', got {refused!r}")
+    designs = design_problems(problem, overrides, refused, first_design)
     columns: dict[str, list[Any]] = {path: list(values) for path, values in overrides.items()}
     results: dict[str, list[Value]] = {m: [] for m in metrics}
+    reasons: list[str] = []
     for design in designs:
-        region = certified_set(design, method)
+        if not isinstance(design, ProblemError):
+            try:
+                region = certified_set(design, method)
+            except ProblemError as exc:     # a method that cannot bound this design
+                if refused != "row":
+                    raise
+                design = exc
+        if isinstance(design, ProblemError):
+            reasons.append(str(design))
+            for m in metrics:
+                results[m].append(Value(None, REFUSED))
+            continue
+        reasons.append("")
         for m in metrics:
             try:
                 results[m].append(METRICS[m](region))
@@ -226,4 +266,7 @@ def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
         dtype = "boolean" if m in FLAGS else "Float64"
         columns[m] = pd.array(values, dtype=dtype)
         columns[f"{m}_status"] = [r.status for r in results[m]]
-    return pd.DataFrame(columns, index=pd.RangeIndex(len(designs), name="design"))
+    if refused == "row":
+        columns["reason"] = reasons
+    return pd.DataFrame(columns, index=pd.RangeIndex(first_design, first_design + len(designs),
+                                                      name="design"))

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from collections.abc import Mapping
 from typing import Any
 
@@ -66,18 +67,49 @@ def problem_document(problem: Problem) -> dict[str, Any]:
 
 def set_field(document: dict[str, Any], path: str, value: Any) -> None:
     """Set the dotted ``path`` ("robot.mass", "motion.start", ...) of a document,
-    making the tables on the way (validation is :func:`problem_from_dict`'s)."""
-    keys = path.split(".")
-    if not path or any(not k for k in keys):
+    making the tables on the way (validation is :func:`problem_from_dict`'s).
+
+    A path ending in ``[i]`` ("disturbance.force[0]", "controller.eta[2]") sets
+    component i of a vector field, the others kept (a gain given once for every
+    axis is first written out per axis)."""
+    field, index = _component(path)
+    keys = field.split(".")
+    if not field or any(not k for k in keys):
         raise ProblemError(f"override {path!r}: expected a dotted field path such as "
-                           "'robot.mass'")
+                           "'robot.mass' (or a component, 'disturbance.force[0]')")
     table = document
     for key in keys[:-1]:
         inner = table.setdefault(key, {})
         if not isinstance(inner, dict):
             raise ProblemError(f"override {path!r}: {key!r} is a value, not a table")
         table = inner
-    table[keys[-1]] = _plain(value)
+    if index is None:
+        table[keys[-1]] = _plain(value)
+        return
+    current = table.get(keys[-1])
+    if (field in _PER_AXIS and isinstance(current, int | float)
+            and not isinstance(current, bool)):
+        current = [current] * _PER_AXIS[field]     # one gain given for every axis
+    if not isinstance(current, list):
+        raise ProblemError(f"override {path!r}: {field} is not a vector, so it has no "
+                           f"component {index}")
+    if not index < len(current):
+        raise ProblemError(f"override {path!r}: {field} has no component {index} "
+                           f"(it has {len(current)}, from 0)")
+    table[keys[-1]] = [*current[:index], _plain(value), *current[index + 1:]]
+
+
+#: Fields a problem file may give as one number for every degree of freedom.
+_PER_AXIS = {"controller.lambda": 6, "controller.eta": 6}
+_COMPONENT = re.compile(r"^(?P<field>.*)\[(?P<index>\d+)\]$")
+
+
+def _component(path: str) -> tuple[str, int | None]:
+    """("disturbance.force", 0) for "disturbance.force[0]"; (path, None) for a whole field."""
+    match = _COMPONENT.match(path)
+    if match is None:
+        return path, None
+    return match["field"], int(match["index"])
 
 
 def _plain(value: Any) -> Any:

@@ -80,3 +80,12 @@ def printed_scale(p: Problem) -> np.ndarray:
     g = p.robot.gravity
     L = p.motion.depth * p.controller.surface_slope[0] ** 2
     return np.array([g, 2 * g, 2 * L, L, g, L])
+
+
+def printed_area(eta: float, force: float, m: float | None = None) -> float:
+    """Table I's certified area with η, F_x = F_y = ``force`` and mass m (default Table
+    I's): four times the first quadrant of Eqs. 36-41 (the seed robot is symmetric)."""
+    from factories import BASE_HALF_EDGE, GRAVITY, LAMBDA, MASS, START_DEPTH
+
+    return 4 * printed_quadrant(MASS if m is None else m, BASE_HALF_EDGE, GRAVITY, START_DEPTH,
+                                LAMBDA, eta, force, force).area

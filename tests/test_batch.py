@@ -10,8 +10,8 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
-from factories import BASE_HALF_EDGE, GRAVITY, LAMBDA, MASS, PROBLEMS, START_DEPTH, shipped
-from paper_equations import printed_quadrant
+from factories import PROBLEMS, shipped
+from paper_equations import printed_area
 
 from certify.batch import METRICS, evaluate
 from certify.errors import ProblemError
@@ -27,12 +27,6 @@ F3 = load_problem(shipped("acc2004-table1-xy-F3"))
 def test_a_problem_document_reads_back_as_the_same_problem(path):
     problem = load_problem(path)
     assert problem_from_dict(problem_document(problem), problem.path, problem.sha256) == problem
-
-
-def printed_area(eta: float, force: float, m: float = MASS) -> float:
-    """Four times the first quadrant of Eqs. 36-41 (the seed robot is symmetric)."""
-    return 4 * printed_quadrant(m, BASE_HALF_EDGE, GRAVITY, START_DEPTH, LAMBDA, eta,
-                                force, force).area
 
 
 def test_area_of_paper_designs_is_the_printed_equations():
@@ -155,3 +149,45 @@ def test_every_value_is_finite_or_missing():
     for name in METRICS:
         for v in df[name]:
             assert pd.isna(v) or isinstance(v, (bool, np.bool_)) or math.isfinite(v)
+
+
+def test_a_component_of_a_vector_field_can_vary():
+    df = evaluate(F3, {"disturbance.force[0]": [3.0, 1.0]}, ["area"], method="paper")
+    whole = evaluate(F3, {"disturbance.force": [[3.0, 3.0, 0.0], [1.0, 3.0, 0.0]]}, ["area"],
+                     method="paper")
+    assert list(df["area"]) == list(whole["area"])
+    assert df.loc[0, "area"] == pytest.approx(printed_area(0.1, 3.0), rel=1e-9)
+    # a gain written once for every axis: only the component named changes
+    one_axis = with_overrides(F3, {"controller.eta[1]": 0.3})
+    assert one_axis.controller.reaching_rate == (0.1, 0.3, 0.1, 0.1, 0.1, 0.1)
+
+
+def test_a_component_of_a_scalar_or_beyond_the_vector_is_refused():
+    with pytest.raises(ProblemError, match=r"'robot\.mass\[0\]': robot\.mass is not a vector"):
+        evaluate(F3, {"robot.mass[0]": [1.0]}, ["area"])
+    with pytest.raises(ProblemError, match=r"disturbance\.force has no component 3 "
+                                           r"\(it has 3, from 0\)"):
+        evaluate(F3, {"disturbance.force[3]": [1.0]}, ["area"])
+
+
+def test_refused_designs_can_be_rows_numbered_from_the_first_design():
+    df = evaluate(F3, {"robot.mass": [11.0, -1.0]}, ["area", "pass"], refused="row",
+                  first_design=40)
+    assert list(df.index) == [40, 41]
+    assert df.loc[40, "reason"] == "" and df.loc[40, "area_status"] == "certified"
+    assert df.loc[41, "area_status"] == df.loc[41, "pass_status"] == "refused"
+    assert pd.isna(df.loc[41, "area"]) and pd.isna(df.loc[41, "pass"])
+    assert "(design 41): robot.mass must be within" in df.loc[41, "reason"]
+    with pytest.raises(ProblemError, match=r"refused: expected 'raise' or 'row', got 'skip'"):
+        evaluate(F3, {}, ["area"], refused="skip")
+
+
+def test_a_method_that_cannot_bound_a_design_refuses_it():
+    doc = problem_document(F3)
+    doc["certify"]["switching"] = "boundary_layer"
+    doc["certify"]["layer_width"] = 0.01
+    layer = problem_from_dict(doc, "layer.toml")
+    with pytest.raises(ProblemError, match=r"'paper' assumes ideal sliding"):
+        evaluate(layer, {}, ["area"], method="paper")
+    df = evaluate(layer, {}, ["area"], method="paper", refused="row")
+    assert df.loc[0, "area_status"] == "refused" and "ideal sliding" in df.loc[0, "reason"]

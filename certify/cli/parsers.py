@@ -83,9 +83,31 @@ def _simulate(sub: Any) -> None:
     s.add_argument("--json", action="store_true", help="one JSON object on stdout")
 
 
+def _workers(text: str) -> int:
+    if not text.isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number of workers ≥ 1, got {text!r}")
+    return int(text)
+
+
+def _sweep(sub: Any) -> None:
+    s = sub.add_parser("sweep", help="evaluate every design of a sweep file (docs/sweeps.md)")
+    s.add_argument("sweep", metavar="SWEEP", help="a TOML sweep file")
+    s.add_argument("-o", "--output", required=True, metavar="OUT",
+                   help="the table to write: OUT.csv or OUT.parquet (atomically)")
+    s.add_argument("--workers", type=_workers,
+                   help="local worker processes (default: the core count)")
+    s.add_argument("--scheduler", metavar="local:N | tcp://HOST:PORT",
+                   help="a Dask LocalCluster of N workers, or a running Dask scheduler")
+    s.add_argument("--resume", action="store_true",
+                   help="reuse the finished chunks of an interrupted run (OUT.parts/)")
+    s.add_argument("--plot", metavar="DIR", help="write plots (PNG and SVG) to this folder")
+    s.add_argument("-q", "--quiet", action="store_true",
+                   help="no progress bar and no summary")
+
+
 #: Each subcommand's parser, in the order ``--help`` lists them.
 SUBCOMMANDS = {"query": _query, "check": _check, "report": _report, "baseline": _baseline,
-               "simulate": _simulate}
+               "simulate": _simulate, "sweep": _sweep}
 
 
 def build_parser() -> argparse.ArgumentParser:

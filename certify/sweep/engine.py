@@ -1,0 +1,195 @@
+"""Engines: where a sweep's chunks of designs are evaluated.
+
+Every engine maps :func:`evaluate_chunk` over chunks and yields each finished
+chunk's table as it arrives, in any order; the sweep orders them by chunk index,
+so the final table is the same whatever the engine.
+
+- :class:`SerialEngine`: in this process (one worker).
+- :class:`ProcessEngine`: a local process pool (:mod:`concurrent.futures`).  A
+  worker that dies takes its chunks with it; they are submitted again to a fresh
+  pool, up to :data:`RETRIES` times.
+- :class:`DaskEngine`: a Dask distributed cluster: a ``LocalCluster`` of N
+  worker processes, or a running scheduler at ``tcp://HOST:PORT``.  Dask
+  re-runs the tasks of a lost worker on the others itself.  Dask is the
+  optional extra ``certify[distributed]``, imported only here.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Protocol
+
+from certify.errors import CertifyError
+from certify.problem import Problem
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+#: How many times a chunk whose worker died is submitted again.
+RETRIES = 3
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """Designs ``start`` … ``start + len − 1`` of a sweep and their parameter values."""
+
+    index: int
+    start: int
+    overrides: dict[str, list[Any]]
+
+
+def evaluate_chunk(problem: Problem, chunk: Chunk, metrics: Sequence[str],
+                   method: str | None) -> tuple[int, pd.DataFrame]:
+    """One chunk's table (:func:`certify.batch.evaluate`, refused designs kept as
+    rows), indexed by the designs' numbers in the sweep."""
+    from certify.batch import evaluate
+
+    return chunk.index, evaluate(problem, chunk.overrides, metrics, method, refused="row",
+                                 first_design=chunk.start)
+
+
+class Engine(Protocol):
+    """Evaluates chunks of designs somewhere."""
+
+    #: How many chunks run at once.
+    workers: int
+
+    def run(self, problem: Problem, chunks: Sequence[Chunk], metrics: Sequence[str],
+            method: str | None) -> Iterator[tuple[int, pd.DataFrame]]:
+        """Yield (chunk index, table) for every chunk, as each finishes."""
+        ...
+
+    def describe(self) -> str:
+        """What the summary says the sweep ran on."""
+        ...
+
+
+@dataclass
+class SerialEngine:
+    """Every chunk in this process, in order."""
+
+    workers: int = 1
+
+    def run(self, problem: Problem, chunks: Sequence[Chunk], metrics: Sequence[str],
+            method: str | None) -> Iterator[tuple[int, pd.DataFrame]]:
+        for chunk in chunks:
+            yield evaluate_chunk(problem, chunk, metrics, method)
+
+    def describe(self) -> str:
+        return "this process"
+
+
+@dataclass
+class ProcessEngine:
+    """A local pool of ``workers`` processes."""
+
+    workers: int
+
+    def run(self, problem: Problem, chunks: Sequence[Chunk], metrics: Sequence[str],
+            method: str | None) -> Iterator[tuple[int, pd.DataFrame]]:
+        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+        from concurrent.futures.process import BrokenProcessPool
+
+        pending = {c.index: c for c in chunks}
+        attempts = dict.fromkeys(pending, 0)
+        while pending:
+            with ProcessPoolExecutor(max_workers=self.workers) as pool:
+                futures = {pool.submit(evaluate_chunk, problem, c, metrics, method): i
+                           for i, c in pending.items()}
+                broken = False
+                while futures:
+                    done, _ = wait(futures, return_when=FIRST_COMPLETED)
+                    for future in done:
+                        i = futures.pop(future)
+                        try:
+                            result = future.result()
+                        except BrokenProcessPool:
+                            broken = True
+                            continue
+                        del pending[i]
+                        yield result
+                    if broken:
+                        break
+            if broken:
+                for i in pending:
+                    attempts[i] += 1
+                    if attempts[i] > RETRIES:
+                        raise CertifyError(f"chunk {i}: its worker died {attempts[i]} times; "
+                                           "giving up (see the workers' memory and logs)")
+
+    def describe(self) -> str:
+        return f"a local process pool of {self.workers} workers"
+
+
+@dataclass
+class DaskEngine:
+    """A Dask distributed cluster: a new ``LocalCluster`` of ``workers`` processes, or
+    the running scheduler at ``address``."""
+
+    workers: int
+    address: str | None = None
+
+    def run(self, problem: Problem, chunks: Sequence[Chunk], metrics: Sequence[str],
+            method: str | None) -> Iterator[tuple[int, pd.DataFrame]]:
+        try:
+            from dask.distributed import Client, LocalCluster, as_completed
+        except ImportError:
+            raise CertifyError("--scheduler needs Dask: pip install 'certify[distributed]'"
+                               ) from None
+        cluster = None
+        if self.address is None:
+            cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
+                                   processes=True, dashboard_address=None)
+            client = Client(cluster)
+        else:
+            try:
+                client = Client(self.address, timeout="10s")
+            except OSError as exc:
+                raise CertifyError(f"--scheduler {self.address}: cannot connect ({exc})"
+                                   ) from None
+        try:
+            futures = [client.submit(evaluate_chunk, problem, c, metrics, method, pure=False,
+                                     retries=RETRIES, key=f"certify-chunk-{c.index}-{os.getpid()}")
+                       for c in chunks]
+            for future in as_completed(futures):
+                yield future.result()
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+
+    def describe(self) -> str:
+        if self.address is None:
+            return f"a Dask LocalCluster of {self.workers} workers"
+        return f"the Dask scheduler at {self.address}"
+
+
+def make_engine(workers: int | None = None, scheduler: str | None = None) -> Engine:
+    """The engine ``--workers`` / ``--scheduler`` ask for.
+
+    ``scheduler``: ``local:N`` (a Dask LocalCluster of N workers) or
+    ``tcp://HOST:PORT``; otherwise a process pool of ``workers`` (default: the
+    core count), or this process for one worker.
+
+    Raises
+    ------
+    CertifyError
+        A malformed ``scheduler`` or a worker count below 1.
+    """
+    if scheduler is not None:
+        if scheduler.startswith("local:"):
+            count = scheduler.removeprefix("local:")
+            if not count.isdigit() or int(count) < 1:
+                raise CertifyError(f"--scheduler: expected local:N with N ≥ 1, got "
+                                   f"{scheduler!r}")
+            return DaskEngine(int(count))
+        if scheduler.startswith("tcp://") and len(scheduler) > len("tcp://"):
+            return DaskEngine(workers or 1, scheduler)
+        raise CertifyError(f"--scheduler: expected local:N or tcp://HOST:PORT, got "
+                           f"{scheduler!r}")
+    count = workers if workers is not None else (os.cpu_count() or 1)
+    if count < 1:
+        raise CertifyError(f"--workers: expected at least 1, got {count}")
+    return SerialEngine() if count == 1 else ProcessEngine(count)

@@ -1,0 +1,314 @@
+"""Sweep files: a base problem, what varies, what to compute.
+
+A sweep file (TOML) names a base problem file, the metrics of
+:func:`certify.batch.evaluate` to compute, and either a ``[grid]`` (every
+combination of the values given per dotted problem path) or a ``[sample]``
+(``n`` random designs within ranges, uniform or Latin hypercube).  The format is
+documented in ``docs/sweeps.md``.  Every failure is a
+:class:`~certify.errors.ProblemError` naming the file, the field, what was
+expected and what was found.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from certify.errors import ProblemError
+from certify.inputs import describe, fail
+from certify.vocabulary import METHODS
+
+#: How a ``[sample]`` draws its designs.
+SAMPLE_METHODS = ("latin_hypercube", "uniform")
+#: How a ``{ from, to, num }`` axis of a grid (or a sample range) is spaced.
+SPACINGS = ("linear", "log")
+#: The most designs a chunk (what one worker evaluates, what one checkpoint holds)
+#: has by default; a small sweep is cut into about :data:`CHUNKS` chunks instead.
+MAX_CHUNK = 200
+CHUNKS = 32
+_TOP_KEYS = ("problem", "method", "metrics", "grid", "sample", "chunk_size", "validate")
+
+
+@dataclass(frozen=True)
+class Axis:
+    """The values one parameter of a grid takes (scalars, or vectors for a vector field)."""
+
+    path: str
+    values: tuple[Any, ...]
+
+
+@dataclass(frozen=True)
+class Range:
+    """A sampled parameter's interval."""
+
+    path: str
+    low: float
+    high: float
+    spacing: str = "linear"
+
+
+@dataclass(frozen=True)
+class Sample:
+    """``n`` random designs, drawn by ``method`` from ``seed``, within ``ranges``."""
+
+    n: int
+    seed: int
+    method: str
+    ranges: tuple[Range, ...]
+
+
+@dataclass(frozen=True)
+class Validation:
+    """Simulation of certified set-points of some designs (``[validate]``)."""
+
+    designs: int
+    set_points: int
+    seed: int
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A parsed sweep file.
+
+    Attributes
+    ----------
+    path : str
+        The sweep file, as given.
+    problem_path : Path
+        The base problem file (relative paths are taken from the sweep file's folder).
+    method : str or None
+        The bound method of every design; None for the problem's own.
+    metrics : tuple of str
+    grid : tuple of Axis, or None
+    sample : Sample or None
+        Exactly one of ``grid`` and ``sample`` is set.
+    chunk_size : int or None
+        Designs per chunk, when the file sets it (see :attr:`chunk`).
+    validate : Validation or None
+    digest : str
+        SHA-256 of the sweep file's bytes and the base problem file's bytes:
+        what checkpoints are keyed by.
+    """
+
+    path: str
+    problem_path: Path
+    method: str | None
+    metrics: tuple[str, ...]
+    grid: tuple[Axis, ...] | None
+    sample: Sample | None
+    chunk_size: int | None
+    validate: Validation | None
+    digest: str
+
+    @property
+    def parameters(self) -> tuple[str, ...]:
+        """The dotted paths that vary, in the file's order."""
+        if self.grid is not None:
+            return tuple(axis.path for axis in self.grid)
+        assert self.sample is not None
+        return tuple(r.path for r in self.sample.ranges)
+
+    @property
+    def chunk(self) -> int:
+        """Designs per chunk: the file's ``chunk_size``, or about a :data:`CHUNKS`-th of
+        the sweep, at most :data:`MAX_CHUNK` (so every worker gets some work, and the
+        chunking, which checkpoints are keyed by, depends on the file only)."""
+        if self.chunk_size is not None:
+            return self.chunk_size
+        return max(1, min(MAX_CHUNK, -(-self.size // CHUNKS)))
+
+    @property
+    def size(self) -> int:
+        """How many designs the sweep evaluates."""
+        if self.grid is not None:
+            return math.prod(len(axis.values) for axis in self.grid)
+        assert self.sample is not None
+        return self.sample.n
+
+
+def load_sweep(path: str | Path) -> Sweep:
+    """Read and validate a sweep file.
+
+    Raises
+    ------
+    ProblemError
+        The file cannot be read or parsed, or a field is missing or malformed
+        (the message names the file and the field).
+    """
+    from certify.batch import METRICS
+
+    where = str(path)
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as exc:
+        raise ProblemError(f"{where}: cannot read the sweep file ({exc.strerror})") from None
+    try:
+        doc = tomllib.loads(raw.decode("utf-8-sig"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise ProblemError(f"{where}: not a valid TOML sweep file ({exc})") from None
+    unknown = sorted(set(doc) - set(_TOP_KEYS))
+    if unknown:
+        raise ProblemError(f"{where}: unknown key {unknown[0]!r}; expected one of: "
+                           f"{', '.join(_TOP_KEYS)}")
+    problem = doc.get("problem")
+    if not isinstance(problem, str) or not problem:
+        raise fail(where, "problem", "the path of a problem file (a string)", problem)
+    problem_path = Path(problem)
+    if not problem_path.is_absolute():
+        problem_path = Path(os.path.normpath(Path(path).parent / problem_path))
+    try:
+        problem_bytes = problem_path.read_bytes()
+    except OSError as exc:
+        raise ProblemError(f"{where}: problem: cannot read {str(problem_path)!r} "
+                           f"({exc.strerror})") from None
+    method = doc.get("method")
+    if method is not None and method not in METHODS:
+        raise fail(where, "method", f"one of {', '.join(METHODS)}", method)
+    metrics = doc.get("metrics", ["area"])
+    if (not isinstance(metrics, list) or not metrics
+            or not all(isinstance(m, str) for m in metrics)):
+        raise fail(where, "metrics", "a non-empty list of metric names", metrics)
+    bad = [m for m in metrics if m not in METRICS]
+    if bad:
+        raise fail(where, "metrics", f"names from {', '.join(METRICS)}", bad[0])
+    if len(set(metrics)) != len(metrics):
+        raise fail(where, "metrics", "each metric once", metrics)
+    if ("grid" in doc) == ("sample" in doc):
+        raise ProblemError(f"{where}: expected exactly one of [grid] and [sample], got "
+                           f"{'both' if 'grid' in doc else 'neither'}")
+    grid = _grid(where, doc["grid"]) if "grid" in doc else None
+    sample = _sample(where, doc["sample"]) if "sample" in doc else None
+    chunk = doc.get("chunk_size")
+    if chunk is not None and (isinstance(chunk, bool) or not isinstance(chunk, int)
+                              or not 1 <= chunk <= 100_000):
+        raise fail(where, "chunk_size", "an integer in [1, 100000]", chunk)
+    validate = _validate(where, doc["validate"]) if "validate" in doc else None
+    digest = hashlib.sha256(raw + b"\0" + problem_bytes).hexdigest()
+    return Sweep(where, problem_path, method, tuple(metrics), grid, sample, chunk, validate,
+                 digest)
+
+
+def _path(where: str, table: str, key: Any) -> str:
+    if not isinstance(key, str) or "." not in key or " " in key:
+        raise fail(where, table, "dotted problem paths as keys, such as 'robot.mass'", key)
+    return key
+
+
+def _grid(where: str, table: Any) -> tuple[Axis, ...]:
+    if not isinstance(table, dict) or not table:
+        raise fail(where, "grid", "a table of dotted problem paths", table)
+    axes = []
+    for key, spec in table.items():
+        path = _path(where, "grid", key)
+        field = f"grid.{path!r}"
+        if isinstance(spec, list):
+            if not spec:
+                raise fail(where, field, "a non-empty list of values", spec)
+            axes.append(Axis(path, tuple(spec)))
+        elif isinstance(spec, dict):
+            axes.append(Axis(path, tuple(_spaced(where, field, spec))))
+        else:
+            raise fail(where, field, "a list of values or { from, to, num [, spacing] }",
+                       spec)
+    return tuple(axes)
+
+
+def _number(where: str, field: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(
+            value):
+        raise fail(where, field, "a finite number", value)
+    return float(value)
+
+
+def _spacing(where: str, field: str, spec: dict[str, Any], low: float, high: float) -> str:
+    spacing = spec.get("spacing", "linear")
+    if spacing not in SPACINGS:
+        raise fail(where, f"{field}.spacing", f"one of {', '.join(SPACINGS)}", spacing)
+    if spacing == "log" and not (low > 0 and high > 0):
+        raise ProblemError(f"{where}: {field}: a log spacing needs positive ends, got "
+                           f"{describe(low)} and {describe(high)}")
+    return str(spacing)
+
+
+def _spaced(where: str, field: str, spec: dict[str, Any]) -> list[float]:
+    import numpy as np
+
+    extra = sorted(set(spec) - {"from", "to", "num", "spacing"})
+    if extra:
+        raise ProblemError(f"{where}: {field}: unknown key {extra[0]!r}; expected from, to, "
+                           "num, spacing")
+    for key in ("from", "to", "num"):
+        if key not in spec:
+            raise ProblemError(f"{where}: {field}: missing {key!r} (expected from, to, num)")
+    low = _number(where, f"{field}.from", spec["from"])
+    high = _number(where, f"{field}.to", spec["to"])
+    num = spec["num"]
+    if isinstance(num, bool) or not isinstance(num, int) or not 1 <= num <= 1_000_000:
+        raise fail(where, f"{field}.num", "an integer in [1, 1000000]", num)
+    spacing = _spacing(where, field, spec, low, high)
+    values = (np.geomspace(low, high, num) if spacing == "log"
+              else np.linspace(low, high, num))
+    return [float(v) for v in values]
+
+
+def _sample(where: str, table: Any) -> Sample:
+    if not isinstance(table, dict):
+        raise fail(where, "sample", "a table with n, seed, method and [sample.ranges]", table)
+    extra = sorted(set(table) - {"n", "seed", "method", "ranges"})
+    if extra:
+        raise ProblemError(f"{where}: sample: unknown key {extra[0]!r}; expected n, seed, "
+                           "method, ranges")
+    n = table.get("n")
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 10_000_000:
+        raise fail(where, "sample.n", "an integer in [1, 10000000]", n)
+    seed = table.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise fail(where, "sample.seed", "a non-negative integer", seed)
+    method = table.get("method", "latin_hypercube")
+    if method not in SAMPLE_METHODS:
+        raise fail(where, "sample.method", f"one of {', '.join(SAMPLE_METHODS)}", method)
+    ranges = table.get("ranges")
+    if not isinstance(ranges, dict) or not ranges:
+        raise fail(where, "sample.ranges", "a table of dotted problem paths", ranges)
+    out = []
+    for key, spec in ranges.items():
+        path = _path(where, "sample.ranges", key)
+        field = f"sample.ranges.{path!r}"
+        if isinstance(spec, list) and len(spec) == 2:
+            low, high = (_number(where, field, v) for v in spec)
+            spacing = "linear"
+        elif isinstance(spec, dict):
+            extra = sorted(set(spec) - {"from", "to", "spacing"})
+            if extra or "from" not in spec or "to" not in spec:
+                raise fail(where, field, "{ from, to [, spacing] }", spec)
+            low = _number(where, f"{field}.from", spec["from"])
+            high = _number(where, f"{field}.to", spec["to"])
+            spacing = _spacing(where, field, spec, low, high)
+        else:
+            raise fail(where, field, "[low, high] or { from, to [, spacing] }", spec)
+        if not low < high:
+            raise fail(where, field, "a range with low < high", spec)
+        out.append(Range(path, low, high, spacing))
+    return Sample(n, seed, str(method), tuple(out))
+
+
+def _validate(where: str, table: Any) -> Validation:
+    if not isinstance(table, dict):
+        raise fail(where, "validate", "a table with designs and set_points", table)
+    extra = sorted(set(table) - {"designs", "set_points", "seed"})
+    if extra:
+        raise ProblemError(f"{where}: validate: unknown key {extra[0]!r}; expected designs, "
+                           "set_points, seed")
+    values = {}
+    for key, default, top in (("designs", 10, 100_000), ("set_points", 20, 10_000),
+                              ("seed", 0, 2**31)):
+        v = table.get(key, default)
+        if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v <= top:
+            raise fail(where, f"validate.{key}", f"an integer in [0, {top}]", v)
+        values[key] = v
+    return Validation(values["designs"], values["set_points"], values["seed"])
