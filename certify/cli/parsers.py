@@ -105,9 +105,32 @@ def _sweep(sub: Any) -> None:
                    help="no progress bar and no summary")
 
 
+def _budget(text: str) -> int:
+    if not text.isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number of designs ≥ 1, got {text!r}")
+    return int(text)
+
+
+def _tune(sub: Any) -> None:
+    t = sub.add_parser("tune", help="the best design within bounds that passes every "
+                                    "requirement")
+    t.add_argument("problem", help="a TOML problem file")
+    t.add_argument("--vary", action="append", required=True, metavar="PATH=LO:HI",
+                   help="a parameter and its bounds, e.g. controller.eta=0.05:0.5 (repeat)")
+    goal = t.add_mutually_exclusive_group(required=True)
+    goal.add_argument("--maximize", metavar="TARGET",
+                      help="a metric (area, chebyshev_radius, min_tension, ...) or a varied "
+                           "parameter")
+    goal.add_argument("--minimize", metavar="TARGET")
+    t.add_argument("--method", choices=METHODS, help="bound method (default: the file's)")
+    t.add_argument("--budget", type=_budget, default=200,
+                   help="designs evaluated at most (default 200)")
+    t.add_argument("--json", action="store_true", help="one JSON object on stdout")
+
+
 #: Each subcommand's parser, in the order ``--help`` lists them.
 SUBCOMMANDS = {"query": _query, "check": _check, "report": _report, "baseline": _baseline,
-               "simulate": _simulate, "sweep": _sweep}
+               "simulate": _simulate, "sweep": _sweep, "tune": _tune}
 
 
 def build_parser() -> argparse.ArgumentParser:

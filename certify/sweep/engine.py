@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 from certify.errors import CertifyError
 from certify.problem import Problem
+from certify.sweep.spec import Validation
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -33,21 +34,57 @@ RETRIES = 3
 
 @dataclass(frozen=True)
 class Chunk:
-    """Designs ``start`` … ``start + len − 1`` of a sweep and their parameter values."""
+    """Designs ``start`` … ``start + len − 1`` of a sweep and their parameter values.
+
+    ``validate``: the numbers of the designs of this chunk to simulate, and how
+    (:mod:`certify.sweep.validate`).
+    """
 
     index: int
     start: int
     overrides: dict[str, list[Any]]
+    validate: tuple[Validation, frozenset[int]] | None = None
 
 
 def evaluate_chunk(problem: Problem, chunk: Chunk, metrics: Sequence[str],
                    method: str | None) -> tuple[int, pd.DataFrame]:
     """One chunk's table (:func:`certify.batch.evaluate`, refused designs kept as
-    rows), indexed by the designs' numbers in the sweep."""
+    rows), indexed by the designs' numbers in the sweep, with the validation
+    columns when the sweep validates."""
     from certify.batch import evaluate
 
-    return chunk.index, evaluate(problem, chunk.overrides, metrics, method, refused="row",
-                                 first_design=chunk.start)
+    table = evaluate(problem, chunk.overrides, metrics, method, refused="row",
+                     first_design=chunk.start)
+    if chunk.validate is not None:
+        table = _with_validation(problem, chunk, method, table)
+    return chunk.index, table
+
+
+def _with_validation(problem: Problem, chunk: Chunk, method: str | None,
+                     table: pd.DataFrame) -> pd.DataFrame:
+    import pandas as pd
+
+    from certify.overrides import with_overrides
+    from certify.sweep.validate import validate_design
+
+    assert chunk.validate is not None
+    validation, chosen = chunk.validate
+    points: list[int | None] = []
+    failures: list[int | None] = []
+    ratios: list[float | None] = []
+    for i, design in enumerate(table.index):
+        found = None
+        if design in chosen and table.loc[design, "reason"] == "":
+            values = {p: v[i] for p, v in chunk.overrides.items()}
+            found = validate_design(with_overrides(problem, values), method, validation)
+        points.append(None if found is None else found.points)
+        failures.append(None if found is None else found.failures)
+        ratios.append(None if found is None else found.safe_ratio)
+    table = table.copy()
+    table["sim_points"] = pd.array(points, dtype="Int64")
+    table["sim_failures"] = pd.array(failures, dtype="Int64")
+    table["sim_safe_ratio"] = pd.array(ratios, dtype="Float64")
+    return table
 
 
 class Engine(Protocol):

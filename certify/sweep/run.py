@@ -70,10 +70,21 @@ def check_output(output: Path) -> None:
     check_file_target("-o", output)
 
 
-def chunks_of(overrides: dict[str, list[Any]], size: int, chunk_size: int) -> list[Chunk]:
-    """The sweep's designs cut into chunks of ``chunk_size`` (the last may be shorter)."""
-    return [Chunk(i, start, {p: v[start:start + chunk_size] for p, v in overrides.items()})
-            for i, start in enumerate(range(0, size, chunk_size))]
+def chunks_of(sweep: Sweep, overrides: dict[str, list[Any]]) -> list[Chunk]:
+    """The sweep's designs cut into chunks of ``sweep.chunk`` designs (the last may be
+    shorter), each with the designs it validates."""
+    from certify.sweep.validate import chosen_designs
+
+    size, step = sweep.size, sweep.chunk
+    chosen = (None if sweep.validate is None
+              else chosen_designs(size, sweep.validate))
+    out = []
+    for i, start in enumerate(range(0, size, step)):
+        mine = (None if chosen is None or sweep.validate is None else
+                (sweep.validate, frozenset(d for d in chosen if start <= d < start + step)))
+        out.append(Chunk(i, start, {p: v[start:start + step] for p, v in overrides.items()},
+                         mine))
+    return out
 
 
 def sweep_problem(sweep: Sweep) -> Problem:
@@ -112,7 +123,7 @@ def run_sweep(sweep: Sweep, output: Path | None = None, engine: Engine | None = 
     check_parameters(sweep, problem, overrides)
     if output is not None:
         check_output(output)
-    chunks = chunks_of(overrides, sweep.size, sweep.chunk)
+    chunks = chunks_of(sweep, overrides)
     tables: dict[int, pd.DataFrame] = {}
     notes: list[str] = []
     store = None

@@ -64,11 +64,27 @@ class Sample:
 
 @dataclass(frozen=True)
 class Validation:
-    """Simulation of certified set-points of some designs (``[validate]``)."""
+    """Simulation of certified set-points of some designs (``[validate]``).
+
+    Attributes
+    ----------
+    designs : int
+        How many designs are simulated (spread evenly over the sweep).
+    set_points : int
+        Certified set-points simulated per design.
+    seed : int
+        Of the set-points and the random policies.
+    rays : int
+        Rays of the simulated-safe boundary of an x-y design (0: not estimated).
+    policies : tuple of str, or None
+        Disturbance policies (the simulator's names); None: its standard set.
+    """
 
     designs: int
     set_points: int
     seed: int
+    rays: int = 16
+    policies: tuple[str, ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -300,15 +316,32 @@ def _sample(where: str, table: Any) -> Sample:
 def _validate(where: str, table: Any) -> Validation:
     if not isinstance(table, dict):
         raise fail(where, "validate", "a table with designs and set_points", table)
-    extra = sorted(set(table) - {"designs", "set_points", "seed"})
+    extra = sorted(set(table) - {"designs", "set_points", "seed", "rays", "policies"})
     if extra:
         raise ProblemError(f"{where}: validate: unknown key {extra[0]!r}; expected designs, "
-                           "set_points, seed")
+                           "set_points, seed, rays, policies")
     values = {}
-    for key, default, top in (("designs", 10, 100_000), ("set_points", 20, 10_000),
-                              ("seed", 0, 2**31)):
+    for key, default, low, top in (("designs", 10, 0, 100_000), ("set_points", 20, 0, 10_000),
+                                   ("seed", 0, 0, 2**31), ("rays", 16, 0, 1024)):
         v = table.get(key, default)
-        if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v <= top:
-            raise fail(where, f"validate.{key}", f"an integer in [0, {top}]", v)
+        if isinstance(v, bool) or not isinstance(v, int) or not low <= v <= top:
+            raise fail(where, f"validate.{key}", f"an integer in [{low}, {top}]", v)
         values[key] = v
-    return Validation(values["designs"], values["set_points"], values["seed"])
+    if 0 < values["rays"] < 3:
+        raise fail(where, "validate.rays", "0 (no simulated-safe area) or at least 3",
+                   values["rays"])
+    policies = table.get("policies")
+    if policies is not None:
+        if (not isinstance(policies, list) or not policies
+                or not all(isinstance(p, str) for p in policies)):
+            raise fail(where, "validate.policies", "a non-empty list of policy names",
+                       policies)
+        from certify.errors import SimulationError
+        from certify.simulate.policies import parse_policies
+
+        try:
+            parse_policies(policies)
+        except SimulationError as exc:
+            raise ProblemError(f"{where}: validate.policies: {exc}") from None
+    return Validation(values["designs"], values["set_points"], values["seed"],
+                      values["rays"], None if policies is None else tuple(policies))

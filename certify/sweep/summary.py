@@ -67,6 +67,16 @@ def format_summary(result: SweepResult, output: str | None = None) -> str:
         if flag in sweep.metrics:
             count = int(table[flag].fillna(False).astype(bool).sum())
             lines.append(f"{flag}: {count} of {len(table)} designs")
+    if "sim_points" in table.columns:
+        simulated = table["sim_points"].notna()
+        ratios = table["sim_safe_ratio"].dropna()
+        text = (f"validation: {int(simulated.sum())} designs simulated at "
+                f"{int(table['sim_points'].sum())} certified set-points, "
+                f"{int(table['sim_failures'].sum())} failures")
+        if len(ratios):
+            text += (f"; certified / simulated-safe area {_fmt(float(ratios.min()))} to "
+                     f"{_fmt(float(ratios.max()))}")
+        lines.append(text)
     for best in best_designs(table, sweep.parameters, sweep.metrics):
         where = ", ".join(f"{p} = {_fmt(v)}" for p, v in best.parameters.items())
         lines.append(f"largest {best.metric}: {_fmt(best.value)} (design {best.design}: "

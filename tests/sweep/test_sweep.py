@@ -303,6 +303,13 @@ def test_quiet_prints_nothing(tmp_path, capsys):
     ('chunk_size = 0\n[grid]\n"robot.mass" = [1.0]\n',
      r"chunk_size must be an integer in \[1, 100000\], got 0"),
     ('[grid]\n"robot.colour" = [1.0]\n', r"parameter 'robot\.colour'"),
+    ('[grid]\n"robot.mass" = [1.0]\n[validate]\nrays = 2\n',
+     r"validate\.rays must be 0 \(no simulated-safe area\) or at least 3, got 2"),
+    ('[grid]\n"robot.mass" = [1.0]\n[validate]\npolicies = ["wobble"]\n',
+     r"validate\.policies: .*wobble"),
+    ('[grid]\n"robot.mass" = [1.0]\n[validate]\nhow = 1\n',
+     r"validate: unknown key 'how'; expected designs"),
+    ('[grid]\nchunk_size = 3\n', r"grid must be dotted problem paths as keys, .*'chunk_size'"),
     ('[grid]\n"robot.mass[0]" = [1.0]\n', r"robot\.mass is not a vector"),
     ("[grid\n", r"not a valid TOML sweep file"),
 ])
@@ -380,3 +387,27 @@ n = 12
     assert main(["sweep", str(result.sweep.path), "-o", str(tmp_path / "s.csv"), "-q",
                  "--workers", "1", "--plot", str(tmp_path / "p")]) == 0
     assert (tmp_path / "p" / "parameters.svg").exists()
+
+
+# --------------------------------------------------------------------------- validation
+
+
+def test_validation_simulates_certified_set_points_without_a_failure(tmp_path, capsys):
+    body = """metrics = ["area"]
+method = "phase"
+[grid]
+"controller.eta" = [0.05, 0.1, 0.2]
+[validate]
+designs = 2
+set_points = 12
+rays = 8
+"""
+    path = sweep_file(tmp_path, body)
+    assert main(["sweep", str(path), "-o", str(tmp_path / "v.csv"), "--workers", "1"]) == 0
+    assert "validation: 2 designs simulated at 24 certified set-points, 0 failures" in \
+        capsys.readouterr().out
+    table = pd.read_csv(tmp_path / "v.csv", index_col="design")
+    assert list(table["sim_points"].isna()) == [False, True, False]     # the ends, spread
+    assert (table["sim_failures"].dropna() == 0).all()
+    # phase at Table I is the simulated-safe set (an 8-ray polygon inside the true one)
+    assert table["sim_safe_ratio"].dropna().between(0.95, 1.15).all()
