@@ -117,9 +117,11 @@ def _max_eta(region: CertifiedSet, task: Any) -> Value:
 
 
 def _pass(region: CertifiedSet) -> Value:
-    from certify.check import check_problem, overall_status
+    """``certify check``'s verdict over every requirement (without the margins it
+    also reports: :func:`certify.requirements.requirements_status`)."""
+    from certify.requirements import requirements_status
 
-    status = overall_status(r.status for r in check_problem(region.problem, region).results)
+    status = requirements_status(region.problem, region=region)
     if status is Status.INCONCLUSIVE:
         return Value(None, status.value)
     return Value(status is Status.CERTIFIED, status.value)

@@ -13,6 +13,7 @@ from certify.baseline import Baseline, Comparison, compare
 from certify.metrics import Metric, design_metrics
 from certify.problem import Problem
 from certify.queries import contains, margin, max_disturbance, max_eta, region_summary
+from certify.requirements import reaches
 from certify.sets import CertifiedSet
 from certify.vocabulary import Status
 from certify.workspace import certified_set
@@ -109,17 +110,14 @@ def overall_status(statuses: Iterable[Status]) -> Status:
 
 def _at_least(name: str, required: float, answer_status: Status, value: float | None,
               unit: str, detail: str) -> RequirementResult:
+    status = reaches(answer_status, value, required)
     if answer_status is Status.INCONCLUSIVE:
-        return RequirementResult(name, required, None, None, Status.INCONCLUSIVE, unit, detail)
+        return RequirementResult(name, required, None, None, status, unit, detail)
     if value is None:
         # Unbounded values pass any finite requirement; an empty answer fails it.
-        ok = answer_status is Status.UNBOUNDED
-        shown = "unbounded" if ok else answer_status.value
-        return RequirementResult(name, required, shown, None,
-                                 Status.CERTIFIED if ok else Status.NOT_CERTIFIED, unit, detail)
-    gap = value - required
-    return RequirementResult(name, required, value, gap,
-                             Status.CERTIFIED if gap >= 0 else Status.NOT_CERTIFIED, unit, detail)
+        shown = "unbounded" if answer_status is Status.UNBOUNDED else answer_status.value
+        return RequirementResult(name, required, shown, None, status, unit, detail)
+    return RequirementResult(name, required, value, value - required, status, unit, detail)
 
 
 def check_problem(problem: Problem, region: CertifiedSet | None = None) -> ProblemCheck:

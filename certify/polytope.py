@@ -72,7 +72,13 @@ class Polytope:
 
     @classmethod
     def from_rows(cls, A: np.ndarray, b: np.ndarray) -> Polytope:
-        A, b = normalise_rows(A, b)
+        return cls.of_unit_rows(*normalise_rows(A, b))
+
+    @classmethod
+    def of_unit_rows(cls, A: np.ndarray, b: np.ndarray) -> Polytope:
+        """From rows already scaled by :func:`normalise_rows` (finite, unit normals)."""
+        A = np.array(A, dtype=float)
+        b = np.array(b, dtype=float).reshape(-1)
         A.setflags(write=False)
         b.setflags(write=False)
         return cls(A, b)
@@ -152,17 +158,43 @@ class Polytope:
         idx = np.flatnonzero(keep)
         # Drop repeated rows (same normal and offset).
         rows = np.column_stack([self.A[idx], self.b[idx]])
-        _, first = np.unique(np.round(rows, 10), axis=0, return_index=True)
-        idx = idx[np.sort(first)]
-        pruned = Polytope.from_rows(self.A[idx], self.b[idx])
+        idx = idx[_first_of_each(np.round(rows, 10))]
+        pruned = Polytope.of_unit_rows(self.A[idx], self.b[idx])
         # The kept rows describe a superset; it is the same set exactly when the
         # superset's own vertices meet every row.  A row wrongly judged redundant
         # (vertices at an ill-conditioned corner) would otherwise enlarge the set.
-        W = pruned.vertices
-        if not pruned.is_bounded or len(W) == 0 or np.any(
-                self.slack(W) < -1e-9 * (1 + np.abs(W).max())):
+        if not pruned.is_bounded:
             return self
+        W = _consecutive_vertices(pruned.A, pruned.b)
+        if W is None:
+            W = pruned.vertices
+        if len(W) == 0 or np.any(self.slack(W) < -1e-9 * (1 + np.abs(W).max())):
+            return self
+        # W lies in P ⊆ P(kept); the consecutive intersections of the kept rows all in
+        # P(kept) are its vertices, so P(kept) = conv W ⊆ P: the same set, and W its
+        # vertices (cached as the property would compute them)
+        pruned.__dict__["vertices"] = _frozen(_convex_ccw(_unique_points(W)))
         return pruned
+
+
+def _consecutive_vertices(A: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+    """The intersections of consecutive rows in the angular order of their normals:
+    the vertices of a bounded polygon every row of which is an edge (None when two
+    consecutive normals are parallel or there are fewer than three rows)."""
+    if len(b) < 3:
+        return None
+    order = np.argsort(np.arctan2(A[:, 1], A[:, 0]))
+    i, j = order, np.roll(order, -1)
+    det = A[i, 0] * A[j, 1] - A[i, 1] * A[j, 0]
+    if np.any(np.abs(det) <= 1e-12):
+        return None
+    return np.column_stack([(b[i] * A[j, 1] - b[j] * A[i, 1]) / det,
+                            (A[i, 0] * b[j] - A[j, 0] * b[i]) / det])
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
 
 
 def _pairwise_vertices(A: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -317,9 +349,21 @@ def _ccw(pts: np.ndarray) -> np.ndarray:
 
 def _unique_points(pts: np.ndarray, tol: float = 1e-10) -> np.ndarray:
     scale = tol * (1 + np.abs(pts).max())
-    keys = np.round(pts / scale).astype(np.int64)
-    _, idx = np.unique(keys, axis=0, return_index=True)
-    return pts[np.sort(idx)]
+    return pts[_first_of_each(np.round(pts / scale).astype(np.int64))]
+
+
+def _first_of_each(keys: np.ndarray) -> np.ndarray:
+    """The index of the first occurrence of each distinct row of ``keys`` (n, k), in
+    order (``np.unique(axis=0, return_index=True)``'s, sorted, without its
+    structured-array detour)."""
+    if len(keys) == 0:
+        return np.zeros(0, dtype=int)
+    order = np.lexsort(keys.T[::-1])
+    ordered = keys[order]
+    new = np.ones(len(keys), dtype=bool)
+    new[1:] = np.any(ordered[1:] != ordered[:-1], axis=1)
+    # the first of each run of equal keys in the stable sort is its first occurrence
+    return np.sort(order[new])
 
 
 def shoelace(vertices: np.ndarray) -> float:
@@ -328,4 +372,5 @@ def shoelace(vertices: np.ndarray) -> float:
         return 0.0
     # about the first vertex: coordinates of 1e5 m would otherwise cancel digits away
     x, y = vertices[:, 0] - vertices[0, 0], vertices[:, 1] - vertices[0, 1]
-    return float(0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1))))
+    # Σ x_i y_{i+1} − y_i x_{i+1}, cyclic; the term through the first vertex is zero
+    return float(0.5 * abs(np.dot(x[:-1], y[1:]) - np.dot(y[:-1], x[1:])))

@@ -287,10 +287,16 @@ def static_axis_reach(problem: Problem, axis: int, sigma: int) -> float:
     lie and stay in the static workspace (:func:`static_workspace_corners`),
     outside which no method certifies (every method's states include the rest at
     the set-point, where N_i ≥ 0 forces ν_i·p + a_i ≥ 0)."""
-    corners = _workspace_corners(problem.robot)
+    return _axis_reach(problem.robot, axis, sigma, float(problem.motion.start[axis]))
+
+
+@functools.lru_cache(maxsize=4096)
+def _axis_reach(robot: Robot, axis: int, sigma: int, start: float) -> float:
+    # every bound of every orthant asks, several times per set
+    corners = _workspace_corners(robot)
     if len(corners) == 0:
         return 0.0
-    return float(max(np.max(sigma * (corners[:, axis] - problem.motion.start[axis])), 0.0))
+    return float(max(np.max(sigma * (corners[:, axis] - start)), 0.0))
 
 
 def static_reach(problem: Problem, quadrant: Orthant) -> np.ndarray:

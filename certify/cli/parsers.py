@@ -17,7 +17,7 @@ from certify.vocabulary import METHODS, SWITCHING
 
 #: The questions ``certify query`` answers.
 QUERY_KINDS = ("region", "chebyshev", "box", "max-eta", "max-disturbance", "margin",
-               "project", "contains")
+               "project", "contains", "max-parameter", "min-parameter")
 
 
 def _query(sub: Any) -> None:
@@ -26,6 +26,9 @@ def _query(sub: Any) -> None:
     q.add_argument("problem", help="a TOML problem file")
     q.add_argument("--region", help="box:xmin,xmax,ymin,ymax or polygon:x1,y1;x2,y2;...")
     q.add_argument("--point", help="x,y (for project)")
+    q.add_argument("--parameter", metavar="PATH",
+                   help="a dotted problem-file field naming one number, e.g. robot.mass or "
+                        "disturbance.force[0] (for max-parameter and min-parameter)")
     q.add_argument("--method", choices=METHODS, help="bound method (default: the file's)")
     q.add_argument("--json", action="store_true", help="one JSON object on stdout")
 

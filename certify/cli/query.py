@@ -8,6 +8,7 @@ from collections.abc import Callable
 from certify import jsonout
 from certify.cli.common import ExitCode, exit_for
 from certify.errors import CertifyError, NumericalError
+from certify.parameter_search import max_parameter, min_parameter
 from certify.problem import Problem, load_problem
 from certify.queries import (
     Answer,
@@ -26,6 +27,9 @@ from certify.vocabulary import Status
 from certify.workspace import certified_set
 
 NEEDS_TASK = {"max-eta", "max-disturbance", "margin", "contains"}
+#: Queries over one parameter of the problem file (``--parameter PATH``), judged
+#: against the file's own requirements.
+PARAMETER_SEARCHES = {"max-parameter": max_parameter, "min-parameter": min_parameter}
 #: Queries for which an unbounded answer is a positive one: a certified set
 #: that is unbounded, a tolerated gain or disturbance larger than any.
 UNBOUNDED_IS_POSITIVE = {"region", "max-eta", "max-disturbance"}
@@ -39,8 +43,24 @@ def _task(args: argparse.Namespace, problem: Problem) -> TaskRegion:
                        "or set requirements.region in the file")
 
 
+def _parameter_answer(args: argparse.Namespace, problem: Problem) -> Answer:
+    kind = args.kind
+    if args.parameter is None:
+        raise CertifyError(f"query {kind} needs --parameter PATH: a dotted problem-file field "
+                           "naming one number, e.g. robot.mass or disturbance.force[0]")
+    if args.region is not None:
+        raise CertifyError(f"query {kind} keeps every requirement of the file certified; "
+                           "--region does not apply (edit requirements.region instead)")
+    return PARAMETER_SEARCHES[kind](problem, args.parameter)
+
+
 def _answer(args: argparse.Namespace, problem: Problem, region: CertifiedSet) -> Answer:
     kind = args.kind
+    if kind in PARAMETER_SEARCHES:
+        return _parameter_answer(args, problem)
+    if args.parameter is not None:
+        raise CertifyError(f"--parameter is for query max-parameter and min-parameter, not "
+                           f"{kind}")
     if kind == "project":
         if args.point is None:
             raise CertifyError("query project needs --point x,y")

@@ -44,7 +44,8 @@ class PolygonPiece(LinearPiece):
     @cached_property
     def polytope(self) -> Polytope:
         """The piece as an H-polytope, redundant rows pruned."""
-        return Polytope.from_rows(*self.rows).pruned()
+        # the orthant's rows and the conditions are unit rows already
+        return Polytope.of_unit_rows(*self.rows).pruned()
 
     @property
     def is_empty(self) -> bool:

@@ -56,6 +56,8 @@ PROBLEMS = ROOT / "problems"
 #: (robots with their own layout are tested against their statics in test_layouts.py).
 SHIPPED = sorted(PROBLEMS.glob("acc2004-*.toml"))
 
+#: The query kinds fuzzed (max-parameter and min-parameter need --parameter and scan a
+#: whole supported range: tests/test_parameter_search.py).
 QUERY_KINDS = ("region", "chebyshev", "box", "max-eta", "max-disturbance", "margin",
                "project", "contains")
 COMMANDS = ("check", *QUERY_KINDS)

@@ -185,9 +185,19 @@ SLOW_GRID = """metrics = ["area", "chebyshev_radius", "certified", "min_tension"
 method = "phase"
 chunk_size = 2
 [grid]
-"controller.eta" = { from = 0.05, to = 0.5, num = 12 }
+"controller.eta" = { from = 0.05, to = 0.5, num = 40 }
 "robot.mass" = [9.0, 14.0]
 """
+
+
+@pytest.fixture(scope="module")
+def clean_run(tmp_path_factory) -> bytes:
+    """The table of an uninterrupted run of SLOW_GRID."""
+    folder = tmp_path_factory.mktemp("clean")
+    sweep = sweep_file(folder, SLOW_GRID)
+    assert main(["sweep", str(sweep), "-o", str(folder / "clean.csv"), "--workers", "1",
+                 "-q"]) == 0
+    return (folder / "clean.csv").read_bytes()
 
 
 def _cli(*args: str, cwd: Path | None = None) -> subprocess.Popen:
@@ -197,11 +207,11 @@ def _cli(*args: str, cwd: Path | None = None) -> subprocess.Popen:
 
 #: When the run is killed: once this many chunks are on disk, or after this many
 #: seconds (while it starts, or between two chunks' writes).
-KILLS = [("chunks", 1), ("chunks", 5), ("seconds", 0.3), ("seconds", 1.7)]
+KILLS = [("chunks", 1), ("chunks", 12), ("seconds", 0.3), ("seconds", 1.1)]
 
 
 @pytest.mark.parametrize(("when", "after"), KILLS)
-def test_resume_after_sigkill_equals_a_clean_run(tmp_path, when, after):
+def test_resume_after_sigkill_equals_a_clean_run(tmp_path, clean_run, when, after):
     sweep = sweep_file(tmp_path, SLOW_GRID)
     out = tmp_path / "out.csv"
     parts = tmp_path / "out.csv.parts"
@@ -218,9 +228,7 @@ def test_resume_after_sigkill_equals_a_clean_run(tmp_path, when, after):
     assert main(["sweep", str(sweep), "-o", str(out), "--workers", "1", "--resume",
                  "-q"]) == 0
     assert not parts.exists()
-    clean = tmp_path / "clean.csv"
-    assert main(["sweep", str(sweep), "-o", str(clean), "--workers", "1", "-q"]) == 0
-    assert out.read_bytes() == clean.read_bytes()
+    assert out.read_bytes() == clean_run
 
 
 def test_resume_reuses_finished_chunks_and_says_so(tmp_path, capsys, monkeypatch):
