@@ -75,6 +75,17 @@ class Polytope:
         return cls.of_unit_rows(*normalise_rows(A, b))
 
     @classmethod
+    def hull_of(cls, points: np.ndarray) -> Polytope:
+        """The convex hull of 2-D ``points`` (of positive area), its vertices the hull's
+        corners (:func:`convex_hull`), its rows the edges' outward normals."""
+        corners = convex_hull(np.asarray(points, dtype=float))
+        edge = np.roll(corners, -1, axis=0) - corners
+        normal = np.column_stack([edge[:, 1], -edge[:, 0]])     # outward: corners are CCW
+        hull = cls.from_rows(normal, np.einsum("ij,ij->i", normal, corners))
+        hull.__dict__["vertices"] = _frozen(_ccw(corners))
+        return hull
+
+    @classmethod
     def of_unit_rows(cls, A: np.ndarray, b: np.ndarray) -> Polytope:
         """From rows already scaled by :func:`normalise_rows` (finite, unit normals)."""
         A = np.array(A, dtype=float)

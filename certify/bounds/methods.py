@@ -272,18 +272,20 @@ def _late_factor(problem: Problem, horizontal: list[AxisFrame], bands: dict[int,
         fractions = list(itertools.product((0.0, 1.0), repeat=len(axes)))
     offsets = [sorted({bands[j].eps_low, bands[j].eps_high}) for j in axes]
     betas = [sorted({bands[j].beta_low, bands[j].beta_high}) for j in axes]
+    # each axis's distance, target and force gain once: the loops below only combine them
+    axis_terms_ = [(frame.axis, frame.sigma, frame.distance, frame.target,
+                    -frame.sigma * lam[frame.axis] ** 2) for frame in horizontal]
     factor = []
     for phi in fractions:
         for eps in itertools.product(*offsets):
             for beta in itertools.product(*betas):
                 part: dict[int, Affine] = {}
-                for n, frame in enumerate(horizontal):
-                    j, sigma = frame.axis, frame.sigma
+                for n, (j, sigma, D, target, gain) in enumerate(axis_terms_):
                     # r = φ D + ε;  x = x_d − σ r;  e = σ(−λ² r + β)
-                    r = frame.distance.scaled(phi[n]).shifted(eps[n])
-                    part[_POS[j]] = Affine(frame.target.row - sigma * r.row,
-                                           frame.target.const - sigma * r.const)
-                    part[_E[j]] = r.scaled(-sigma * lam[j] ** 2).shifted(sigma * beta[n])
+                    r_row, r_const = phi[n] * D.row, phi[n] * D.const + eps[n]
+                    part[_POS[j]] = Affine(target.row - sigma * r_row,
+                                           target.const - sigma * r_const)
+                    part[_E[j]] = Affine(gain * r_row, gain * r_const + sigma * beta[n])
                 factor.append(part)
     return factor
 

@@ -26,7 +26,7 @@ from shapely.geometry import Polygon as ShapelyPolygon
 
 from certify.bounds import Orthant, QuadrantBounds
 from certify.conditions import orthant_rows
-from certify.polytope import Polytope, convex_hull, shoelace
+from certify.polytope import Polytope, shoelace
 from certify.problem import Motion, Problem
 from certify.sets.base import CertifiedSet, LinearPiece
 from certify.shapes import TaskRegion
@@ -195,7 +195,7 @@ class PlanarSet(CertifiedSet):
         if self.status is not Status.CERTIFIED or not self.area:
             return None
         V = np.vstack([p.vertices for p in self.nonempty_pieces])
-        hull = Polytope.from_rows(*_hull_rows(V))
+        hull = Polytope.hull_of(V)
         if hull.area - self.area > CONVEXITY_TOL * max(hull.area, 1e-300):
             return None
         return hull
@@ -203,11 +203,3 @@ class PlanarSet(CertifiedSet):
     @property
     def is_convex(self) -> bool:
         return self.hull is not None
-
-
-def _hull_rows(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Half-planes of the convex hull of 2-D ``points`` (of positive area)."""
-    corners = convex_hull(points)
-    edge = np.roll(corners, -1, axis=0) - corners
-    normal = np.column_stack([edge[:, 1], -edge[:, 0]])     # outward: corners are CCW
-    return normal, np.einsum("ij,ij->i", normal, corners)
