@@ -33,6 +33,9 @@ if TYPE_CHECKING:
 #: The status of a metric the design does not define (an x-y-z set's Chebyshev
 #: disc, any requirement metric without ``requirements.region``).
 NOT_APPLICABLE = "not_applicable"
+#: The status of a largest tolerated value certified at its search's ceiling: the
+#: number is that ceiling, a lower bound only (nothing beyond it was tested).
+LOWER_BOUND = "lower_bound"
 #: The status of every metric of a design refused as input (``refused="row"``): its
 #: ``reason`` column says why.
 REFUSED = "refused"
@@ -106,14 +109,14 @@ def _max_disturbance(region: CertifiedSet, task: Any) -> Value:
     from certify.queries import max_disturbance
 
     ans = max_disturbance(region, task)
-    return Value(ans.scale, ans.status.value)
+    return Value(ans.scale, LOWER_BOUND if ans.at_ceiling else ans.status.value)
 
 
 def _max_eta(region: CertifiedSet, task: Any) -> Value:
     from certify.queries import max_eta
 
     ans = max_eta(region, task)
-    return Value(ans.eta, ans.status.value)
+    return Value(ans.eta, LOWER_BOUND if ans.at_ceiling else ans.status.value)
 
 
 def _pass(region: CertifiedSet) -> Value:

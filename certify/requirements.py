@@ -43,7 +43,7 @@ from certify.workspace import SET_KINDS
 #: so at or above the threshold.
 SHORTCUT_MARGIN = 1e-9
 
-def scalereaches(region: CertifiedSet, task: TaskRegion, required: float, contained: bool,
+def scale_reaches(region: CertifiedSet, task: TaskRegion, required: float, contained: bool,
                    shortcuts: bool) -> Status:
     """``requirements.disturbance_scale``: the largest certified scale s of the force
     bound s·f̂ over ``task`` (:func:`~certify.queries.robustness.max_disturbance`)
@@ -73,7 +73,7 @@ def scalereaches(region: CertifiedSet, task: TaskRegion, required: float, contai
     return reaches(found.status, found.scale, required)
 
 
-def etareaches(region: CertifiedSet, task: TaskRegion, required: float, contained: bool,
+def eta_reaches(region: CertifiedSet, task: TaskRegion, required: float, contained: bool,
                  shortcuts: bool) -> Status:
     """``requirements.reaching_rate``: the largest certified η over ``task``
     (:func:`~certify.queries.robustness.max_eta`) reaches ``required``.
@@ -177,10 +177,10 @@ def requirement_statuses(problem: Problem, *, region: CertifiedSet | None = None
             status = Status.CERTIFIED if m.min_tension is not None else m.status
             yield "min_tension", verdict(reaches(status, m.min_tension, req.min_tension))
         if req.disturbance_scale is not None:
-            yield "disturbance_scale", verdict(scalereaches(
+            yield "disturbance_scale", verdict(scale_reaches(
                 region, task, req.disturbance_scale, ok, shortcuts))
         if req.reaching_rate is not None:
-            yield "reaching_rate", verdict(etareaches(region, task, req.reaching_rate, ok,
+            yield "reaching_rate", verdict(eta_reaches(region, task, req.reaching_rate, ok,
                                                         shortcuts))
     if req.area is not None:
         summary = region_summary(region)

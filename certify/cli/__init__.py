@@ -2,7 +2,7 @@
 
 Exit status (:class:`ExitCode`): 0 all certified / all requirements hold,
 1 a requirement fails or the answer is negative, 2 bad input (nothing is
-written), 3 an answer is inconclusive.
+written), 3 an answer is inconclusive, 130 interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
@@ -46,6 +46,7 @@ def _join_signed_values(argv: Sequence[str]) -> list[str]:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``certify`` console script."""
     parser = build_parser()
+    args = None
     try:
         args = parser.parse_args(_join_signed_values(sys.argv[1:] if argv is None else argv))
         return int(_command(args.command)(args))
@@ -58,3 +59,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(ExitCode.USAGE_ERROR)
     except BrokenPipeError:
         return int(ExitCode.OK)
+    except KeyboardInterrupt:
+        # a sweep keeps what it finished: say how to go on, no traceback
+        print("interrupted" + (f"; finished chunks are kept beside {args.output}: run again "
+                               "with --resume to compute only the rest"
+                               if getattr(args, "command", None) == "sweep" else ""),
+              file=sys.stderr)
+        return int(ExitCode.INTERRUPTED)

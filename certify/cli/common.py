@@ -16,6 +16,8 @@ class ExitCode(IntEnum):
     FAILED = 1
     USAGE_ERROR = 2
     INCONCLUSIVE = 3
+    #: Ctrl-C (128 + SIGINT, as a shell reports it): a sweep keeps its finished chunks.
+    INTERRUPTED = 130
 
 
 class Parser(argparse.ArgumentParser):

@@ -37,9 +37,29 @@ def code_digest() -> str:
 
 
 def checkpoint_key(sweep_digest: str, chunk_size: int, designs: int) -> str:
-    """What a checkpoint folder must match to be reused."""
-    text = f"{sweep_digest}:{chunk_size}:{designs}:{code_digest()}"
+    """What a checkpoint folder must match to be reused: the sweep and problem files,
+    the chunking, the package's sources and the versions of the libraries that draw
+    the designs and store the tables."""
+    import numpy
+    import pandas
+    import scipy
+
+    libraries = f"numpy {numpy.__version__}, scipy {scipy.__version__}, pandas " \
+                f"{pandas.__version__}"
+    text = f"{sweep_digest}:{chunk_size}:{designs}:{code_digest()}:{libraries}"
     return hashlib.sha256(text.encode()).hexdigest()
+
+
+def check_parts_folder(output: Path) -> None:
+    """Refuse, before computing, an ``OUT.parts`` that is not a checkpoint folder of
+    certify's (a file, or a folder without its manifest): it is never removed."""
+    from certify.report.files import OutputError
+
+    folder = parts_folder(output)
+    if folder.exists() or folder.is_symlink():
+        if not folder.is_dir() or not (folder / MANIFEST).is_file():
+            raise OutputError(f"-o {output}: {folder} exists and is not a certify checkpoint "
+                              "folder; move it away or choose another -o")
 
 
 def parts_folder(output: Path) -> Path:
@@ -96,12 +116,15 @@ class Checkpoints:
         table.to_pickle(tmp)
         os.replace(tmp, target)
 
-    def load(self, index: int) -> pd.DataFrame:
+    def load(self, index: int) -> pd.DataFrame | None:
+        """A stored chunk; None when it cannot be read (it is then computed again)."""
         import pandas as pd
 
-        table = pd.read_pickle(self.path(index))
-        assert isinstance(table, pd.DataFrame)
-        return table
+        try:
+            table = pd.read_pickle(self.path(index))
+        except Exception:  # a damaged file, whatever unpickling raises: recompute it
+            return None
+        return table if isinstance(table, pd.DataFrame) else None
 
     def remove(self) -> None:
         shutil.rmtree(self.folder, ignore_errors=True)

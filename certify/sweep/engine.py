@@ -17,6 +17,7 @@ so the final table is the same whatever the engine.
 from __future__ import annotations
 
 import os
+import uuid
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
@@ -120,41 +121,51 @@ class SerialEngine:
 
 @dataclass
 class ProcessEngine:
-    """A local pool of ``workers`` processes."""
+    """A local pool of ``workers`` processes, about two chunks per worker in flight (so
+    an interruption loses little, and a dead worker is blamed only for its own)."""
 
     workers: int
 
     def run(self, problem: Problem, chunks: Sequence[Chunk], metrics: Sequence[str],
             method: str | None) -> Iterator[tuple[int, pd.DataFrame]]:
-        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+        from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
         from concurrent.futures.process import BrokenProcessPool
 
-        pending = {c.index: c for c in chunks}
-        attempts = dict.fromkeys(pending, 0)
-        while pending:
-            with ProcessPoolExecutor(max_workers=self.workers) as pool:
-                futures = {pool.submit(evaluate_chunk, problem, c, metrics, method): i
-                           for i, c in pending.items()}
-                broken = False
-                while futures:
-                    done, _ = wait(futures, return_when=FIRST_COMPLETED)
+        queue = list(chunks)
+        attempts = {c.index: 0 for c in chunks}
+        while queue:
+            pool = ProcessPoolExecutor(max_workers=self.workers)
+            running: dict[Future[tuple[int, pd.DataFrame]], Chunk] = {}
+            broken: list[Chunk] = []
+            try:
+                while (queue or running) and not broken:
+                    while queue and len(running) < 2 * self.workers:
+                        chunk = queue.pop(0)
+                        running[pool.submit(evaluate_chunk, problem, chunk, metrics,
+                                            method)] = chunk
+                    done, _ = wait(running, return_when=FIRST_COMPLETED)
                     for future in done:
-                        i = futures.pop(future)
+                        chunk = running.pop(future)
                         try:
                             result = future.result()
                         except BrokenProcessPool:
-                            broken = True
+                            broken.append(chunk)
                             continue
-                        del pending[i]
                         yield result
-                    if broken:
-                        break
-            if broken:
-                for i in pending:
-                    attempts[i] += 1
-                    if attempts[i] > RETRIES:
-                        raise CertifyError(f"chunk {i}: its worker died {attempts[i]} times; "
-                                           "giving up (see the workers' memory and logs)")
+                if broken:
+                    # every chunk in flight went down with the pool: each is charged
+                    broken += running.values()
+                    for chunk in broken:
+                        attempts[chunk.index] += 1
+                        if attempts[chunk.index] > RETRIES:
+                            raise CertifyError(
+                                f"chunk {chunk.index} (designs from {chunk.start}): its worker "
+                                f"died {attempts[chunk.index]} times; giving up (see the "
+                                "workers' memory and logs)")
+                    queue = sorted(broken, key=lambda c: c.index) + queue
+            finally:
+                # an interruption or an error: nothing waits for chunks no one will read
+                pool.shutdown(wait=not broken and not running, cancel_futures=True)
 
     def describe(self) -> str:
         return f"a local process pool of {self.workers} workers"
@@ -187,8 +198,10 @@ class DaskEngine:
                 raise CertifyError(f"--scheduler {self.address}: cannot connect ({exc})"
                                    ) from None
         try:
+            # a key of this run only: another sweep on the same scheduler never shares it
+            run = uuid.uuid4().hex
             futures = [client.submit(evaluate_chunk, problem, c, metrics, method, pure=False,
-                                     retries=RETRIES, key=f"certify-chunk-{c.index}-{os.getpid()}")
+                                     retries=RETRIES, key=f"certify-chunk-{run}-{c.index}")
                        for c in chunks]
             for future in as_completed(futures):
                 yield future.result()

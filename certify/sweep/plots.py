@@ -47,6 +47,10 @@ def _numeric(table: pd.DataFrame, column: str) -> np.ndarray:
         keys = series.map(lambda v: tuple(np.ravel(v)))
         order = {k: i for i, k in enumerate(dict.fromkeys(keys))}
         return keys.map(order).to_numpy(dtype=float)
+    if series.map(lambda v: isinstance(v, str)).any():
+        # text values (a motion kind, a method): their order of first appearance
+        order = {k: i for i, k in enumerate(dict.fromkeys(series))}
+        return series.map(order).to_numpy(dtype=float)
     return series.astype("Float64").to_numpy(dtype=float, na_value=np.nan)
 
 

@@ -63,11 +63,13 @@ def check_output(output: Path) -> None:
     """Refuse, before computing, an output that is not a .csv or .parquet file that can
     be written."""
     from certify.report.files import OutputError, check_file_target
+    from certify.sweep.checkpoint import check_parts_folder
 
     if output.suffix.lower() not in FORMATS:
         raise OutputError(f"-o {output}: expected a file name ending in .csv or .parquet, "
                           f"got {output.suffix or 'no suffix'!r}")
     check_file_target("-o", output)
+    check_parts_folder(output)
 
 
 def chunks_of(sweep: Sweep, overrides: dict[str, list[Any]]) -> list[Chunk]:
@@ -133,19 +135,28 @@ def run_sweep(sweep: Sweep, output: Path | None = None, engine: Engine | None = 
         if note:
             notes.append(note)
         for i in sorted(store.finished()):
-            if i < len(chunks):
-                tables[i] = store.load(i)
+            stored = store.load(i) if i < len(chunks) else None
+            if stored is not None and _matches(stored, chunks[i]):
+                tables[i] = stored
+            elif i < len(chunks):
+                notes.append(f"{store.path(i)}: unreadable or not this chunk's designs; "
+                             "computed again")
     done = sum(len(t) for t in tables.values())
     if progress:
         progress(done, sweep.size)
     todo = [c for c in chunks if c.index not in tables]
-    for index, table in engine.run(problem, todo, sweep.metrics, sweep.method):
-        tables[index] = table
-        if store is not None:
-            store.save(index, table)
-        done += len(table)
-        if progress:
-            progress(done, sweep.size)
+    try:
+        for index, table in engine.run(problem, todo, sweep.metrics, sweep.method):
+            tables[index] = table
+            if store is not None:
+                store.save(index, table)
+            done += len(table)
+            if progress:
+                progress(done, sweep.size)
+    except BaseException:
+        if store is not None and not store.finished():
+            store.remove()            # nothing to resume from: leave nothing behind
+        raise
     table = pd.concat([tables[i] for i in range(len(chunks))]) if chunks else pd.DataFrame()
     if output is not None:
         write_table(table, output)
@@ -153,6 +164,17 @@ def run_sweep(sweep: Sweep, output: Path | None = None, engine: Engine | None = 
         store.remove()
     return SweepResult(sweep, problem, table, reused=len(chunks) - len(todo),
                        computed=len(todo), engine=engine.describe(), notes=tuple(notes))
+
+
+def _matches(table: pd.DataFrame, chunk: Chunk) -> bool:
+    """A stored table is this chunk's: its designs' numbers and parameter values."""
+    index = list(table.index)
+    if index != list(range(chunk.start, chunk.start + len(index))):
+        return False
+    for path, values in chunk.overrides.items():
+        if path not in table.columns or list(table[path]) != list(values):
+            return False
+    return len(index) == len(next(iter(chunk.overrides.values()), index))
 
 
 def write_table(table: pd.DataFrame, output: Path) -> None:

@@ -31,6 +31,10 @@ SPACINGS = ("linear", "log")
 #: has by default; a small sweep is cut into about :data:`CHUNKS` chunks instead.
 MAX_CHUNK = 200
 CHUNKS = 32
+#: The fewest rays a simulated-safe area is estimated with.
+MIN_RAYS = 8
+#: The most designs a sweep may have (grid or sample).
+MAX_DESIGNS = 10_000_000
 _TOP_KEYS = ("problem", "method", "metrics", "grid", "sample", "chunk_size", "validate")
 
 
@@ -199,6 +203,11 @@ def load_sweep(path: str | Path) -> Sweep:
                            f"{'both' if 'grid' in doc else 'neither'}")
     grid = _grid(where, doc["grid"]) if "grid" in doc else None
     sample = _sample(where, doc["sample"]) if "sample" in doc else None
+    _overlapping(where, [a.path for a in grid] if grid else
+                 [r.path for r in sample.ranges] if sample else [])
+    if grid is not None and math.prod(len(a.values) for a in grid) > MAX_DESIGNS:
+        raise ProblemError(f"{where}: grid: at most {MAX_DESIGNS:.0e} designs, got "
+                           f"{' × '.join(str(len(a.values)) for a in grid)}")
     chunk = doc.get("chunk_size")
     if chunk is not None and (isinstance(chunk, bool) or not isinstance(chunk, int)
                               or not 1 <= chunk <= 100_000):
@@ -225,13 +234,50 @@ def _grid(where: str, table: Any) -> tuple[Axis, ...]:
         if isinstance(spec, list):
             if not spec:
                 raise fail(where, field, "a non-empty list of values", spec)
-            axes.append(Axis(path, tuple(spec)))
+            axes.append(Axis(path, tuple(_values(where, field, spec))))
         elif isinstance(spec, dict):
             axes.append(Axis(path, tuple(_spaced(where, field, spec))))
         else:
             raise fail(where, field, "a list of values or { from, to, num [, spacing] }",
                        spec)
     return tuple(axes)
+
+
+def _values(where: str, field: str, values: list[Any]) -> list[Any]:
+    """A grid axis's explicit values: all finite numbers, all strings, or all vectors
+    (lists of finite numbers) of one length; a design's field gets one of them."""
+    def kind(v: Any) -> str | None:
+        if isinstance(v, bool):
+            return None
+        if isinstance(v, int | float):
+            return "number" if math.isfinite(v) else None
+        if isinstance(v, str):
+            return "string"
+        if isinstance(v, list) and v and all(kind(x) == "number" for x in v):
+            return f"vector of {len(v)}"
+        return None
+
+    kinds = [kind(v) for v in values]
+    for v, k in zip(values, kinds, strict=True):
+        if k is None:
+            raise fail(where, field, "finite numbers, strings or lists of finite numbers",
+                       v)
+    if len(set(kinds)) > 1:
+        raise fail(where, field, f"values of one kind (all {kinds[0]}s)", values)
+    return [float(v) if k == "number" else v for v, k in zip(values, kinds, strict=True)]
+
+
+def _overlapping(where: str, paths: list[str]) -> None:
+    """Refuse two parameters that set the same field (a vector and its component, a
+    table and a field in it): the table would misstate a design's value."""
+    for i, a in enumerate(paths):
+        for b in paths[i + 1:]:
+            fa, fb = a.split("[")[0], b.split("[")[0]
+            same = fa == fb and ("[" not in a or "[" not in b or a == b)
+            nested = fb.startswith(fa + ".") or fa.startswith(fb + ".")
+            if same or nested:
+                raise ProblemError(f"{where}: parameters {a!r} and {b!r} both set "
+                                   f"{min(fa, fb, key=len)}; vary each field once")
 
 
 def _number(where: str, field: str, value: Any) -> float:
@@ -280,8 +326,8 @@ def _sample(where: str, table: Any) -> Sample:
         raise ProblemError(f"{where}: sample: unknown key {extra[0]!r}; expected n, seed, "
                            "method, ranges")
     n = table.get("n")
-    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 10_000_000:
-        raise fail(where, "sample.n", "an integer in [1, 10000000]", n)
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_DESIGNS:
+        raise fail(where, "sample.n", f"an integer in [1, {MAX_DESIGNS}]", n)
     seed = table.get("seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise fail(where, "sample.seed", "a non-negative integer", seed)
@@ -327,8 +373,9 @@ def _validate(where: str, table: Any) -> Validation:
         if isinstance(v, bool) or not isinstance(v, int) or not low <= v <= top:
             raise fail(where, f"validate.{key}", f"an integer in [{low}, {top}]", v)
         values[key] = v
-    if 0 < values["rays"] < 3:
-        raise fail(where, "validate.rays", "0 (no simulated-safe area) or at least 3",
+    if 0 < values["rays"] < MIN_RAYS:
+        # fewer rays inscribe a polygon far inside the safe set: the ratio would overstate
+        raise fail(where, "validate.rays", f"0 (no simulated-safe area) or at least {MIN_RAYS}",
                    values["rays"])
     policies = table.get("policies")
     if policies is not None:

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from certify.batch import FLAGS, REFUSED
+from certify.requirements import has_requirements
+from certify.vocabulary import Status
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -31,7 +33,10 @@ def best_designs(table: pd.DataFrame, parameters: tuple[str, ...],
     for m in metrics:
         if m in FLAGS:
             continue
-        values = table[m].dropna()
+        # a number that is the metric's value counts (not a search's ceiling, which is
+        # a lower bound only)
+        exact = table[f"{m}_status"].isin([Status.CERTIFIED.value, Status.NOT_CERTIFIED.value])
+        values = table.loc[exact, m].dropna()
         if values.empty:
             continue
         design = int(values.idxmax())
@@ -63,7 +68,13 @@ def format_summary(result: SweepResult, output: str | None = None) -> str:
     chunks = result.reused + result.computed
     lines.append(f"computed {result.computed} of {chunks} chunks on {result.engine}"
                  + (f", {result.reused} reused from checkpoints" if result.reused else ""))
+    if not has_requirements(result.problem) and "pass" in sweep.metrics:
+        lines.append("pass: not applicable (the problem sets no requirement)")
     for flag in ("pass", "certified"):
+        if flag == "pass" and not has_requirements(result.problem):
+            continue
+        if flag == "certified" and result.problem.requirements.region is None:
+            continue
         if flag in sweep.metrics:
             count = int(table[flag].fillna(False).astype(bool).sum())
             lines.append(f"{flag}: {count} of {len(table)} designs")

@@ -32,13 +32,15 @@ import numpy as np
 
 from certify.batch import FLAGS, METRICS, evaluate
 from certify.errors import ProblemError
+from certify.inputs import supported_range
 from certify.problem import Problem
 from certify.vocabulary import Status
 
 #: Compass search stops when every step is below this fraction of its range.
 RESOLUTION = 1e-6
-#: Designs evaluated by default (grid and refinement together).
+#: Designs evaluated by default (grid and refinement together), and at most.
 BUDGET = 200
+MAX_BUDGET = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -86,9 +88,10 @@ class TuneAnswer:
 
     def summary(self) -> str:
         if self.best is None:
-            return f"tune: no design within the bounds passes every requirement; {self.status}"
+            return f"tune: {self.how}; {self.status}"
         where = ", ".join(f"{p} = {v:.6g}" for p, v in self.best.items())
-        return (f"best {self.target} ({self.sense}): {self.objective:.6g} at {where}; "
+        value = "no verified value" if self.objective is None else f"{self.objective:.6g}"
+        return (f"best {self.target} ({self.sense}): {value} at {where}; "
                 f"{self.status} ({self.evaluations} designs evaluated)")
 
 
@@ -115,7 +118,37 @@ class _Evaluator:
                  method: str | None) -> None:
         self.problem, self.bounds, self.target, self.method = problem, bounds, target, method
         self.count = 0
+        self.tables: list[Any] = []
         self.metrics = ["pass"] if target not in METRICS else [target, "pass"]
+
+    def why_none(self) -> tuple[Status, str]:
+        """Why no design evaluated has a passing number: every design refused (the
+        first reason), the target unbounded where designs pass, or none passing.
+
+        Raises
+        ------
+        ProblemError
+            Designs pass but the target is a question their motion does not ask.
+        """
+        import pandas as pd
+
+        from certify.batch import NOT_APPLICABLE
+
+        table = pd.concat(self.tables)
+        if (table["reason"] != "").all():
+            return (Status.NOT_CERTIFIED, "every design within the bounds is refused: "
+                                          f"{table['reason'].iloc[0]}")
+        passing = table["pass"].fillna(False).astype(bool)
+        if self.target in METRICS and passing.any():
+            statuses = set(table.loc[passing, f"{self.target}_status"])
+            if statuses == {NOT_APPLICABLE}:
+                raise ProblemError(f"tune: {self.target} has no number for "
+                                   f"{self.problem.path}'s motion ({self.problem.motion.kind})")
+            if Status.UNBOUNDED.value in statuses:
+                return Status.UNBOUNDED, f"{self.target} is unbounded for passing designs"
+            return (Status.INCONCLUSIVE, f"designs pass, but {self.target} has no number "
+                                         f"for them ({', '.join(sorted(statuses))})")
+        return Status.NOT_CERTIFIED, "no design within the bounds passes every requirement"
 
     def __call__(self, points: np.ndarray) -> np.ndarray:
         """The objective (to maximise) at each point, −inf where the design fails."""
@@ -123,6 +156,7 @@ class _Evaluator:
                      for j, b in enumerate(self.bounds)}
         table = evaluate(self.problem, overrides, self.metrics, self.method, refused="row")
         self.count += len(points)
+        self.tables.append(table)
         ok = table["pass"].fillna(False).astype(bool).to_numpy()
         if self.target in METRICS:
             value = table[self.target].astype("Float64").to_numpy(dtype=float, na_value=np.nan)
@@ -168,9 +202,10 @@ def tune(problem: Problem, bounds: tuple[Bound, ...], target: str, maximize: boo
         raise ProblemError(f"{problem.path}: tune keeps every requirement, but [requirements] "
                            "sets none")
     k = len(bounds)
-    if budget < 4 * k:
-        raise ProblemError(f"tune: --budget must be at least {4 * k} for {k} parameters, got "
-                           f"{budget}")
+    if not max(4 * k, 2**k) <= budget <= MAX_BUDGET:
+        raise ProblemError(f"tune: --budget must be in [{max(4 * k, 2**k)}, {MAX_BUDGET}] for "
+                           f"{k} parameters, got {budget}")
+    _check_bounds(problem, bounds)
     sign = 1.0 if maximize else -1.0
     run = _Evaluator(problem, bounds, target, method)
     low = np.array([b.low for b in bounds])
@@ -188,10 +223,9 @@ def tune(problem: Problem, bounds: tuple[Bound, ...], target: str, maximize: boo
     best, best_score = grid[best_i], float(scores[best_i])
     sense = "maximize" if maximize else "minimize"
     if not np.isfinite(best_score):
-        return TuneAnswer(Status.NOT_CERTIFIED, target, sense, bounds, None, None,
-                          evaluations=run.count,
-                          how=f"no design of a {per_axis}^{k} grid over the bounds passes "
-                              "every requirement")
+        status, why = run.why_none()
+        return TuneAnswer(status, target, sense, bounds, None, None, evaluations=run.count,
+                          how=f"{why} (a {per_axis}^{k} grid over the bounds)")
     step = (high - low) / (per_axis - 1) / 2
     while run.count + 2 * k <= budget and np.any(step > RESOLUTION * (high - low)):
         moves = np.vstack([np.eye(k) * step, -np.eye(k) * step])
@@ -206,6 +240,33 @@ def tune(problem: Problem, bounds: tuple[Bound, ...], target: str, maximize: boo
     return _verified(problem, bounds, target, sense, method, best, sign * best_score,
                      run.count, f"a {per_axis}^{k} grid over the bounds, then compass search "
                                 f"to {reached:.2g} of each range")
+
+
+def _check_bounds(problem: Problem, bounds: tuple[Bound, ...]) -> None:
+    """Refuse a path the problem file has no field (or component) for, before any
+    design is evaluated: otherwise every design would be refused."""
+    from certify.overrides import problem_document, set_field
+
+    for bound in bounds:
+        path = bound.path
+        set_field(problem_document(problem), path, 0.0)     # a bad path raises here
+        if path.split("[")[0] not in _fields(problem_document(problem)):
+            raise ProblemError(f"tune: --vary {path}: {problem.path} has no such field")
+        span = supported_range(path)
+        if span is not None and not span[0] <= bound.low < bound.high <= span[1]:
+            raise ProblemError(f"tune: --vary {path}={bound.low:g}:{bound.high:g}: expected "
+                               f"bounds within its supported range [{span[0]:g}, "
+                               f"{span[1]:g}] (docs/numerics.md)")
+
+
+def _fields(document: dict[str, Any], prefix: str = "") -> set[str]:
+    out = set()
+    for key, value in document.items():
+        name = f"{prefix}{key}"
+        out.add(name)
+        if isinstance(value, dict):
+            out |= _fields(value, name + ".")
+    return out
 
 
 def _verified(problem: Problem, bounds: tuple[Bound, ...], target: str, sense: str,

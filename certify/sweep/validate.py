@@ -54,6 +54,8 @@ def certified_points(region: object, count: int, seed: int) -> np.ndarray:
 
     rng = np.random.default_rng(seed)
     if isinstance(region, IntervalSet):
+        # an interval reaching to infinity (a depth range open below) is sampled where it
+        # is finite only; none finite: nothing to draw
         spans = [(lo, hi) for lo, hi in region.intervals if np.isfinite(lo) and np.isfinite(hi)
                  and hi > lo]
         if not spans:
@@ -79,14 +81,17 @@ def certified_points(region: object, count: int, seed: int) -> np.ndarray:
 
 def validate_design(problem: Problem, method: str | None,
                     validation: Validation) -> DesignValidation | None:
-    """Simulate certified set-points of one design; None for an x-y-z design (whose
-    certified set has slices, not one area to sample)."""
+    """Simulate certified set-points of one design; None (not simulated) for an x-y-z
+    design, whose certified set has slices, not one area to sample, and for an
+    unbounded set, which has no uniform draw."""
     from certify.simulate import SimulationSettings, simulate, simulated_safe_boundary
     from certify.workspace import certified_set
 
     if problem.motion.kind == "xyz":
         return None
     region = certified_set(problem, method)
+    if region.measure is None or not np.isfinite(region.measure):
+        return None                   # unbounded: no uniform draw over it
     settings = SimulationSettings.from_problem(
         problem, seed=validation.seed,
         **({"policies": validation.policies} if validation.policies else {}))

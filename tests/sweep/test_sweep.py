@@ -122,10 +122,13 @@ def test_a_refused_design_is_a_row_with_its_reason(tmp_path):
 def test_a_vector_component_and_a_whole_vector_can_vary(tmp_path):
     sweep = load_sweep(sweep_file(tmp_path, '[grid]\n"disturbance.force" = '
                                   '[[3.0, 3.0, 0.0], [1.0, 2.0, 0.0]]\n'
-                                  '"controller.eta[0]" = [0.1]\n'))
+                                  '"controller.eta[1]" = [0.1, 0.3]\n'))
     table = run_sweep(sweep).table
     assert table.loc[0, "area"] == pytest.approx(printed_area(0.1, 3.0), rel=1e-9)
-    assert table.loc[1, "disturbance.force"] == [1.0, 2.0, 0.0]
+    assert table.loc[2, "disturbance.force"] == [1.0, 2.0, 0.0]
+    # η_y = 0.3 only: the x-y area lies strictly between η = 0.1's and η = 0.3's
+    eta_y = table.loc[1, "area"]
+    assert printed_area(0.3, 3.0) < eta_y < printed_area(0.1, 3.0)
 
 
 # --------------------------------------------------------------------------- engines
@@ -143,6 +146,25 @@ def test_a_dask_local_cluster_gives_the_same_table(tmp_path):
     serial = run_sweep(sweep, engine=SerialEngine()).table
     dask = run_sweep(sweep, engine=make_engine(scheduler="local:2")).table
     pd.testing.assert_frame_equal(serial, dask)
+
+
+def test_two_sweeps_on_one_scheduler_get_their_own_results(tmp_path):
+    from concurrent.futures import ThreadPoolExecutor
+
+    from dask.distributed import LocalCluster
+
+    from certify.sweep.engine import DaskEngine
+
+    a = load_sweep(sweep_file(tmp_path, 'chunk_size = 1\n[grid]\n"robot.mass" = '
+                              '[9.0, 10.0, 11.0, 12.0]\n', "a.toml"))
+    b = load_sweep(sweep_file(tmp_path, 'chunk_size = 1\n[grid]\n"controller.eta" = '
+                              '[0.1, 0.2, 0.3, 0.4]\n', "b.toml"))
+    with LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=None) as cluster:
+        engine = DaskEngine(1, cluster.scheduler_address)
+        with ThreadPoolExecutor(2) as threads:
+            got = list(threads.map(lambda s: run_sweep(s, engine=engine).table, (a, b)))
+    for sweep, table in zip((a, b), got, strict=True):
+        pd.testing.assert_frame_equal(table, run_sweep(sweep).table)
 
 
 REAL_EVALUATE_CHUNK = engine_module.evaluate_chunk
@@ -231,7 +253,7 @@ def test_resume_after_sigkill_equals_a_clean_run(tmp_path, clean_run, when, afte
     assert out.read_bytes() == clean_run
 
 
-def test_resume_reuses_finished_chunks_and_says_so(tmp_path, capsys, monkeypatch):
+def test_resume_reuses_finished_chunks_and_says_so(tmp_path):
     sweep = load_sweep(sweep_file(tmp_path, "chunk_size = 2\n" + GRID))
     out = tmp_path / "out.parquet"
     from certify.sweep.checkpoint import Checkpoints, checkpoint_key
@@ -244,6 +266,10 @@ def test_resume_reuses_finished_chunks_and_says_so(tmp_path, capsys, monkeypatch
     result = run_sweep(sweep, out, resume=True)
     assert (result.reused, result.computed) == (2, 2)
     pd.testing.assert_frame_equal(pd.read_parquet(out), first)
+    from certify.sweep.summary import format_summary
+
+    assert "computed 2 of 4 chunks on this process, 2 reused from checkpoints" in \
+        format_summary(result)
 
 
 def test_checkpoints_of_another_sweep_file_are_not_reused(tmp_path):
@@ -312,12 +338,25 @@ def test_quiet_prints_nothing(tmp_path, capsys):
      r"chunk_size must be an integer in \[1, 100000\], got 0"),
     ('[grid]\n"robot.colour" = [1.0]\n', r"parameter 'robot\.colour'"),
     ('[grid]\n"robot.mass" = [1.0]\n[validate]\nrays = 2\n',
-     r"validate\.rays must be 0 \(no simulated-safe area\) or at least 3, got 2"),
+     r"validate\.rays must be 0 \(no simulated-safe area\) or at least 8, got 2"),
     ('[grid]\n"robot.mass" = [1.0]\n[validate]\npolicies = ["wobble"]\n',
      r"validate\.policies: .*wobble"),
     ('[grid]\n"robot.mass" = [1.0]\n[validate]\nhow = 1\n',
      r"validate: unknown key 'how'; expected designs"),
     ('[grid]\nchunk_size = 3\n', r"grid must be dotted problem paths as keys, .*'chunk_size'"),
+    ('[grid]\n"robot.mass" = ["heavy", 10.0]\n', r"must be values of one kind"),
+    ('[grid]\n"robot.mass" = [nan, 10.0]\n',
+     r"must be finite numbers, strings or lists of finite numbers, got nan"),
+    ('[grid]\n"robot.mass" = [true]\n', r"finite numbers, strings or lists .*got true"),
+    ('[grid]\n"requirements.region" = [{ box = [[0.0, 1.0], [0.0, 1.0]] }]\n',
+     r"finite numbers, strings or lists of finite numbers, got a table"),
+    ('[grid]\n"disturbance.force" = [[1.0, 1.0, 0.0]]\n"disturbance.force[0]" = [2.0]\n',
+     r"parameters 'disturbance\.force' and 'disturbance\.force\[0\]' both set"),
+    ('[grid]\n"controller.eta[0]" = [0.3]\n"controller.eta" = [0.1]\n',
+     r"both set controller\.eta; vary each field once"),
+    ('[grid]\n"robot.mass" = { from = 1.0, to = 2.0, num = 100000 }\n'
+     '"controller.eta" = { from = 0.1, to = 0.2, num = 1000 }\n',
+     r"grid: at most 1e\+07 designs, got 100000 × 1000"),
     ('[grid]\n"robot.mass[0]" = [1.0]\n', r"robot\.mass is not a vector"),
     ("[grid\n", r"not a valid TOML sweep file"),
 ])
@@ -419,3 +458,112 @@ rays = 8
     assert (table["sim_failures"].dropna() == 0).all()
     # phase at Table I is the simulated-safe set (an 8-ray polygon inside the true one)
     assert table["sim_safe_ratio"].dropna().between(0.95, 1.15).all()
+
+
+# --------------------------------------------------------------------------- interruptions
+
+
+def test_ctrl_c_keeps_the_finished_chunks_and_says_how_to_go_on(tmp_path, capsys, monkeypatch):
+    sweep = sweep_file(tmp_path, "chunk_size = 2\n" + GRID)
+    out = tmp_path / "out.csv"
+    real = SerialEngine.run
+
+    def interrupted(self, problem, chunks, metrics, method):
+        for i, result in enumerate(real(self, problem, chunks, metrics, method)):
+            if i == 2:
+                raise KeyboardInterrupt
+            yield result
+
+    monkeypatch.setattr(SerialEngine, "run", interrupted)
+    assert main(["sweep", str(sweep), "-o", str(out), "--workers", "1", "-q"]) == 130
+    err = capsys.readouterr().err
+    assert "interrupted; finished chunks are kept beside" in err and "Traceback" not in err
+    assert not out.exists()
+    assert len(list((tmp_path / "out.csv.parts").glob("chunk-*.pkl"))) == 2
+    monkeypatch.undo()
+    assert main(["sweep", str(sweep), "-o", str(out), "--workers", "1", "--resume"]) == 0
+    assert "computed 2 of 4 chunks" in capsys.readouterr().out
+
+
+def test_a_damaged_checkpoint_is_computed_again(tmp_path):
+    sweep = load_sweep(sweep_file(tmp_path, "chunk_size = 2\n" + GRID))
+    out = tmp_path / "out.csv"
+    from certify.sweep.checkpoint import Checkpoints, checkpoint_key
+
+    store, _ = Checkpoints.open(out, checkpoint_key(sweep.digest, sweep.chunk, sweep.size),
+                                resume=False)
+    store.path(1).write_bytes(b"not a pickle")
+    clean = run_sweep(sweep).table
+    store.save(0, clean.iloc[2:4])                   # another chunk's designs
+    result = run_sweep(sweep, out, resume=True)
+    assert result.reused == 0 and len(result.notes) == 2
+    assert all("computed again" in note for note in result.notes)
+    pd.testing.assert_frame_equal(pd.read_csv(out, index_col="design"),
+                                  pd.read_csv(_csv(clean, tmp_path), index_col="design"))
+
+
+def _csv(table: pd.DataFrame, folder: Path) -> Path:
+    path = folder / "reference.csv"
+    table.to_csv(path)
+    return path
+
+
+def test_a_parts_path_that_is_not_a_checkpoint_folder_is_never_removed(tmp_path, capsys):
+    sweep = str(sweep_file(tmp_path, GRID))
+    (tmp_path / "a.csv.parts").write_text("mine")
+    assert main(["sweep", sweep, "-o", str(tmp_path / "a.csv")]) == 2
+    (tmp_path / "b.csv.parts").mkdir()
+    (tmp_path / "b.csv.parts" / "notes.txt").write_text("mine")
+    assert main(["sweep", sweep, "-o", str(tmp_path / "b.csv"), "--resume"]) == 2
+    assert "is not a certify checkpoint folder" in capsys.readouterr().err
+    assert (tmp_path / "a.csv.parts").read_text() == "mine"
+    assert (tmp_path / "b.csv.parts" / "notes.txt").exists()
+
+
+def test_a_scheduler_that_cannot_be_reached_leaves_nothing_behind(tmp_path, capsys):
+    sweep = str(sweep_file(tmp_path, GRID))
+    assert main(["sweep", sweep, "-o", str(tmp_path / "o.csv"), "--scheduler",
+                 "tcp://127.0.0.1:9"]) == 2
+    assert "cannot connect" in capsys.readouterr().err
+    assert not (tmp_path / "o.csv.parts").exists() and not (tmp_path / "o.csv").exists()
+
+
+# --------------------------------------------------------------------------- summaries
+
+
+def test_no_requirement_means_pass_is_not_applicable(tmp_path, capsys, write_toml):
+    from certify.overrides import problem_document
+
+    doc = problem_document(load_problem(F3))
+    doc["requirements"] = {}
+    bare = write_toml(doc, "bare.toml")
+    sweep = sweep_file(tmp_path, 'metrics = ["area", "certified", "pass"]\n[grid]\n'
+                       '"robot.mass" = [10.0, 11.0]\n', problem=bare)
+    assert main(["sweep", str(sweep), "-o", str(tmp_path / "o.csv"), "--workers", "1"]) == 0
+    text = capsys.readouterr().out
+    assert "pass: not applicable (the problem sets no requirement)" in text
+    assert "certified:" not in text and "pass: 2 of 2" not in text
+
+
+def test_a_ceiling_is_a_lower_bound_not_the_largest_value():
+    from certify.batch import evaluate
+
+    x = load_problem(shipped("acc2004-table1-x-F0"))
+    table = evaluate(x, {"robot.mass": [1e6], "robot.gravity": [1000.0]}, ["max_disturbance"])
+    assert table.loc[0, "max_disturbance_status"] == "lower_bound"
+    assert table.loc[0, "max_disturbance"] == 1e7          # the search's ceiling
+
+
+def test_an_unbounded_design_is_not_simulated(tmp_path):
+    body = """metrics = ["area"]
+[grid]
+"robot.mass" = [11.0, 12.0]
+[validate]
+designs = 2
+set_points = 5
+rays = 0
+"""
+    sweep = load_sweep(sweep_file(tmp_path, body, problem=shipped("acc2004-table1-z-F3")))
+    table = run_sweep(sweep).table
+    assert table["area_status"].eq("unbounded").all()
+    assert table["sim_points"].isna().all() and table["sim_failures"].isna().all()

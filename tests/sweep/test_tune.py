@@ -86,7 +86,13 @@ def test_the_json_answer(capsys):
     (["--vary", "robot.mass=5:20", "--vary", "robot.mass=6:7", "--maximize", "area"],
      r"a parameter is varied twice"),
     (["--vary", "robot.mass=5:20", "--maximize", "area", "--budget", "3"],
-     r"--budget must be at least 4 for 1 parameters, got 3"),
+     r"--budget must be in \[4, 1000000\] for 1 parameters, got 3"),
+    (["--vary", "robot.colour=1:2", "--maximize", "area"],
+     r"--vary robot\.colour: .* has no such field"),
+    (["--vary", "controller.eta[9]=0.1:0.2", "--maximize", "area"],
+     r"controller\.eta has no component 9"),
+    (["--vary", "robot.mass=-5:-1", "--maximize", "area"],
+     r"expected bounds within its supported range \[0\.001, 1e\+06\]"),
 ])
 def test_bad_tuning_requests_are_refused(capsys, argv, message):
     assert main(["tune", str(F3.path), *argv]) == 2
@@ -106,3 +112,37 @@ def test_a_problem_without_requirements_has_nothing_to_keep():
     with pytest.raises(ProblemError, match=r"tune keeps every requirement, but "
                                            r"\[requirements\] sets none"):
         tune(bare, (Bound("robot.mass", 5.0, 20.0),), "area")
+
+
+def test_a_target_the_motion_does_not_define_is_refused():
+    xyz = load_problem(shipped("acc2004-table1-xyz-F0"))
+    with pytest.raises(ProblemError, match=r"chebyshev_radius has no number for .*xyz-F0"):
+        tune(xyz, (Bound("robot.mass", 10.0, 12.0),), "chebyshev_radius", budget=8)
+
+
+def test_an_unbounded_target_is_said_so_without_a_number():
+    z = load_problem(shipped("acc2004-table1-z-F3"))
+    answer = tune(z, (Bound("robot.mass", 10.0, 12.0),), "area", budget=8)
+    assert answer.status is Status.UNBOUNDED and answer.objective is None
+    assert "area is unbounded for passing designs" in answer.summary()
+
+
+def test_a_design_the_check_does_not_confirm_is_inconclusive(monkeypatch):
+    import certify.check as check_module
+
+    real = check_module.check_problem
+
+    def doubtful(problem, region=None):
+        result = real(problem, region)
+        first = result.results[0]
+        from dataclasses import replace
+
+        return replace(result, results=(replace(first, status=Status.INCONCLUSIVE),
+                                        *result.results[1:]))
+
+    monkeypatch.setattr(check_module, "check_problem", doubtful)
+    answer = tune(F3, (Bound("robot.mass", 5.0, 20.0),), "area", budget=8)
+    assert answer.status is Status.INCONCLUSIVE and answer.objective is None
+    assert "no verified value" in answer.summary()
+    assert main(["tune", str(F3.path), "--vary", "robot.mass=5:20", "--maximize", "area",
+                 "--budget", "8"]) == 3
