@@ -182,9 +182,9 @@ class Polytope:
         if len(W) == 0 or np.any(self.slack(W) < -1e-9 * (1 + np.abs(W).max())):
             return self
         # W lies in P ⊆ P(kept); the consecutive intersections of the kept rows all in
-        # P(kept) are its vertices, so P(kept) = conv W ⊆ P: the same set, and W its
-        # vertices (cached as the property would compute them)
-        pruned.__dict__["vertices"] = _frozen(_convex_ccw(_unique_points(W)))
+        # P(kept) are its vertices, so P(kept) = conv W ⊆ P: the same set, whose
+        # vertices V are already known
+        pruned.__dict__["vertices"] = V
         return pruned
 
 
