@@ -15,6 +15,7 @@ import hashlib
 import math
 import os
 import tomllib
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -224,13 +225,18 @@ def _path(where: str, table: str, key: Any) -> str:
     return key
 
 
-def _grid(where: str, table: Any) -> tuple[Axis, ...]:
+def _parameters(where: str, name: str, table: Any) -> Iterator[tuple[str, str, Any]]:
+    """(path, field name for messages, spec) of each entry of a table of parameters."""
     if not isinstance(table, dict) or not table:
-        raise fail(where, "grid", "a table of dotted problem paths", table)
-    axes = []
+        raise fail(where, name, "a table of dotted problem paths", table)
     for key, spec in table.items():
-        path = _path(where, "grid", key)
-        field = f"grid.{path!r}"
+        path = _path(where, name, key)
+        yield path, f"{name}.{path!r}", spec
+
+
+def _grid(where: str, table: Any) -> tuple[Axis, ...]:
+    axes = []
+    for path, field, spec in _parameters(where, "grid", table):
         if isinstance(spec, list):
             if not spec:
                 raise fail(where, field, "a non-empty list of values", spec)
@@ -334,13 +340,8 @@ def _sample(where: str, table: Any) -> Sample:
     method = table.get("method", "latin_hypercube")
     if method not in SAMPLE_METHODS:
         raise fail(where, "sample.method", f"one of {', '.join(SAMPLE_METHODS)}", method)
-    ranges = table.get("ranges")
-    if not isinstance(ranges, dict) or not ranges:
-        raise fail(where, "sample.ranges", "a table of dotted problem paths", ranges)
     out = []
-    for key, spec in ranges.items():
-        path = _path(where, "sample.ranges", key)
-        field = f"sample.ranges.{path!r}"
+    for path, field, spec in _parameters(where, "sample.ranges", table.get("ranges")):
         if isinstance(spec, list) and len(spec) == 2:
             low, high = (_number(where, field, v) for v in spec)
             spacing = "linear"
