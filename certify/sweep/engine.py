@@ -189,7 +189,7 @@ class DaskEngine:
         cluster = None
         if self.address is None:
             cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
-                                   processes=True, dashboard_address=None)
+                                   processes=True, dashboard_address=":0")
             client = Client(cluster)
         else:
             try:

@@ -159,7 +159,7 @@ def test_two_sweeps_on_one_scheduler_get_their_own_results(tmp_path):
                               '[9.0, 10.0, 11.0, 12.0]\n', "a.toml"))
     b = load_sweep(sweep_file(tmp_path, 'chunk_size = 1\n[grid]\n"controller.eta" = '
                               '[0.1, 0.2, 0.3, 0.4]\n', "b.toml"))
-    with LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=None) as cluster:
+    with LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=":0") as cluster:
         engine = DaskEngine(1, cluster.scheduler_address)
         with ThreadPoolExecutor(2) as threads:
             got = list(threads.map(lambda s: run_sweep(s, engine=engine).table, (a, b)))
