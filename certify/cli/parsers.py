@@ -20,6 +20,12 @@ QUERY_KINDS = ("region", "chebyshev", "box", "max-eta", "max-disturbance", "marg
                "project", "contains", "max-parameter", "min-parameter")
 
 
+def _workers(text: str) -> int:
+    if not text.isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number of workers ≥ 1, got {text!r}")
+    return int(text)
+
+
 def _query(sub: Any) -> None:
     q = sub.add_parser("query", help="answer one question about the certified region")
     q.add_argument("kind", choices=QUERY_KINDS)
@@ -55,6 +61,8 @@ def _report(sub: Any) -> None:
     r.add_argument("-o", "--output", default="reports",
                    help="output folder; one sub-folder per problem (default: reports)")
     r.add_argument("--method", choices=METHODS, help="override every file's bound method")
+    r.add_argument("--workers", type=_workers,
+                   help="reports built at once, one process each (default: the core count)")
     r.add_argument("-q", "--quiet", action="store_true", help="no status line on stderr")
 
 
@@ -84,12 +92,6 @@ def _simulate(sub: Any) -> None:
                         "any positive value for an interval of a one-axis motion)")
     s.add_argument("--method", choices=METHODS, help="bound method (default: the file's)")
     s.add_argument("--json", action="store_true", help="one JSON object on stdout")
-
-
-def _workers(text: str) -> int:
-    if not text.isdigit() or int(text) < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number of workers ≥ 1, got {text!r}")
-    return int(text)
 
 
 def _sweep(sub: Any) -> None:

@@ -1,8 +1,11 @@
-"""``certify report PROBLEM... [-o DIR] [--method M] [--quiet]``: certification reports."""
+"""``certify report PROBLEM... [-o DIR] [--method M] [--workers N] [--quiet]``:
+certification reports, built in ``--workers`` processes at once (default: the
+core count)."""
 
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 
 from certify.check import overall_status
@@ -20,8 +23,9 @@ def run(args: argparse.Namespace) -> ExitCode:
     if args.method:
         problems = [p.with_method(args.method) for p in problems]
     prov = provenance()
+    workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
     written = write_reports(problems, Path(args.output), status=StatusLine(quiet=args.quiet),
-                            prov=prov)
+                            prov=prov, workers=workers)
     for path, _ in written:
         print(path / "index.html")
     # The verdict, as certify check gives it: a report of a failing design fails.

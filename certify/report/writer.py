@@ -75,11 +75,21 @@ def build_report(problem: Problem, prov: Provenance, status: StatusLine | None =
     return files, facts.main.check.status
 
 
+def _build_quietly(problem: Problem, prov: Provenance) -> tuple[dict[str, bytes], Status]:
+    """:func:`build_report` in a worker process (no status line there)."""
+    return build_report(problem, prov)
+
+
 def write_reports(problems: Sequence[Problem], output: Path, *,
                   status: StatusLine | None = None,
-                  prov: Provenance | None = None) -> list[tuple[Path, Status]]:
+                  prov: Provenance | None = None,
+                  workers: int = 1) -> list[tuple[Path, Status]]:
     """Write one report folder per problem under ``output``; return each folder
     with its problem's verdict.
+
+    ``workers`` > 1 builds the reports in that many processes at once (each report
+    is independent and deterministic, so the files are the same); the folders are
+    written only once every report is built.
 
     Raises
     ------
@@ -104,9 +114,19 @@ def write_reports(problems: Sequence[Problem], output: Path, *,
     line = status or StatusLine(quiet=True)
     built = []
     try:
-        for i, problem in enumerate(problems, 1):
-            label = f"[{i}/{len(problems)}] " if len(problems) > 1 else ""
-            built.append((output / folder_name(problem), build_report(problem, run, line, label)))
+        if workers > 1 and len(problems) > 1:
+            from concurrent.futures import ProcessPoolExecutor
+
+            with ProcessPoolExecutor(max_workers=min(workers, len(problems))) as pool:
+                results = pool.map(_build_quietly, problems, [run] * len(problems))
+                for i, (problem, result) in enumerate(zip(problems, results, strict=True), 1):
+                    line.update(f"certify report [{i}/{len(problems)}] {problem.path}: built")
+                    built.append((output / folder_name(problem), result))
+        else:
+            for i, problem in enumerate(problems, 1):
+                label = f"[{i}/{len(problems)}] " if len(problems) > 1 else ""
+                built.append((output / folder_name(problem),
+                              build_report(problem, run, line, label)))
     finally:
         line.clear()
     for folder, (files, _) in built:

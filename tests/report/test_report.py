@@ -43,13 +43,14 @@ from certify.queries import chebyshev, contains, largest_box, margin, max_distur
 from certify.report import facts as facts_module
 from certify.report.axis import axis_window
 from certify.report.progress import StatusLine
-from certify.report.provenance import report_date, versions
+from certify.report.provenance import provenance, report_date, versions
 from certify.report.validation import (
     line_sample_points,
     sample_points,
     unavailable,
     validate,
 )
+from certify.report.writer import write_reports
 from certify.shapes import Box
 from certify.simulate import SimulationSettings
 from certify.workspace import certified_set
@@ -1266,3 +1267,17 @@ def test_inapplicable_method_is_listed_not_fatal(write_toml: Any, tmp_path: Path
 def test_a_fresh_report_records_the_installed_versions(fresh: Path) -> None:
     for problem in FRESH:
         assert _recorded_versions(folder(fresh, problem)) == dict(versions())
+
+
+def test_reports_built_in_parallel_are_the_same_files(tmp_path: Path, quick: None) -> None:
+    # forked workers run the patched (simulation-free) facts as this process does
+    problems = [load_problem(ROOT / p) for p in (XY_F0, "problems/acc2004-table1-x-F0.toml")]
+    prov = provenance()
+    one = write_reports(problems, tmp_path / "one", prov=prov, workers=1)
+    two = write_reports(problems, tmp_path / "two", prov=prov, workers=2)
+    assert [v for _, v in one] == [v for _, v in two]
+    for (a, _), (b, _) in zip(one, two, strict=True):
+        names = sorted(p.name for p in a.iterdir())
+        assert names == sorted(p.name for p in b.iterdir()) and "index.html" in names
+        for name in names:
+            assert (a / name).read_bytes() == (b / name).read_bytes(), name
