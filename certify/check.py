@@ -187,7 +187,7 @@ class DesignCheck:
 
 
 def design_check(problem: Problem, baseline: Baseline | None = None,
-                 tolerance: float = 0.0) -> DesignCheck:
+                 tolerance: float = 0.0, with_metrics: bool = True) -> DesignCheck:
     """Requirements, metrics and (with ``baseline``) the comparison, for ``problem``.
 
     Parameters
@@ -196,10 +196,13 @@ def design_check(problem: Problem, baseline: Baseline | None = None,
     baseline : Baseline, optional
     tolerance : float
         Relative drop of a metric allowed before it fails (>= 0).
+    with_metrics : bool
+        Compute the headline metrics (their searches cost more than the
+        requirements; a baseline needs them whatever this says).
     """
     region = certified_set(problem)
     result = check_problem(problem, region)
-    metrics = design_metrics(region)
+    metrics = design_metrics(region) if with_metrics or baseline is not None else ()
     if baseline is None:
         return DesignCheck(result, metrics)
     entry = baseline.find(problem)

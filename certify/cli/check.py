@@ -108,7 +108,9 @@ def run(args: argparse.Namespace) -> ExitCode:
         from certify.baseline import load_baseline
 
         baseline = load_baseline(args.baseline)
-    results = [design_check(p, baseline, tolerance) for p in problems]
+    # the headline metrics go only into --json and the baseline comparison
+    with_metrics = "--json" in outputs or baseline is not None
+    results = [design_check(p, baseline, tolerance, with_metrics) for p in problems]
     code = exit_for(overall_status(r.status for r in results))
     rendered = _render(results, outputs, code, baseline.path if baseline else None,
                        tolerance if baseline else None)

@@ -144,7 +144,8 @@ def test_junit_marks_inconclusive_as_error_and_no_requirements_as_skipped() -> N
 
 def test_inconclusive_check_exits_3(monkeypatch: pytest.MonkeyPatch, tmp_path: Path,
                                     capsys: pytest.CaptureFixture[str]) -> None:
-    def unsure(problem: Any, baseline: Any = None, tolerance: float = 0.0) -> DesignCheck:
+    def unsure(problem: Any, baseline: Any = None, tolerance: float = 0.0,
+               with_metrics: bool = True) -> DesignCheck:
         r = RequirementResult("area", 0.01, None, None, Status.INCONCLUSIVE, "m^2", "")
         return DesignCheck(ProblemCheck(problem, problem.method, (r,)), ())
 
@@ -433,3 +434,16 @@ def test_parse_baseline_accepts_what_baseline_writes(base: Path) -> None:
     again = parse_baseline(json.loads(base.read_text()), str(base))
     assert loaded == again
     assert [e.name for e in loaded.entries] == [load_problem(F0).name, load_problem(F3).name]
+
+
+def test_the_table_alone_computes_no_metric(monkeypatch: pytest.MonkeyPatch,
+                                           capsys: pytest.CaptureFixture[str]) -> None:
+    # the headline metrics (max-eta's search among them) only feed --json and --baseline
+    import certify.check as check_module
+
+    def no_metrics(region: Any) -> Any:
+        raise AssertionError("metrics computed for the table alone")
+
+    monkeypatch.setattr(check_module, "design_metrics", no_metrics)
+    code, stdout, _ = run(["check", F3], capsys)
+    assert code == 0 and "region" in stdout
