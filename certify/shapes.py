@@ -10,14 +10,15 @@ problem file (``region = { box = [[xmin, xmax], [ymin, ymax]] }`` or
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import shapely
-from shapely.geometry import Polygon as ShapelyPolygon
 
 from certify.errors import ProblemError, RegionSyntaxError
 from certify.inputs import fail, number, table
+
+if TYPE_CHECKING:
+    from shapely.geometry import Polygon as ShapelyPolygon
 
 
 @dataclass(frozen=True)
@@ -40,6 +41,7 @@ class Box:
 
     def to_shapely(self) -> ShapelyPolygon:
         """The box as a polygon (2-D boxes; the x-y face of a 3-D one)."""
+        import shapely
         (x0, x1), (y0, y1) = self.bounds[:2]
         return shapely.box(x0, y0, x1, y1)
 
@@ -72,6 +74,8 @@ class Polygon:
         return 2
 
     def to_shapely(self) -> ShapelyPolygon:
+        import shapely
+        from shapely.geometry import Polygon as ShapelyPolygon
         return shapely.geometry.polygon.orient(ShapelyPolygon(self.vertices))
 
     def describe(self) -> str:
@@ -79,12 +83,14 @@ class Polygon:
 
     def contains_points(self, points: np.ndarray, tol: float = 1e-12) -> np.ndarray:
         """Whether each point (n, 2) lies in the polygon (boundary included)."""
+        import shapely
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         return shapely.contains_xy(self.to_shapely().buffer(tol), pts[:, 0], pts[:, 1])
 
     def sample_points(self, count: int = 41) -> np.ndarray:
         """The vertices and the points of a ``count`` × ``count`` grid over the
         bounding box that lie in the polygon (boundary included)."""
+        import shapely
         shape = self.to_shapely()
         xmin, ymin, xmax, ymax = shape.bounds
         g = np.stack(np.meshgrid(np.linspace(xmin, xmax, count),
@@ -158,6 +164,8 @@ def make_box(where: str, field: str, intervals: Any, dimension: int) -> Box:
 
 def make_polygon(where: str, field: str, points: Any) -> Polygon:
     """Validate ``points`` as the vertices of a simple polygon with positive area."""
+    import shapely
+    from shapely.geometry import Polygon as ShapelyPolygon
     if not isinstance(points, list) or len(points) < 3:
         raise fail(where, field, "a list of at least 3 [x, y] vertices", points)
     vertices = []

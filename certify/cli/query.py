@@ -8,7 +8,6 @@ from collections.abc import Callable
 from certify import jsonout
 from certify.cli.common import ExitCode, exit_for
 from certify.errors import CertifyError, NumericalError
-from certify.parameter_search import max_parameter, min_parameter
 from certify.problem import Problem, load_problem
 from certify.queries import (
     Answer,
@@ -28,8 +27,9 @@ from certify.workspace import certified_set
 
 NEEDS_TASK = {"max-eta", "max-disturbance", "margin", "contains"}
 #: Queries over one parameter of the problem file (``--parameter PATH``), judged
-#: against the file's own requirements.
-PARAMETER_SEARCHES = {"max-parameter": max_parameter, "min-parameter": min_parameter}
+#: against the file's own requirements (:mod:`certify.parameter_search`, imported
+#: only when one is asked).
+PARAMETER_SEARCHES = {"max-parameter": "max_parameter", "min-parameter": "min_parameter"}
 #: Queries for which an unbounded answer is a positive one: a certified set
 #: that is unbounded, a tolerated gain or disturbance larger than any.
 UNBOUNDED_IS_POSITIVE = {"region", "max-eta", "max-disturbance"}
@@ -51,7 +51,10 @@ def _parameter_answer(args: argparse.Namespace, problem: Problem) -> Answer:
     if args.region is not None:
         raise CertifyError(f"query {kind} keeps every requirement of the file certified; "
                            "--region does not apply (edit requirements.region instead)")
-    return PARAMETER_SEARCHES[kind](problem, args.parameter)
+    from certify import parameter_search
+
+    search = getattr(parameter_search, PARAMETER_SEARCHES[kind])
+    return search(problem, args.parameter)  # type: ignore[no-any-return]
 
 
 def _answer(args: argparse.Namespace, problem: Problem, region: CertifiedSet) -> Answer:

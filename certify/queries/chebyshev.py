@@ -20,7 +20,6 @@ from functools import singledispatch
 from typing import Any, ClassVar
 
 import numpy as np
-import shapely
 
 from certify.errors import CertifyError
 from certify.polygon_queries import chebyshev_disc
@@ -45,6 +44,7 @@ class ChebyshevAnswer(Answer):
         return {"center": as_list(self.center), "radius": self.radius}
 
     def check(self) -> bool:
+        import shapely
         if self.center is None or self.radius is None:
             # No number: right only when the set has no interior or nothing is claimed.
             return self.status is not Status.CERTIFIED and (

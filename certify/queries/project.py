@@ -19,7 +19,6 @@ from functools import singledispatch
 from typing import Any, ClassVar
 
 import numpy as np
-import shapely
 
 from certify.errors import CertifyError
 from certify.polygon_queries import nearest_point
@@ -46,6 +45,7 @@ class ProjectAnswer(Answer):
                 "distance": self.distance}
 
     def check(self) -> bool:
+        import shapely
         if self.point is None or self.distance is None:
             return self.status is not Status.CERTIFIED
         if not self.region.contains_points(self.point, CHECK_TOL)[0]:

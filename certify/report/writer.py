@@ -115,9 +115,14 @@ def write_reports(problems: Sequence[Problem], output: Path, *,
     built = []
     try:
         if workers > 1 and len(problems) > 1:
+            import multiprocessing
             from concurrent.futures import ProcessPoolExecutor
 
-            with ProcessPoolExecutor(max_workers=min(workers, len(problems))) as pool:
+            # forkserver: workers start from a clean process, never a fork of one with
+            # threads (which can inherit a held lock)
+            with ProcessPoolExecutor(max_workers=min(workers, len(problems)),
+                                     mp_context=multiprocessing.get_context("forkserver")
+                                     ) as pool:
                 results = pool.map(_build_quietly, problems, [run] * len(problems))
                 for i, (problem, result) in enumerate(zip(problems, results, strict=True), 1):
                     line.update(f"certify report [{i}/{len(problems)}] {problem.path}: built")

@@ -17,12 +17,9 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from functools import cached_property
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
-import shapely
-from shapely.geometry import MultiPolygon
-from shapely.geometry import Polygon as ShapelyPolygon
 
 from certify.bounds import Orthant, QuadrantBounds
 from certify.conditions import orthant_rows
@@ -32,6 +29,10 @@ from certify.sets.base import CertifiedSet, LinearPiece
 from certify.shapes import TaskRegion
 from certify.tolerance import CERTIFY_TOL, GEOMETRY_TOL
 from certify.vocabulary import MotionKind, Status
+
+if TYPE_CHECKING:
+    from shapely.geometry import MultiPolygon
+    from shapely.geometry import Polygon as ShapelyPolygon
 
 #: Relative area defect below which a union of pieces counts as convex.
 CONVEXITY_TOL = 1e-9
@@ -145,6 +146,8 @@ class PlanarSet(CertifiedSet):
     @cached_property
     def shape(self) -> ShapelyPolygon | MultiPolygon:
         """The union as a shapely geometry (bounded pieces only)."""
+        import shapely
+        from shapely.geometry import Polygon as ShapelyPolygon
         polys = [ShapelyPolygon(p.vertices) for p in self.nonempty_pieces
                  if p.is_bounded and shoelace(p.vertices) > 0]
         return shapely.union_all(polys) if polys else ShapelyPolygon()
@@ -159,6 +162,7 @@ class PlanarSet(CertifiedSet):
         clipped to a square that holds every bounded piece with a margin, which
         changes no distance that could be the smallest.
         """
+        from shapely.geometry import Polygon as ShapelyPolygon
         shape = task.to_shapely()  # type: ignore[union-attr]
         x0, y0, x1, y1 = shape.bounds
         for piece in self.nonempty_pieces:

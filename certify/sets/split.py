@@ -8,13 +8,15 @@ closed orthant is, and a part is certified when its vertices (corners) are.
 from __future__ import annotations
 
 import itertools
+from typing import TYPE_CHECKING
 
 import numpy as np
-import shapely
-from shapely.geometry import Polygon as ShapelyPolygon
 
 from certify.bounds import Orthant, orthants
 from certify.shapes import Box, Prism, TaskRegion
+
+if TYPE_CHECKING:
+    from shapely.geometry import Polygon as ShapelyPolygon
 
 
 def _box_parts(lower: np.ndarray, upper: np.ndarray,
@@ -34,6 +36,8 @@ def _corners(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
 
 def _polygon_parts(shape: ShapelyPolygon,
                    start: np.ndarray) -> list[tuple[Orthant, np.ndarray]]:
+    import shapely
+    from shapely.geometry import Polygon as ShapelyPolygon
     xmin, ymin, xmax, ymax = shape.bounds
     x0, y0 = start
     parts = []

@@ -33,6 +33,15 @@ if TYPE_CHECKING:
 RETRIES = 3
 
 
+def worker_context() -> Any:
+    """The multiprocessing context of local worker processes: ``forkserver``, whose
+    workers start from a clean single-threaded process (a fork of a process with
+    threads, a Dask client's or a test runner's, can inherit a held lock and hang)."""
+    import multiprocessing
+
+    return multiprocessing.get_context("forkserver")
+
+
 @dataclass(frozen=True)
 class Chunk:
     """Designs ``start`` … ``start + len − 1`` of a sweep and their parameter values.
@@ -134,7 +143,7 @@ class ProcessEngine:
         queue = list(chunks)
         attempts = {c.index: 0 for c in chunks}
         while queue:
-            pool = ProcessPoolExecutor(max_workers=self.workers)
+            pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=worker_context())
             running: dict[Future[tuple[int, pd.DataFrame]], Chunk] = {}
             broken: list[Chunk] = []
             try:

@@ -1269,9 +1269,10 @@ def test_a_fresh_report_records_the_installed_versions(fresh: Path) -> None:
         assert _recorded_versions(folder(fresh, problem)) == dict(versions())
 
 
-def test_reports_built_in_parallel_are_the_same_files(tmp_path: Path, quick: None) -> None:
-    # forked workers run the patched (simulation-free) facts as this process does
-    problems = [load_problem(ROOT / p) for p in (XY_F0, "problems/acc2004-table1-x-F0.toml")]
+def test_reports_built_in_parallel_are_the_same_files(tmp_path: Path) -> None:
+    # the workers start afresh (forkserver): the full reports, one-axis ones (the cheapest)
+    problems = [load_problem(ROOT / p) for p in ("problems/acc2004-table1-x-F0.toml",
+                                                 "problems/acc2004-table1-y-F0.toml")]
     prov = provenance()
     one = write_reports(problems, tmp_path / "one", prov=prov, workers=1)
     two = write_reports(problems, tmp_path / "two", prov=prov, workers=2)

@@ -171,22 +171,23 @@ REAL_EVALUATE_CHUNK = engine_module.evaluate_chunk
 
 
 def chunk_or_die(problem, chunk, metrics, method):
-    """Chunk 1's first worker dies (the marker file says it did)."""
-    marker = os.environ["CERTIFY_TEST_DIED"]
-    if chunk.index == 1 and not os.path.exists(marker):
-        Path(marker).touch()
+    """Chunk 1's first worker dies (a marker file beside the problem file says it did)."""
+    marker = Path(problem.path).parent / "died"
+    if chunk.index == 1 and not marker.exists():
+        marker.touch()
         os._exit(1)
     return REAL_EVALUATE_CHUNK(problem, chunk, metrics, method)
 
 
 def test_a_lost_worker_s_chunk_is_run_again(tmp_path, monkeypatch):
-    marker = str(tmp_path / "died")
-    monkeypatch.setenv("CERTIFY_TEST_DIED", marker)
-    # the pool's workers are forked: they run the patched function
+    problem = tmp_path / "f3.toml"
+    problem.write_bytes(F3.read_bytes())
+    # the engine submits the patched function, by reference: its workers import this
+    # module and run it
     monkeypatch.setattr(engine_module, "evaluate_chunk", chunk_or_die)
-    sweep = load_sweep(sweep_file(tmp_path, "chunk_size = 2\n" + GRID))
+    sweep = load_sweep(sweep_file(tmp_path, "chunk_size = 2\n" + GRID, problem=problem))
     table = run_sweep(sweep, engine=ProcessEngine(2)).table
-    assert os.path.exists(marker)
+    assert (tmp_path / "died").exists()
     monkeypatch.undo()
     pd.testing.assert_frame_equal(table, run_sweep(sweep).table)
 
