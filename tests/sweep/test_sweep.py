@@ -149,11 +149,11 @@ def test_a_dask_local_cluster_gives_the_same_table(tmp_path):
 
 
 def test_two_sweeps_on_one_scheduler_get_their_own_results(tmp_path):
-    from concurrent.futures import ThreadPoolExecutor
-
     from dask.distributed import LocalCluster
 
+    from certify.sweep.designs import design_overrides
     from certify.sweep.engine import DaskEngine
+    from certify.sweep.run import chunks_of, sweep_problem
 
     a = load_sweep(sweep_file(tmp_path, 'chunk_size = 1\n[grid]\n"robot.mass" = '
                               '[9.0, 10.0, 11.0, 12.0]\n', "a.toml"))
@@ -161,10 +161,16 @@ def test_two_sweeps_on_one_scheduler_get_their_own_results(tmp_path):
                               '[0.1, 0.2, 0.3, 0.4]\n', "b.toml"))
     with LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=":0") as cluster:
         engine = DaskEngine(1, cluster.scheduler_address)
-        with ThreadPoolExecutor(2) as threads:
-            got = list(threads.map(lambda s: run_sweep(s, engine=engine).table, (a, b)))
-    for sweep, table in zip((a, b), got, strict=True):
-        pd.testing.assert_frame_equal(table, run_sweep(sweep).table)
+        # a's chunks are on the scheduler, not yet collected, while b runs whole: the
+        # same chunk numbers from the same process must not share a task
+        first = engine.run(sweep_problem(a), chunks_of(a, design_overrides(a)), a.metrics,
+                           a.method)
+        got_a = [next(first)]
+        got_b = run_sweep(b, engine=engine).table
+        got_a += list(first)
+    table_a = pd.concat([t for _, t in sorted(got_a, key=lambda r: r[0])])
+    pd.testing.assert_frame_equal(table_a, run_sweep(a).table)
+    pd.testing.assert_frame_equal(got_b, run_sweep(b).table)
 
 
 REAL_EVALUATE_CHUNK = engine_module.evaluate_chunk
