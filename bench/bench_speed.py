@@ -7,13 +7,14 @@ Prints, in one run:
 2. the per-call cost of each query in-process, beside the cvxpy statement of the
    same optimisation that the query replaced (the tests' reference), and the ratio;
 3. batch throughput (``certify.batch.evaluate``: area, chebyshev_radius, certified,
-   min_tension) beside a loop building one cvxpy problem per design;
+   min_tension), stacked (``paper``: every design at once) and design by design
+   (``phase``), beside a loop building one cvxpy problem per design;
 4. how cost grows with the number of designs and of simulated set-points, with
    the log-log slope (1 = linear).
 
-Run: ``python bench/bench_speed.py [--repeat 5] [--designs 10 30 100 300]
-[--set-points 100 1000 10000] [--quick]``.  Byte-code is compiled first (an
-installed package has it; ``PYTHONDONTWRITEBYTECODE`` would charge every start
+Run: ``python bench/bench_speed.py [--repeat 5] [--designs 100 1000 10000 100000]
+[--per-design 10 100 300] [--set-points 100 1000 10000] [--quick]``.  Byte-code is
+compiled first (an installed package has it; ``PYTHONDONTWRITEBYTECODE`` would charge every start
 for compiling).  Timings, not assertions: nothing here fails on a slow machine.
 """
 
@@ -133,7 +134,7 @@ def query_costs(path: Path, repeat: int) -> None:
         print(line)
 
 
-def batch(designs: list[int]) -> None:
+def batch(designs: list[int], per_design: list[int]) -> None:
     from certify.batch import evaluate
     from certify.problem import load_problem
     from certify.queries import contains, margin
@@ -142,17 +143,30 @@ def batch(designs: list[int]) -> None:
 
     problem = load_problem(XY)
     metrics = ["area", "chebyshev_radius", "certified", "min_tension"]
-    print("## Batch: certify.batch.evaluate(area, chebyshev_radius, certified, min_tension)")
-    seconds = []
-    for n in designs:
-        etas = np.linspace(0.05, 0.5, n)
-        t = time.perf_counter()
-        evaluate(problem, {"controller.eta": etas}, metrics)
-        seconds.append(time.perf_counter() - t)
-        print(f"  {n:7d} designs  {seconds[-1]:9.3f} s   {n / seconds[-1]:9.1f} designs/s")
-    if len(designs) > 1:
-        print(f"  log-log slope {slope(designs, seconds):.2f}")
-    n = designs[-1]
+    rng = np.random.default_rng(1)
+
+    def sample(n: int) -> dict[str, np.ndarray]:
+        return {"controller.eta": rng.uniform(0.05, 0.5, n), "robot.mass": rng.uniform(8, 15, n),
+                "disturbance.force[0]": rng.uniform(0.5, 6.0, n)}
+
+    print("## Batch: certify.batch.evaluate(area, chebyshev_radius, certified, min_tension),")
+    print("   designs varying eta, mass and F_x (uniform), Table I x-y")
+    evaluate(problem, sample(2), metrics)               # imports pandas, fills caches
+    rates = {}
+    for method, sizes, how in (("paper", designs, "stacked: every design at once"),
+                               ("phase", per_design, "design by design")):
+        print(f"  method {method} ({how})")
+        seconds = []
+        for n in sizes:
+            overrides = sample(n)
+            t = time.perf_counter()
+            evaluate(problem, overrides, metrics, method=method)
+            seconds.append(time.perf_counter() - t)
+            print(f"  {n:7d} designs  {seconds[-1]:9.3f} s   {n / seconds[-1]:9.1f} designs/s")
+        if len(sizes) > 1:
+            print(f"  log-log slope {slope(sizes, seconds):.2f}")
+        rates[method] = sizes[-1] / seconds[-1]
+    n = 100
     task = problem.requirements.region
     t = time.perf_counter()
     for eta in np.linspace(0.05, 0.5, n):
@@ -163,9 +177,9 @@ def batch(designs: list[int]) -> None:
             chebyshev_lp(region.hull)
         contains(region, task)
         margin(region, task)
-    loop = time.perf_counter() - t
-    print(f"  loop building one cvxpy problem per design ({n}): {n / loop:9.1f} designs/s; "
-          f"batch / loop = {(n / seconds[-1]) / (n / loop):.2f}")
+    loop = n / (time.perf_counter() - t)
+    print(f"  loop building one cvxpy problem per design ({n}): {loop:9.1f} designs/s; "
+          + "; ".join(f"batch ({m}) / loop = {r / loop:.1f}" for m, r in rates.items()))
 
 
 def simulation(set_points: list[int]) -> None:
@@ -191,20 +205,24 @@ def simulation(set_points: list[int]) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
-    parser.add_argument("--designs", type=int, nargs="+", default=[10, 30, 100, 300])
+    parser.add_argument("--designs", type=int, nargs="+", default=[100, 1000, 10000, 100000],
+                        help="batch sizes of the stacked path (method paper)")
+    parser.add_argument("--per-design", type=int, nargs="+", default=[10, 100, 300],
+                        help="batch sizes of the design-by-design path (method phase)")
     parser.add_argument("--set-points", type=int, nargs="+", default=[100, 1000, 10000])
     parser.add_argument("--quick", action="store_true",
                         help="fewer repeats, designs and set-points (a smoke run)")
     args = parser.parse_args()
     if args.quick:
-        args.repeat, args.designs, args.set_points = 2, [10, 30], [100, 300]
+        args.repeat, args.designs, args.set_points = 2, [100, 1000], [100, 300]
+        args.per_design = [10, 30]
     compileall.compile_dir(ROOT / "certify", quiet=1)
     print(f"# certify speed: {platform.processor() or platform.machine()}, "
           f"{os.cpu_count()} cores, Python {platform.python_version()}, "
           f"numpy {np.__version__}")
     commands(args.repeat)
     queries(args.repeat)
-    batch(args.designs)
+    batch(args.designs, args.per_design)
     simulation(args.set_points)
 
 

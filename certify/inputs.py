@@ -7,6 +7,7 @@ file without reading a traceback.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -63,6 +64,7 @@ SUPPORTED: dict[str, tuple[float, float]] = {
 }
 
 
+@functools.lru_cache(maxsize=1024)
 def supported_range(field: str) -> tuple[float, float] | None:
     """The supported range of ``field`` (an index such as ``[0]`` ignored)."""
     return SUPPORTED.get(field.split("[", 1)[0])
@@ -75,6 +77,10 @@ def number(where: str, field: str, value: Any, *, positive: bool = False,
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise fail(where, field, "a number", value)
     span = supported_range(field)
+    # the common case, checked before any message is composed
+    if isinstance(value, float) and span is not None and span[0] <= value <= span[1] and (
+            not positive or value > 0) and (not nonnegative or value >= 0):
+        return value
     # A field with a supported range names it for every refused value (zero, negative
     # and infinite ones included), so the message says what would be accepted.
     within = ("" if span is None else

@@ -9,13 +9,14 @@ it is in and what was expected, and nothing else about the problem changes.
 
 from __future__ import annotations
 
-import copy
 import math
 import re
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import Any
 
 from certify.errors import ProblemError
+from certify.inputs import number, scalar_or_vector
 from certify.problem import Problem, problem_from_dict, shallowest_depth
 
 
@@ -121,6 +122,20 @@ def _plain(value: Any) -> Any:
     return value
 
 
+def _own_tables(document: dict[str, Any], path: str) -> None:
+    """Copy the tables on ``path``'s way into ``document`` (itself a copy), so that
+    setting the field leaves the document it was copied from as it was.  The reader
+    never writes to a document and :func:`set_field` replaces lists whole, so the
+    rest is shared: a design costs a few dict copies, not a deep copy."""
+    table = document
+    for key in _component(path)[0].split(".")[:-1]:
+        inner = table.get(key)
+        if not isinstance(inner, dict):
+            return
+        table[key] = dict(inner)
+        table = table[key]
+
+
 def with_overrides(problem: Problem, values: Mapping[str, Any], where: str | None = None,
                    document: dict[str, Any] | None = None) -> Problem:
     """``problem`` with the fields at the dotted paths of ``values`` replaced,
@@ -136,7 +151,54 @@ def with_overrides(problem: Problem, values: Mapping[str, Any], where: str | Non
     ProblemError
         Naming ``where``, the field, what was expected and what was found.
     """
-    doc = copy.deepcopy(document if document is not None else problem_document(problem))
+    where = where or problem.path
+    quick = _replaced(problem, values, where)
+    if quick is not None:
+        return quick
+    doc = dict(document if document is not None else problem_document(problem))
     for path, value in values.items():
+        _own_tables(doc, path)
         set_field(doc, path, value)
-    return problem_from_dict(doc, where or problem.path, problem.sha256)
+    return problem_from_dict(doc, where, problem.sha256)
+
+
+#: Fields the problem reader checks on their own: each value is checked by itself
+#: (:func:`certify.inputs.number`, as the reader calls it) and enters no other
+#: field's check, so a design varying only these is the problem with them replaced.
+#: Field → (the problem's attribute, its field, whether positive, whether
+#: nonnegative, the vector's length or None for a scalar).
+_SELF_CONTAINED: dict[str, tuple[str, str, bool, bool, int | None]] = {
+    "robot.mass": ("robot", "mass", True, False, None),
+    "controller.lambda": ("controller", "surface_slope", True, False, 6),
+    "controller.eta": ("controller", "reaching_rate", True, False, 6),
+    "disturbance.force": ("disturbance", "force", False, True, 3),
+}
+
+
+def _replaced(problem: Problem, values: Mapping[str, Any], where: str) -> Problem | None:
+    """``problem`` with ``values`` replaced, each checked as the reader checks it,
+    when every path is one of :data:`_SELF_CONTAINED` given as one number (a gain
+    for every axis, or one component); None otherwise (the document is re-read)."""
+    parts = {"robot": problem.robot, "controller": problem.controller,
+             "disturbance": problem.disturbance}
+    for path, raw in values.items():
+        field, index = _component(path)
+        spec = _SELF_CONTAINED.get(field)
+        value = _plain(raw)
+        if spec is None or isinstance(value, list | dict):
+            return None
+        owner, attribute, positive, nonnegative, length = spec
+        if index is None:
+            if length is not None and field not in _PER_AXIS:
+                return None                  # a whole vector: the reader's own checks
+            new: Any = (number(where, field, value, positive=positive) if length is None
+                        else scalar_or_vector(where, field, value, length, positive=positive))
+        else:
+            if length is None or index >= length:
+                return None                  # the reader's message for it
+            current = list(getattr(parts[owner], attribute))
+            current[index] = number(where, f"{field}[{index}]", value, positive=positive,
+                                    nonnegative=nonnegative)
+            new = tuple(current)
+        parts[owner] = replace(parts[owner], **{attribute: new})
+    return replace(problem, path=where, **parts)  # type: ignore[arg-type]

@@ -30,7 +30,7 @@ SAMPLE_METHODS = ("latin_hypercube", "uniform")
 SPACINGS = ("linear", "log")
 #: The most designs a chunk (what one worker evaluates, what one checkpoint holds)
 #: has by default; a small sweep is cut into about :data:`CHUNKS` chunks instead.
-MAX_CHUNK = 200
+MAX_CHUNK = 1000
 CHUNKS = 32
 #: The fewest rays a simulated-safe area is estimated with.
 MIN_RAYS = 8

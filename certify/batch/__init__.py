@@ -10,8 +10,11 @@ a question the motion kind does not ask) is missing (``NA``), never a number;
 its status column says which.
 
 The metrics are those of the single-problem path (:mod:`certify.queries`,
-:mod:`certify.check`), evaluated design by design, so a row equals what
-``certify query`` / ``certify check`` answer for that design.
+:mod:`certify.check`), so a row equals what ``certify query`` / ``certify check``
+answer for that design.  The cheap ones of x-y designs bounded by ``paper`` or
+``tight`` under ideal sliding (``area``, ``chebyshev_radius``, ``certified``,
+``min_tension``) are computed for every design at once (:mod:`certify.batch.fast`);
+the rest, and any design whose answer is borderline there, design by design.
 """
 
 from __future__ import annotations
@@ -20,6 +23,9 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
+from certify.batch.fast import STACKED_METRICS, evaluate_stacked, stackable
 from certify.errors import NumericalError, ProblemError
 from certify.overrides import problem_document, with_overrides
 from certify.problem import Problem
@@ -189,6 +195,38 @@ def design_problems(problem: Problem, overrides: Mapping[str, Sequence[Any]],
     return designs
 
 
+def _stacked_values(designs: Sequence[Problem | ProblemError], metrics: Sequence[str],
+                    method: str | None) -> dict[int, dict[str, Value]]:
+    """The metrics :mod:`certify.batch.fast` computes for many designs at once, for the
+    designs it decides: design index → metric → value.  Designs are taken together
+    when they share a start and a task region; the rest are left to the
+    single-problem path."""
+    wanted = [m for m in metrics if m in STACKED_METRICS]
+    if not wanted:
+        return {}
+    groups: dict[tuple[Any, ...], list[int]] = {}
+    for i, design in enumerate(designs):
+        if not isinstance(design, ProblemError):
+            key = (design.motion.start, design.requirements.region)
+            groups.setdefault(key, []).append(i)
+    known: dict[int, dict[str, Value]] = {}
+    for members in groups.values():
+        group = [designs[i] for i in members]
+        if len(group) < STACK_FROM or not stackable(group, method):  # type: ignore[arg-type]
+            continue
+        with np.errstate(all="ignore"):
+            answer = evaluate_stacked(group, wanted, method)  # type: ignore[arg-type]
+        for k, i in enumerate(members):
+            if answer.decided[k]:
+                known[i] = {m: Value(answer.values[m][k], answer.statuses[m][k]) for m in wanted}
+    return known
+
+
+#: Fewer designs than this are evaluated one by one (the stacked arrays cost more to set
+#: up than they save).
+STACK_FROM = 2
+
+
 def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
              metrics: Sequence[str] = ("area",), method: str | None = None,
              refused: str = "raise", first_design: int = 0) -> pd.DataFrame:
@@ -244,10 +282,12 @@ def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
         raise ProblemError(f"refused: expected 'raise' or 'row', got {refused!r}")
     designs = design_problems(problem, overrides, refused, first_design)
     columns: dict[str, list[Any]] = {path: list(values) for path, values in overrides.items()}
+    known = _stacked_values(designs, metrics, method)
     results: dict[str, list[Value]] = {m: [] for m in metrics}
     reasons: list[str] = []
-    for design in designs:
-        if not isinstance(design, ProblemError):
+    for i, design in enumerate(designs):
+        ready = known.get(i, {})
+        if not isinstance(design, ProblemError) and len(ready) < len(metrics):
             try:
                 region = certified_set(design, method)
             except ProblemError as exc:     # a method that cannot bound this design
@@ -261,6 +301,9 @@ def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
             continue
         reasons.append("")
         for m in metrics:
+            if m in ready:
+                results[m].append(ready[m])
+                continue
             try:
                 results[m].append(METRICS[m](region))
             except NumericalError:

@@ -1,0 +1,289 @@
+"""The cheap metrics of many x-y designs at once, by the box bounds of ``paper`` and
+``tight``.
+
+For designs that share a motion, a start and a task region and are bounded by
+``paper`` or ``tight`` (ideal sliding), :func:`evaluate_stacked` computes ``area``,
+``chebyshev_radius``, ``certified`` and ``min_tension`` with every design on a
+leading array axis: the bounds and rows of :mod:`certify.batch.stacked`, the
+pieces clipped from each quadrant's reach rectangle (:mod:`certify.batch.polygons`),
+the answers as :mod:`certify.queries` defines them.  A design whose answer is
+not clearly decided here (a borderline emptiness, convexity, verdict or
+optimum, a coefficient out of range) is returned as undecided, and the caller
+answers it by the single-problem path: the rows of a table never depend on
+which path computed them beyond rounding.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, fields, is_dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from certify.batch.polygons import PolygonStack, chebyshev_radius, clip, hull_polygons, rectangles
+from certify.batch.stacked import (
+    Designs,
+    StackedBounds,
+    StackedRows,
+    cap_binds,
+    condition_rows,
+    length_over_depth,
+    paper_bounds,
+    tight_bounds,
+)
+from certify.bounds import CAP_WEIGHTS, QUADRANTS, Orthant
+from certify.problem import Problem
+from certify.sets.planar import CONVEXITY_TOL
+from certify.sets.split import split_by_orthant
+from certify.vocabulary import MethodName, MotionKind, Status, SwitchingKind
+
+#: The metrics computed here.
+STACKED_METRICS = frozenset({"area", "chebyshev_radius", "certified", "min_tension"})
+#: The bound methods computed here (under ideal sliding).
+STACKED_METHODS = frozenset({MethodName.PAPER.value, MethodName.TIGHT.value})
+#: A verdict or a convexity test this close (relative) to its threshold is left to
+#: the single-problem path.
+MARGIN = 1e-11
+
+
+@dataclass(frozen=True)
+class StackedValues:
+    """Per metric, each design's value and status; ``decided`` False where the
+    single-problem path must answer instead."""
+
+    values: dict[str, list[float | bool | None]]
+    statuses: dict[str, list[str]]
+    decided: np.ndarray
+
+
+def stackable(problems: Sequence[Problem], method: str | None) -> bool:
+    """Whether these designs can be evaluated together here: x-y motion, one of
+    :data:`STACKED_METHODS` for all, ideal sliding, one start and one task region."""
+    if not problems:
+        return False
+    first = problems[0]
+    for p in problems:
+        chosen = method if method is not None else str(p.method)
+        if (p.motion.kind is not MotionKind.XY or chosen not in STACKED_METHODS
+                or chosen != (method if method is not None else str(first.method))
+                or p.switching.kind is not SwitchingKind.IDEAL
+                or p.motion.start != first.motion.start
+                or p.requirements.region != first.requirements.region):
+            return False
+    return True
+
+
+@dataclass(frozen=True)
+class StackedPiece:
+    """One quadrant's piece of every design: the bounds it was built from, its rows,
+    its polygon, and whether it is decided here."""
+
+    bounds: StackedBounds
+    rows: StackedRows
+    polygon: PolygonStack
+    decided: np.ndarray
+
+    @property
+    def area(self) -> np.ndarray:
+        return self.polygon.area
+
+
+def stacked_piece(designs: Designs, bounds: StackedBounds) -> StackedPiece:
+    """The piece of these bounds: the quadrant's reach rectangle cut by the tension
+    rows (:meth:`certify.sets.planar.PolygonPiece.polytope`)."""
+    rows = condition_rows(designs, bounds)
+    cut = clip(box_of(designs, bounds), rows.A[:, 2:], rows.b[:, 2:])
+    polygon = replace(cut, count=np.where(rows.vacuous, 0, cut.count))
+    decided = ~rows.defective & np.all(bounds.reach > 0, axis=1) & ~polygon.borderline
+    return StackedPiece(bounds, rows, polygon, decided)
+
+
+def method_piece(designs: Designs, sigma: Orthant, method: str) -> StackedPiece:
+    """The quadrant's piece by ``method``: ``paper``'s own; for ``tight`` its own or,
+    where one certifies more, a velocity-capped alternative
+    (:meth:`certify.sets.CertifiedSet.method_bounds`)."""
+    if method == MethodName.PAPER.value:
+        return stacked_piece(designs, paper_bounds(designs, sigma))
+    best = stacked_piece(designs, tight_bounds(designs, sigma))
+    binds = cap_binds(designs, sigma)
+    for weight in CAP_WEIGHTS:
+        other = stacked_piece(designs, tight_bounds(designs, sigma, weight))
+        a, b = other.area, best.area
+        more = binds & (a > b * (1 + 1e-12) + 1e-15)
+        # a comparison within rounding of its threshold is the single path's to make
+        close = binds & (np.abs(a - (b * (1 + 1e-12) + 1e-15)) <= MARGIN * np.maximum(b, 1e-300))
+        best = _either(more, other, best)
+        best = replace(best, decided=best.decided & ~close & (other.decided | ~binds))
+    return best
+
+
+def _either(mask: np.ndarray, a: Any, b: Any) -> Any:
+    """The dataclass whose arrays are ``a``'s where ``mask`` holds, ``b``'s elsewhere
+    (along the leading design axis; padded polygons widened to one width)."""
+    out = {}
+    for item in fields(a):
+        x, y = getattr(a, item.name), getattr(b, item.name)
+        if is_dataclass(x):
+            out[item.name] = _either(mask, x, y)
+        elif isinstance(x, np.ndarray) and x.ndim and x.shape[0] == len(mask):
+            if x.shape != y.shape:
+                width = max(x.shape[1], y.shape[1])
+                x, y = _widened(x, width), _widened(y, width)
+            out[item.name] = np.where(mask.reshape(-1, *([1] * (x.ndim - 1))), x, y)
+        elif isinstance(x, tuple) and item.name == "intervals":
+            out[item.name] = tuple(
+                tuple((np.where(mask[:, None], lx[0], ly[0]), np.where(mask, lx[1], ly[1]))
+                      for lx, ly in zip(ix, iy, strict=True))
+                for ix, iy in zip(x, y, strict=True))
+        else:
+            out[item.name] = x
+    return type(a)(**out)
+
+
+def _widened(a: np.ndarray, width: int) -> np.ndarray:
+    if a.shape[1] >= width:
+        return a
+    filler = np.repeat(a[:, :1], width - a.shape[1], axis=1)
+    return np.concatenate([a, filler], axis=1)
+
+
+def evaluate_stacked(problems: Sequence[Problem], metrics: Sequence[str],
+                     method: str | None = None) -> StackedValues:
+    """``metrics`` (of :data:`STACKED_METRICS`) for designs :func:`stackable` together,
+    by ``method`` (default: the designs' own)."""
+    designs = Designs.of(problems)
+    method = method if method is not None else str(problems[0].method)
+    n = len(designs)
+    decided = np.ones(n, dtype=bool)
+    pieces: list[PolygonStack] = []
+    conditions = []
+    bounds_of = []
+    for sigma in QUADRANTS:
+        chosen = method_piece(designs, sigma, method)
+        decided &= chosen.decided
+        pieces.append(chosen.polygon)
+        conditions.append(chosen.rows)
+        bounds_of.append(chosen.bounds)
+    areas = np.stack([p.area for p in pieces], axis=1)                  # (n, 4)
+    total = areas.sum(axis=1)
+    nonempty = np.stack([p.count >= 3 for p in pieces], axis=1)
+    # slivers are decided by the single-problem path's tolerances
+    decided &= np.all(~nonempty | (areas > 1e-10), axis=1)
+    empty = ~nonempty.any(axis=1)
+    values: dict[str, list[float | bool | None]] = {}
+    statuses: dict[str, list[str]] = {}
+    certified = Status.CERTIFIED.value
+    set_status = [Status.EMPTY.value if e else certified for e in empty]
+    if "area" in metrics:
+        values["area"] = [float(a) for a in np.where(empty, 0.0, total)]
+        statuses["area"] = set_status
+    if "chebyshev_radius" in metrics:
+        radius, exact = _chebyshev(pieces, nonempty, total)
+        decided &= exact | empty
+        values["chebyshev_radius"] = [None if e else float(r) for r, e in zip(radius, empty,
+                                                                             strict=True)]
+        statuses["chebyshev_radius"] = set_status
+    task = problems[0].requirements.region
+    if task is not None and ({"certified", "min_tension"} & set(metrics)):
+        parts = split_by_orthant(task, designs.start[0, :2])
+        if not parts:
+            decided[:] = False
+            parts = []
+        index = {q: i for i, q in enumerate(QUADRANTS)}
+        if "certified" in metrics:
+            excess = np.full(n, -np.inf)
+            for q, vertices in parts:
+                rows = conditions[index[q]]
+                part = np.max(np.einsum("td,nrd->ntr", vertices, rows.A) - rows.b[:, None, :],
+                              axis=(1, 2))
+                excess = np.maximum(excess, np.where(rows.vacuous, np.inf, part))
+            decided &= np.abs(excess) > MARGIN
+            ok = excess <= 0.0
+            values["certified"] = [bool(x) for x in ok]
+            statuses["certified"] = [certified if x else Status.NOT_CERTIFIED.value for x in ok]
+        if "min_tension" in metrics:
+            value, status, close = _margin(designs, [(bounds_of[index[q]], v) for q, v in parts])
+            decided &= ~close
+            values["min_tension"] = value
+            statuses["min_tension"] = status
+    for m in ("certified", "min_tension"):
+        if m in metrics and m not in values:
+            values[m] = [None] * n
+            statuses[m] = ["not_applicable"] * n
+    return StackedValues(values, statuses, decided)
+
+
+def box_of(designs: Designs, bounds: StackedBounds) -> PolygonStack:
+    """The quadrant's set-points within the reach rows: the rectangle from the start
+    to the start + σ D̄, which the tension rows then cut."""
+    start = designs.start[:, :2]
+    far = start + np.asarray(bounds.quadrant) * bounds.reach
+    return rectangles(np.minimum(start, far), np.maximum(start, far))
+
+
+def _chebyshev(pieces: list[PolygonStack], nonempty: np.ndarray,
+               total: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The radius :func:`certify.queries.chebyshev` reports: of the union when it is
+    convex (its hull has no more area, :data:`CONVEXITY_TOL`), else the largest of
+    the pieces'; and where it is decided."""
+    points = np.concatenate([p.vertices for p in pieces], axis=1)
+    valid = np.concatenate([p.valid for p in pieces], axis=1)
+    hull = hull_polygons(points, valid)
+    hull_area = hull.area
+    defect = hull_area - total
+    threshold = CONVEXITY_TOL * np.maximum(hull_area, 1e-300)
+    convex = defect <= threshold
+    clear = np.abs(defect - threshold) > MARGIN * np.maximum(hull_area, 1e-300)
+    r_hull, exact_hull = chebyshev_radius(hull)
+    radius = np.where(convex, r_hull, -np.inf)
+    exact = clear & np.where(convex, exact_hull, True)
+    for j, piece in enumerate(pieces):
+        r, ok = chebyshev_radius(piece)
+        use = ~convex & nonempty[:, j]
+        radius = np.where(use, np.fmax(radius, np.where(ok, r, -np.inf)), radius)
+        exact &= ~use | ok
+    return radius, exact & (radius >= 0)
+
+
+def _margin(designs: Designs, parts: list) -> tuple[list[float | None], list[str], np.ndarray]:
+    """:func:`certify.queries.margin`'s lower bound on every cable's tension over the
+    task's parts (quadrant bounds, task vertices), and its verdict; plus where the
+    verdict is too close to call here."""
+    n = len(designs)
+    lower = np.full((n, 6), np.inf)
+    upper = np.full((n, 6), -np.inf)
+    leaves = np.zeros(n, dtype=bool)
+    per_newton = (designs.mass / designs.scale)[:, None]
+    for bounds, vertices in parts:
+        leaves |= np.any(np.einsum("td,nrd->ntr", vertices, bounds.A_extra)
+                         > bounds.b_extra[:, None, :], axis=(1, 2))
+        states = (np.einsum("nvkd,td->ntvk", bounds.M, vertices)
+                  + bounds.c[:, None]).reshape(n, -1, 6)
+        depth = states[..., 2] + designs.depth_offset[:, None]
+        carried = np.einsum("nsk,nik->nsi", states[..., 3:5], designs.force_gain)
+        lever = (np.einsum("nsk,nik->nsi", states[..., 0:2], designs.position_gain)
+                 + designs.offset[:, None, :])
+        N = depth[..., None] * carried + lever * states[..., 5:6]
+        n_min, n_max = N.min(axis=1), N.max(axis=1)
+        ratio_lo, ratio_hi = length_over_depth(designs, states[..., :3].min(axis=1),
+                                               states[..., :3].max(axis=1))
+        low = np.where(n_min >= 0, ratio_lo, ratio_hi) * n_min
+        high = np.where(n_max >= 0, ratio_hi, ratio_lo) * n_max
+        lower = np.minimum(lower, per_newton * low)
+        upper = np.maximum(upper, per_newton * high)
+    value = lower.min(axis=1)
+    tmin, tmax = designs.min_tension, designs.max_tension
+    ok = value >= tmin
+    close = np.abs(value - tmin) <= MARGIN * (1.0 + np.abs(tmin))
+    has_max = ~np.isnan(tmax)
+    top = upper.max(axis=1)
+    ok &= ~has_max | (top <= np.where(has_max, tmax, np.inf))
+    close |= has_max & (np.abs(top - np.where(has_max, tmax, 0.0))
+                        <= MARGIN * (1.0 + np.abs(np.where(has_max, tmax, 0.0))))
+    close |= ~np.isfinite(value)
+    values: list[float | None] = [None if leave else float(v) for v, leave in zip(value, leaves,
+                                                                                    strict=True)]
+    status = [Status.NOT_CERTIFIED.value if leave or not good else Status.CERTIFIED.value
+              for leave, good in zip(leaves, ok, strict=True)]
+    return values, status, close

@@ -1,0 +1,349 @@
+"""The seed paper's bounds and tension conditions for many x-y designs at once.
+
+:func:`certify.bounds.paper_bounds` and :mod:`certify.conditions` with a leading
+design axis: per quadrant σ of x-y motion, every design's box of states (Eq. 28,
+the disturbance folded into e), its vertices M_j p + c_j, the numerators
+N_ij(p) = α_ij · p + β_ij at them and the rows A p ≤ b they give, as arrays
+(n, ...) instead of one problem at a time.  The formulas are those of the
+single-problem path, term for term; the tests compare the two.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from certify.bounds import Orthant
+from certify.bounds.core import static_workspace_corners
+from certify.problem import Problem
+from certify.robot import cable_offsets, tension_model
+
+
+@dataclass(frozen=True)
+class Designs:
+    """What the bounds and conditions read of each design, one row per design.
+
+    Attributes
+    ----------
+    mass, gravity : ndarray (n,)
+    surface_slope, reaching_rate, force : ndarray (n, 3)
+        λ, η and F of the x, y, z axes.
+    start : ndarray (n, 3)
+    min_tension, max_tension : ndarray (n,)
+        The tension limits (max NaN where none is set).
+    force_gain, position_gain : ndarray (n, 6, 2)
+    offset : ndarray (n, 6)
+    depth_offset, scale : ndarray (n,)
+        The layout's :class:`~certify.robot.TensionModel`.
+    cable_offset : ndarray (n, 6, 2)
+        A_i − B_i, horizontally.
+    layout : ndarray (n,) of int
+        Which of ``corners`` is each design's.
+    corners : tuple of ndarray
+        Each layout's static workspace corners (k, 2).
+    """
+
+    mass: np.ndarray
+    gravity: np.ndarray
+    surface_slope: np.ndarray
+    reaching_rate: np.ndarray
+    force: np.ndarray
+    start: np.ndarray
+    min_tension: np.ndarray
+    max_tension: np.ndarray
+    force_gain: np.ndarray
+    position_gain: np.ndarray
+    offset: np.ndarray
+    depth_offset: np.ndarray
+    scale: np.ndarray
+    cable_offset: np.ndarray
+    layout: np.ndarray
+    corners: tuple[np.ndarray, ...]
+
+    def __len__(self) -> int:
+        return len(self.mass)
+
+    @classmethod
+    def of(cls, problems: Sequence[Problem]) -> Designs:
+        """The arrays of ``problems`` (layouts read once each)."""
+        # the layout, not the mass, fixes the tension model and the workspace
+        layouts: dict[object, int] = {}
+        read: list[tuple[object, np.ndarray, np.ndarray]] = []
+        which = np.zeros(len(problems), dtype=int)
+        for i, p in enumerate(problems):
+            r = p.robot
+            key = (r.base_half_edge, r.platform_half_edge, r.base, r.platform, r.center_of_mass)
+            if key not in layouts:
+                layouts[key] = len(read)
+                read.append((tension_model(r), cable_offsets(r)[:, :2],
+                             static_workspace_corners(p)))
+            which[i] = layouts[key]
+        models = [read[k][0] for k in which]
+        offsets = [read[k][1] for k in which]
+        return cls(
+            mass=np.array([p.robot.mass for p in problems]),
+            gravity=np.array([p.robot.gravity for p in problems]),
+            surface_slope=np.array([p.controller.surface_slope[:3] for p in problems]),
+            reaching_rate=np.array([p.controller.reaching_rate[:3] for p in problems]),
+            force=np.array([p.disturbance.force[:3] for p in problems]),
+            start=np.array([p.motion.start for p in problems], dtype=float).reshape(-1, 3),
+            min_tension=np.array([p.tension_limits.minimum for p in problems]),
+            max_tension=np.array([np.nan if p.tension_limits.maximum is None
+                                  else p.tension_limits.maximum for p in problems]),
+            force_gain=np.array([m.force_gain for m in models]),
+            position_gain=np.array([m.position_gain for m in models]),
+            offset=np.array([m.offset for m in models]),
+            depth_offset=np.array([m.depth_offset for m in models]),
+            scale=np.array([m.scale for m in models]),
+            cable_offset=np.array(offsets),
+            layout=which,
+            corners=tuple(r[2] for r in read),
+        )
+
+    def reach(self, sigma: Orthant) -> np.ndarray:
+        """(n, 2): how far each design's set-points may lie from the start toward σ
+        and stay in its static workspace (:func:`certify.bounds.static_axis_reach`)."""
+        s = np.asarray(sigma, dtype=float)
+        out = np.zeros((len(self), 2))
+        for layout, corner in enumerate(self.corners):
+            mine = self.layout == layout
+            if len(corner) and mine.any():
+                # max_k σ_j (corner_kj − start_j) = max_k σ_j corner_kj − σ_j start_j
+                far = np.max(s * corner, axis=0)
+                out[mine] = np.maximum(far - s * self.start[mine, :2], 0.0)
+        return out
+
+
+#: An affine function of the set-point per design: (row (n, 2), constant (n,)).
+Affine = tuple[np.ndarray, np.ndarray]
+
+
+@dataclass(frozen=True)
+class StackedBounds:
+    """:class:`certify.bounds.QuadrantBounds` of one quadrant for n designs (one phase).
+
+    Attributes
+    ----------
+    intervals : six pairs of (row (n, 2), constant (n,))
+        The box of states: per component of :data:`certify.bounds.STATE`, its
+        lower and upper end, affine in the set-point.
+    M : ndarray (n, V, 6, 2)
+    c : ndarray (n, V, 6)
+        The box's corners: the states lie in conv{M_j p + c_j}.
+    A_extra, b_extra : ndarray (n, 2, 2), (n, 2)
+        The reach rows D_j ≤ D̄_j.
+    position_lo, position_hi : ndarray (n, 3)
+    reach : ndarray (n, 2)
+    """
+
+    quadrant: Orthant
+    intervals: tuple[tuple[Affine, Affine], ...]
+    M: np.ndarray
+    c: np.ndarray
+    A_extra: np.ndarray
+    b_extra: np.ndarray
+    position_lo: np.ndarray
+    position_hi: np.ndarray
+    reach: np.ndarray
+
+
+def paper_bounds(designs: Designs, sigma: Orthant) -> StackedBounds:
+    """The paper's states (Eq. 28) for x-y motion in quadrant σ, every design at once.
+
+    Per axis j with D = σ_j (x_{d,j} − x_{0,j}), f = F_j/m: x between start and
+    set-point, σe ∈ [−λ²D − f, 3f + η]; z held at its start with
+    G ∈ [g − f_z, g + f_z] (:func:`certify.bounds.paper_bounds`).
+    """
+    f = designs.force[:, :2] / designs.mass[:, None]
+    return _box_bounds(designs, sigma, 3 * f + designs.reaching_rate[:, :2], 1.0)
+
+
+def tight_bounds(designs: Designs, sigma: Orthant, weight: float = 1.0) -> StackedBounds:
+    """``tight``'s states under ideal sliding: σe ∈ [−λ²D − f, k], k = f + η, and with
+    ``weight`` θ < 1 the lower end θ(−λ²D − f) + (1 − θ)(−(k + f) − f), the velocity
+    cap's mixture (:func:`certify.bounds.tight_bounds`,
+    :func:`certify.bounds.velocity_capped`)."""
+    f = designs.force[:, :2] / designs.mass[:, None]
+    return _box_bounds(designs, sigma, f + designs.reaching_rate[:, :2], weight)
+
+
+def cap_binds(designs: Designs, sigma: Orthant) -> np.ndarray:
+    """(n,): where the velocity cap can bind, λ²D̄ > k + f on some axis; elsewhere
+    :func:`certify.bounds.velocity_capped` offers nothing different."""
+    f = designs.force[:, :2] / designs.mass[:, None]
+    k = f + designs.reaching_rate[:, :2]
+    return np.any(designs.surface_slope[:, :2] ** 2 * designs.reach(sigma) > k + f, axis=1)
+
+
+def _box_bounds(designs: Designs, sigma: Orthant, upper: np.ndarray,
+                weight: float) -> StackedBounds:
+    """The box of states shared by ``paper`` and ``tight`` under ideal sliding: per
+    moving axis x between start and set-point and σe ∈ [lo, ``upper``] with
+    lo = θ(−λ²D − f) + (1 − θ)(−3f − η), θ = ``weight``; z held."""
+    n = len(designs)
+    s = np.asarray(sigma, dtype=float)
+    x0 = designs.start[:, :2]
+    f = designs.force / designs.mass[:, None]
+    lam2 = designs.surface_slope[:, :2] ** 2
+    capped = -3 * f[:, :2] - designs.reaching_rate[:, :2]      # −(k + f) − f
+    zero_row = np.zeros((n, 2))
+    positions: list[tuple[Affine, Affine]] = []
+    forces: list[tuple[Affine, Affine]] = []
+    for j in range(2):
+        unit = np.zeros((n, 2))
+        unit[:, j] = 1.0
+        at_start = (zero_row, x0[:, j])
+        at_target = (unit, np.zeros(n))
+        positions.append((at_start, at_target) if s[j] > 0 else (at_target, at_start))
+        # σe ≥ −λ²D − f, affine: row −λ²σ e_j, constant λ²σ x_0 − f
+        low = (-(weight * lam2[:, j] * s[j])[:, None] * unit,
+               weight * (lam2[:, j] * s[j] * x0[:, j] - f[:, j]) + (1 - weight) * capped[:, j])
+        high = (zero_row, upper[:, j])
+        if s[j] > 0:
+            forces.append((low, high))
+        else:
+            forces.append(((-high[0], -high[1]), (-low[0], -low[1])))
+    z = (zero_row, designs.start[:, 2])
+    g = designs.gravity
+    G = ((zero_row, g - f[:, 2]), (zero_row, g + f[:, 2]))
+    intervals = [positions[0], positions[1], (z, z), forces[0], forces[1], G]
+    branch = [True, True, False, True, True, bool(np.any(f[:, 2] != 0))]
+    choices = [[lo, hi] if split else [lo] for (lo, hi), split in zip(intervals, branch,
+                                                                       strict=True)]
+    corners = list(itertools.product(*choices))
+    M = np.stack([np.stack([bound[0] for bound in corner], axis=1) for corner in corners],
+                 axis=1)
+    c = np.stack([np.stack([bound[1] for bound in corner], axis=1) for corner in corners],
+                 axis=1)
+    reach = designs.reach(sigma)
+    A_extra = np.broadcast_to(np.diag(s), (n, 2, 2)).copy()
+    b_extra = reach + s * x0
+    far = x0 + s * reach
+    lo = np.column_stack([np.minimum(x0, far), designs.start[:, 2]])
+    hi = np.column_stack([np.maximum(x0, far), designs.start[:, 2]])
+    return StackedBounds(tuple(sigma), tuple(intervals), M, c, A_extra, b_extra, lo, hi, reach)
+
+
+def binding_numerators(designs: Designs, bounds: StackedBounds,
+                       lower: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """N_i, as α · p + β, at the corners of the box of states where it can be
+    smallest (``lower``) or largest: shapes (n, 6, W, 2) and (n, 6, W).
+
+    .. math::  N_i = d\\,(g_{ix} e_x + g_{iy} e_y) + (ν_{ix} x + ν_{iy} y + a_i)\\, G
+
+    is linear in each of e_x, e_y (coefficient d g_ik, d = z_0 + δ > 0 with the
+    depth held) and x, y (coefficient ν_ik G), and each lies between ends that
+    are ordered over the whole quadrant (x between start and set-point; the
+    lower end of σe is at most −f < 0 < the upper end, with D ≥ 0).  So the
+    smallest N_i over the box is at the end the coefficient's sign picks, for e
+    always and for x, y when G keeps one sign; only G's two ends (and x, y's
+    when G changes sign) are branched on.
+    Every other corner's row is implied by one of these over the quadrant, so
+    the rows describe the same set as :func:`certify.conditions.tension_rows`'
+    over all corners, with 2 (or 8) rows per cable instead of 2^5.
+    """
+    x, y, _, e_x, e_y, G = bounds.intervals
+    fg, pg = designs.force_gain, designs.position_gain          # (n, 6, 2)
+    depth = (designs.start[:, 2] + designs.depth_offset)[:, None]
+    sign = 1.0 if lower else -1.0
+
+    def pick(interval: tuple[Affine, Affine], use_high: np.ndarray) -> Affine:
+        (row_lo, c_lo), (row_hi, c_hi) = interval
+        return (np.where(use_high[..., None], row_hi[:, None, :], row_lo[:, None, :]),
+                np.where(use_high, c_hi[:, None], c_lo[:, None]))
+
+    # N falls with e_k where d g_ik < 0: the upper end is then the smaller N
+    carried = [pick(e, sign * depth * fg[:, :, k] < 0) for k, e in enumerate((e_x, e_y))]
+    alpha_e = depth[..., None] * (fg[:, :, 0, None] * carried[0][0]
+                                  + fg[:, :, 1, None] * carried[1][0])
+    beta_e = depth * (fg[:, :, 0] * carried[0][1] + fg[:, :, 1] * carried[1][1])
+    G_ends = (G[0][1], G[1][1])
+    one_sign = bool(np.all(G_ends[0] >= 0) or np.all(G_ends[1] <= 0))
+    alphas, betas = [], []
+    for G_value in G_ends:
+        Gv = G_value[:, None]
+        if one_sign:
+            choices = [[pick(q, sign * Gv * pg[:, :, k] < 0)] for k, q in enumerate((x, y))]
+        else:
+            choices = [[pick(q, np.zeros_like(pg[:, :, k], dtype=bool)),
+                        pick(q, np.ones_like(pg[:, :, k], dtype=bool))] for k, q in
+                       enumerate((x, y))]
+        for px, py in itertools.product(*choices):
+            alphas.append(alpha_e + Gv[..., None] * (pg[:, :, 0, None] * px[0]
+                                                     + pg[:, :, 1, None] * py[0]))
+            betas.append(beta_e + Gv * (pg[:, :, 0] * px[1] + pg[:, :, 1] * py[1]
+                                        + designs.offset))
+    return np.stack(alphas, axis=2), np.stack(betas, axis=2)
+
+
+def length_over_depth(designs: Designs, lo: np.ndarray,
+                      hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Smallest and largest L_i/d over each design's box [lo, hi] (n, 3): (n, 6) each
+    (:func:`certify.conditions.length_over_depth`)."""
+    offsets = designs.cable_offset
+    near = np.clip(offsets, lo[:, None, :2], hi[:, None, :2])
+    h_min = np.linalg.norm(offsets - near, axis=2)
+    corners = np.stack([np.column_stack([x[:, 0], y[:, 1]])
+                        for x in (lo, hi) for y in (lo, hi)], axis=1)
+    h_max = np.max(np.linalg.norm(offsets[:, :, None, :] - corners[:, None], axis=3), axis=2)
+    delta = designs.depth_offset[:, None]
+    with np.errstate(divide="ignore"):
+        low = np.sqrt(1.0 + (h_min / (hi[:, 2:3] + delta)) ** 2)
+        high = np.sqrt(1.0 + (h_max / (lo[:, 2:3] + delta)) ** 2)
+    return low, high
+
+
+@dataclass(frozen=True)
+class StackedRows:
+    """Each design's conditions of one quadrant, unit rows A p ≤ b (the method's rows
+    first, then the tension rows), and whether they could be formed.
+
+    Attributes
+    ----------
+    A, b : ndarray (n, R, 2), (n, R)
+        Rows with vanishing coefficients are zero rows with b = 1.
+    defective : ndarray (n,) of bool
+        A coefficient not finite: not decided here (nothing is certified from it).
+    vacuous : ndarray (n,) of bool
+        A row reads 0 ≤ b < 0: nothing of the quadrant is certified.
+    """
+
+    A: np.ndarray
+    b: np.ndarray
+    defective: np.ndarray
+    vacuous: np.ndarray
+
+
+def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
+    """The rows of :func:`certify.conditions.condition_rows`, every design at once."""
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+        alpha, beta = binding_numerators(designs, bounds)
+        ratio_lo, ratio_hi = length_over_depth(designs, bounds.position_lo, bounds.position_hi)
+        per_newton = (designs.scale / designs.mass)[:, None]
+        tau_lo = per_newton * designs.min_tension[:, None] / ratio_lo
+        n, _, _, d = alpha.shape
+        A_parts = [bounds.A_extra, -alpha.reshape(n, -1, d)]
+        b_parts = [bounds.b_extra, (beta - tau_lo[:, :, None]).reshape(n, -1)]
+        has_max = ~np.isnan(designs.max_tension)
+        if has_max.any():
+            alpha, beta = binding_numerators(designs, bounds, lower=False)
+            tau_hi = per_newton * np.where(has_max, designs.max_tension, np.inf)[:, None] / ratio_hi
+            A_parts.append(np.where(has_max[:, None, None], alpha.reshape(n, -1, d), 0.0))
+            b_parts.append(np.where(has_max[:, None], (tau_hi[:, :, None] - beta).reshape(n, -1),
+                                    1.0))
+        A = np.concatenate(A_parts, axis=1)
+        b = np.concatenate(b_parts, axis=1)
+        finite = np.isfinite(A).all(axis=(1, 2)) & np.isfinite(b).all(axis=1)
+        norms = np.linalg.norm(np.where(np.isfinite(A), A, 0.0), axis=2)
+        finite &= np.isfinite(norms).all(axis=1)
+        size = np.maximum(np.maximum(norms.max(axis=1), np.abs(np.where(np.isfinite(b), b, 0.0))
+                                     .max(axis=1)), 1.0)
+        trivial = norms <= 1e-14 * size[:, None]
+        vacuous = np.any(trivial & (b < 0), axis=1)
+        safe = np.where(trivial, 1.0, norms)
+        A = np.where(trivial[..., None], 0.0, A / safe[..., None])
+        b = np.where(trivial, 1.0, b / safe)
+    return StackedRows(A, b, ~finite, vacuous & finite)

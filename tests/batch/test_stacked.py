@@ -1,0 +1,223 @@
+"""The stacked evaluation of many x-y designs (``certify.batch.fast``) against the
+single-problem path, design by design: the same numbers to 1e-9 and the same
+statuses, over random designs, layouts, tension limits and disturbances that
+change the sign of G; the pieces it clips contain only certified set-points;
+borderline designs are left to the single-problem path; and the validation
+shortcut of ``certify.overrides`` says exactly what the file reader says."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from factories import shipped
+
+from certify.batch import METRICS, evaluate
+from certify.batch.fast import STACKED_METRICS, box_of, evaluate_stacked, stackable
+from certify.batch.polygons import clip
+from certify.batch.stacked import Designs, condition_rows, paper_bounds
+from certify.bounds import QUADRANTS
+from certify.errors import ProblemError
+from certify.overrides import problem_document, set_field, with_overrides
+from certify.problem import load_problem, problem_from_dict
+from certify.workspace import certified_set
+
+CHEAP = sorted(STACKED_METRICS)
+F3 = load_problem(shipped("acc2004-table1-xy-F3"))
+
+
+def single_path(problem, metrics):
+    """The oracle: each metric from the design's own certified set."""
+    region = certified_set(problem)
+    return {m: METRICS[m](region) for m in metrics}
+
+
+def assert_rows_equal_single_path(base, overrides, method="paper", least_decided=0.9):
+    df = evaluate(base, overrides, CHEAP, method=method)
+    n = len(df)
+    designs = [with_overrides(base, {p: v[i] for p, v in overrides.items()})
+               .with_method(method) for i in range(n)]
+    assert stackable(designs, None)
+    decided = evaluate_stacked(designs, CHEAP).decided
+    assert decided.mean() >= least_decided, "the stacked path was not used"
+    for i, design in enumerate(designs):
+        expected = single_path(design, CHEAP)
+        for m in CHEAP:
+            got, want = df.loc[i, m], expected[m]
+            assert df.loc[i, f"{m}_status"] == want.status, (i, m)
+            if want.value is None:
+                assert pd.isna(got), (i, m)
+            elif isinstance(want.value, bool):
+                assert bool(got) == want.value, (i, m)
+            else:
+                assert float(got) == pytest.approx(want.value, rel=1e-9, abs=1e-12), (i, m)
+    return decided
+
+
+def uniform(rng, lo, hi, n):
+    return list(rng.uniform(lo, hi, n))
+
+
+@pytest.mark.parametrize("method", ["paper", "tight"])
+def test_random_table1_designs_equal_the_single_problem_path(method):
+    rng = np.random.default_rng(7)
+    n = 120
+    assert_rows_equal_single_path(F3, {
+        "controller.eta": uniform(rng, 0.02, 0.6, n), "robot.mass": uniform(rng, 6.0, 20.0, n),
+        "disturbance.force[0]": uniform(rng, 0.0, 8.0, n),
+        "disturbance.force[1]": uniform(rng, 0.0, 8.0, n),
+        "controller.lambda": uniform(rng, 0.05, 0.3, n)}, method=method)
+
+
+def test_tight_keeps_the_velocity_capped_piece_where_it_certifies_more():
+    # a steep surface (λ²D̄ > k + f): the cap binds, and some quadrant's piece is an
+    # alternative's; the rows still equal the single path
+    rng = np.random.default_rng(19)
+    n = 40
+    decided = assert_rows_equal_single_path(F3, {
+        "controller.lambda": uniform(rng, 2.0, 6.0, n),
+        "controller.eta": uniform(rng, 0.05, 0.5, n)}, method="tight", least_decided=0.8)
+    designs = [with_overrides(F3, {"controller.lambda": 4.0}).with_method("tight")]
+    region = certified_set(designs[0])
+    own = [region.make_piece(q, region.bounds_by(region.method.bound, q)).area
+           for q in QUADRANTS]
+    assert sum(own) < region.area, "no alternative was kept: the test exercises nothing"
+    assert decided.any()
+
+
+@pytest.mark.parametrize("stem", ["illustrative-rectangular-frame-xy-F3",
+                                  "illustrative-robocrane-3-3-xy-F3", "acc2004-table1-xy-F0"])
+def test_other_layouts_equal_the_single_problem_path(stem):
+    base = load_problem(shipped(stem))
+    rng = np.random.default_rng(3)
+    n = 40
+    eta = base.controller.reaching_rate[0]
+    assert_rows_equal_single_path(base, {
+        "controller.eta": uniform(rng, 0.3 * eta, 3 * eta, n),
+        "disturbance.force[1]": uniform(rng, 0.0, 5.0, n)}, least_decided=0.8)
+
+
+def test_a_vertical_disturbance_beyond_the_weight_changes_the_sign_of_g():
+    # f_z > g m: G = g − e_z takes both signs, so every corner of x and y is a candidate
+    rng = np.random.default_rng(5)
+    n = 30
+    mass = uniform(rng, 8.0, 12.0, n)
+    force_z = [m * 9.81 * s for m, s in zip(mass, rng.uniform(0.2, 1.6, n), strict=True)]
+    assert_rows_equal_single_path(F3, {"robot.mass": mass, "disturbance.force[2]": force_z},
+                                  least_decided=0.5)
+
+
+def test_tension_limits_equal_the_single_problem_path():
+    rng = np.random.default_rng(11)
+    n = 40
+    assert_rows_equal_single_path(F3, {
+        "certify.min_tension": uniform(rng, 0.0, 20.0, n),
+        "certify.max_tension": uniform(rng, 60.0, 200.0, n),
+        "controller.eta": uniform(rng, 0.05, 0.3, n)}, least_decided=0.8)
+
+
+def test_a_start_off_the_centre_equals_the_single_problem_path():
+    rng = np.random.default_rng(13)
+    n = 30
+    starts = [[0.08, -0.05, 1.0]] * n
+    assert_rows_equal_single_path(F3, {"motion.start": starts,
+                                       "controller.eta": uniform(rng, 0.05, 0.4, n)},
+                                  least_decided=0.8)
+
+
+def test_empty_designs_have_no_numbers():
+    df = evaluate(F3, {"disturbance.force[0]": [200.0, 300.0, 1.0]}, CHEAP)
+    assert list(df["area_status"]) == ["empty", "empty", "certified"]
+    assert df["chebyshev_radius"].isna().tolist() == [True, True, False]
+    assert df.loc[0, "area"] == 0.0
+
+
+def test_every_piece_holds_only_certified_set_points():
+    # vertices pulled 1e-7 m toward the piece's centroid are certified by the single
+    # path; pushed 1e-6 m outward, beyond an edge, they are not
+    rng = np.random.default_rng(17)
+    n = 25
+    designs = [with_overrides(F3, {"controller.eta": e, "disturbance.force[0]": f})
+               for e, f in zip(rng.uniform(0.05, 0.5, n), rng.uniform(0.5, 6.0, n), strict=True)]
+    stacked = Designs.of(designs)
+    for sigma in QUADRANTS:
+        bounds = paper_bounds(stacked, sigma)
+        rows = condition_rows(stacked, bounds)
+        piece = clip(box_of(stacked, bounds), rows.A[:, 2:], rows.b[:, 2:])
+        for i, design in enumerate(designs):
+            k = piece.count[i]
+            if k < 3:
+                continue
+            region = certified_set(design)
+            V = piece.vertices[i, :k]
+            centre = V.mean(axis=0)
+            inward = V + 1e-7 * (centre - V) / np.linalg.norm(centre - V, axis=1)[:, None]
+            assert region.contains_points(inward).all()
+            midpoints = 0.5 * (V + np.roll(V, -1, axis=0))
+            outward = midpoints + 1e-6 * piece.normal[i, :k]
+            on_axis = np.any(np.isclose(outward, region.start, atol=1e-5), axis=1)
+            assert not region.contains_points(outward[~on_axis]).any()
+
+
+def test_a_verdict_at_its_threshold_is_left_to_the_single_problem_path():
+    base = with_overrides(F3, {"controller.eta": 0.2})
+    value = single_path(base, ["min_tension"])["min_tension"].value
+    assert value > 0
+    # the tension floor exactly at the design's certified minimum tension
+    at_floor = with_overrides(base, {"certify.min_tension": value})
+    other = with_overrides(base, {"certify.min_tension": 0.0})
+    answer = evaluate_stacked([at_floor, other], CHEAP)
+    assert list(answer.decided) == [False, True]
+    df = evaluate(base, {"certify.min_tension": [value, 0.0]}, CHEAP)
+    assert df.loc[0, "min_tension_status"] == single_path(at_floor, ["min_tension"])[
+        "min_tension"].status
+
+
+def test_only_paper_and_tight_x_y_ideal_designs_are_stacked():
+    assert stackable([F3, F3], None)
+    assert stackable([F3, F3], "tight")
+    assert not stackable([F3, F3], "phase")
+    assert not stackable([F3, F3.with_method("tight")], None)
+    assert not stackable([F3, F3.with_method("phase")], None)
+    assert not stackable([F3, load_problem(shipped("acc2004-table1-x-F3"))], None)
+    assert not stackable([], None)
+
+
+def _reader(problem, values, where):
+    doc = copy.deepcopy(problem_document(problem))
+    for path, value in values.items():
+        set_field(doc, path, value.tolist() if hasattr(value, "tolist") else value)
+    return problem_from_dict(doc, where, problem.sha256)
+
+
+VALUES = [1.0, 2, 0.0, -1.0, math.nan, math.inf, -math.inf, 1e300, 5e-324, 1e-3, 1e6, 1e7,
+          1e7 + 1, True, "x", np.float64(3.5), np.int64(4), 1e-4, 1e4, 1e-6, [1.0, 2.0]]
+PATHS = ["robot.mass", "controller.eta", "controller.lambda", "controller.eta[2]",
+         "controller.lambda[5]", "disturbance.force[0]", "disturbance.force[2]",
+         "disturbance.force[3]", "controller.eta[6]", "robot.gravity", "certify.min_tension"]
+
+
+@pytest.mark.parametrize("path", PATHS)
+def test_the_validation_shortcut_says_what_the_reader_says(path):
+    for value in VALUES:
+        try:
+            quick, quick_error = with_overrides(F3, {path: value}, where="W"), None
+        except ProblemError as exc:
+            quick, quick_error = None, str(exc)
+        try:
+            read, read_error = _reader(F3, {path: value}, "W"), None
+        except ProblemError as exc:
+            read, read_error = None, str(exc)
+        assert quick_error == read_error, (path, value)
+        assert quick == read, (path, value)
+
+
+def test_overriding_a_design_leaves_the_base_document_as_it_was():
+    document = problem_document(F3)
+    before = copy.deepcopy(document)
+    with_overrides(F3, {"motion.start": [0.1, 0.0, 1.0], "certify.max_tension": 90.0},
+                   document=document)
+    assert document == before
