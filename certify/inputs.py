@@ -13,6 +13,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from certify.errors import ProblemError
 
 
@@ -99,6 +101,22 @@ def number(where: str, field: str, value: Any, *, positive: bool = False,
     if nonnegative and not x >= 0:
         raise fail(where, field, ">= 0", value)
     return x
+
+
+def numbers_accepted(field: str, values: np.ndarray, *, positive: bool = False,
+                     nonnegative: bool = False) -> np.ndarray:
+    """Which of many real ``values`` (a float array) :func:`number` accepts for
+    ``field``, all at once; the refused ones get their message from :func:`number`."""
+    x = np.asarray(values, dtype=float)
+    ok = np.isfinite(x)
+    span = supported_range(field)
+    if span is not None:
+        ok &= (x >= span[0]) & (x <= span[1])
+    if positive:
+        ok &= x > 0
+    if nonnegative:
+        ok &= x >= 0
+    return ok
 
 
 def vector(where: str, field: str, value: Any, length: int, *, positive: bool = False,

@@ -9,14 +9,16 @@ it is in and what was expected, and nothing else about the problem changes.
 
 from __future__ import annotations
 
+import copy
 import math
 import re
-from collections.abc import Mapping
-from dataclasses import replace
+from collections.abc import Mapping, Sequence
 from typing import Any
 
+import numpy as np
+
 from certify.errors import ProblemError
-from certify.inputs import number, scalar_or_vector
+from certify.inputs import number, numbers_accepted, scalar_or_vector
 from certify.problem import Problem, problem_from_dict, shallowest_depth
 
 
@@ -73,7 +75,7 @@ def set_field(document: dict[str, Any], path: str, value: Any) -> None:
     A path ending in ``[i]`` ("disturbance.force[0]", "controller.eta[2]") sets
     component i of a vector field, the others kept (a gain given once for every
     axis is first written out per axis)."""
-    field, index = _component(path)
+    field, index = component(path)
     keys = field.split(".")
     if not field or any(not k for k in keys):
         raise ProblemError(f"override {path!r}: expected a dotted field path such as "
@@ -105,7 +107,7 @@ _PER_AXIS = {"controller.lambda": 6, "controller.eta": 6}
 _COMPONENT = re.compile(r"^(?P<field>.*)\[(?P<index>\d+)\]$")
 
 
-def _component(path: str) -> tuple[str, int | None]:
+def component(path: str) -> tuple[str, int | None]:
     """("disturbance.force", 0) for "disturbance.force[0]"; (path, None) for a whole field."""
     match = _COMPONENT.match(path)
     if match is None:
@@ -128,7 +130,7 @@ def _own_tables(document: dict[str, Any], path: str) -> None:
     never writes to a document and :func:`set_field` replaces lists whole, so the
     rest is shared: a design costs a few dict copies, not a deep copy."""
     table = document
-    for key in _component(path)[0].split(".")[:-1]:
+    for key in component(path)[0].split(".")[:-1]:
         inner = table.get(key)
         if not isinstance(inner, dict):
             return
@@ -182,7 +184,7 @@ def _replaced(problem: Problem, values: Mapping[str, Any], where: str) -> Proble
     parts = {"robot": problem.robot, "controller": problem.controller,
              "disturbance": problem.disturbance}
     for path, raw in values.items():
-        field, index = _component(path)
+        field, index = component(path)
         spec = _SELF_CONTAINED.get(field)
         value = _plain(raw)
         if spec is None or isinstance(value, list | dict):
@@ -200,5 +202,50 @@ def _replaced(problem: Problem, values: Mapping[str, Any], where: str) -> Proble
             current[index] = number(where, f"{field}[{index}]", value, positive=positive,
                                     nonnegative=nonnegative)
             new = tuple(current)
-        parts[owner] = replace(parts[owner], **{attribute: new})
-    return replace(problem, path=where, **parts)  # type: ignore[arg-type]
+        parts[owner] = _with(parts[owner], **{attribute: new})
+    return _with(problem, path=where, **parts)
+
+
+def _with(value: Any, **changes: Any) -> Any:
+    """A frozen dataclass with ``changes``: :func:`dataclasses.replace` without its
+    ``__init__`` (the fields changed here are checked already and enter no
+    ``__post_init__``), which a sweep's tens of thousands of designs notice."""
+    out = copy.copy(value)
+    for name, item in changes.items():
+        object.__setattr__(out, name, item)
+    return out
+
+
+def checked_columns(overrides: Mapping[str, Sequence[Any]],
+                    ) -> tuple[dict[str, np.ndarray], np.ndarray] | None:
+    """The overrides as float columns, and which designs the reader accepts, when every
+    path is a self-contained field (:data:`_SELF_CONTAINED`) given one plain number
+    per design: each value is checked as :func:`with_overrides` checks it, every
+    design at once.  None otherwise (vectors, booleans, other fields: the designs
+    are then read one by one).  A refused design's message is
+    :func:`with_overrides`'s for it."""
+    columns: dict[str, np.ndarray] = {}
+    accepted: np.ndarray | None = None
+    for path, values in overrides.items():
+        field, index = component(path)
+        spec = _SELF_CONTAINED.get(field)
+        if spec is None:
+            return None
+        _, _, positive, nonnegative, length = spec
+        if (index is None and length is not None and field not in _PER_AXIS) or (
+                index is not None and (length is None or index >= length)):
+            return None
+        array = np.asarray(values)
+        # a list mixing booleans and numbers converts to numbers: the reader refuses them
+        if array.ndim != 1 or array.dtype.kind not in "iuf" or (
+                not isinstance(values, np.ndarray)
+                and any(isinstance(v, bool | np.bool_) for v in values)):
+            return None
+        x = array.astype(float)
+        name = field if index is None else f"{field}[{index}]"
+        ok = numbers_accepted(name, x, positive=positive, nonnegative=nonnegative)
+        columns[path] = x
+        accepted = ok if accepted is None else accepted & ok
+    if accepted is None:
+        return None
+    return columns, accepted

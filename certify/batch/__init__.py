@@ -25,9 +25,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from certify.batch.fast import STACKED_METRICS, evaluate_stacked, stackable
+from certify.batch.fast import STACKED_METRICS, evaluate_designs, evaluate_stacked, stackable
+from certify.batch.stacked import Designs
 from certify.errors import NumericalError, ProblemError
-from certify.overrides import problem_document, with_overrides
+from certify.overrides import checked_columns, problem_document, with_overrides
 from certify.problem import Problem
 from certify.vocabulary import METHODS, Status
 
@@ -172,6 +173,20 @@ def design_problems(problem: Problem, overrides: Mapping[str, Sequence[Any]],
         When the sequences differ in length, or (``refused="raise"``) a design's
         value is refused (the message names the design's index and the field).
     """
+    count = design_count(overrides)
+    document = problem_document(problem)
+    return [design(problem, overrides, i, refused, first_design, document)
+            for i in range(count)]
+
+
+def design_count(overrides: Mapping[str, Sequence[Any]]) -> int:
+    """How many designs ``overrides`` gives (1 when empty).
+
+    Raises
+    ------
+    ProblemError
+        A value that is not a sequence, or sequences of different lengths.
+    """
     for path, values in overrides.items():
         if isinstance(values, str | bytes) or not hasattr(values, "__len__"):
             raise ProblemError(f"overrides: {path}: expected a sequence with one value per "
@@ -180,19 +195,22 @@ def design_problems(problem: Problem, overrides: Mapping[str, Sequence[Any]],
     if len(set(lengths.values())) > 1:
         shown = ", ".join(f"{p}: {n}" for p, n in lengths.items())
         raise ProblemError(f"overrides: every field needs one value per design, got {shown}")
-    count = next(iter(lengths.values()), 1)
-    document = problem_document(problem)
-    designs: list[Problem | ProblemError] = []
-    for i in range(count):
-        try:
-            designs.append(with_overrides(problem, {p: v[i] for p, v in overrides.items()},
-                                          where=f"{problem.path} (design {first_design + i})",
-                                          document=document))
-        except ProblemError as exc:
-            if refused != "row":
-                raise
-            designs.append(exc)
-    return designs
+    return next(iter(lengths.values()), 1)
+
+
+def design(problem: Problem, overrides: Mapping[str, Sequence[Any]], i: int,
+           refused: str = "raise", first_design: int = 0,
+           document: dict[str, Any] | None = None) -> Problem | ProblemError:
+    """Design ``i``: ``problem`` with row i of ``overrides``, validated (with
+    ``refused="row"``, the refusal instead of raising it)."""
+    try:
+        return with_overrides(problem, {p: v[i] for p, v in overrides.items()},
+                              where=f"{problem.path} (design {first_design + i})",
+                              document=document)
+    except ProblemError as exc:
+        if refused != "row":
+            raise
+        return exc
 
 
 def _stacked_values(designs: Sequence[Problem | ProblemError], metrics: Sequence[str],
@@ -220,6 +238,34 @@ def _stacked_values(designs: Sequence[Problem | ProblemError], metrics: Sequence
             if answer.decided[k]:
                 known[i] = {m: Value(answer.values[m][k], answer.statuses[m][k]) for m in wanted}
     return known
+
+
+def _column_values(problem: Problem, overrides: Mapping[str, Sequence[Any]],
+                   metrics: Sequence[str], method: str | None, refused: str,
+                   first_design: int) -> dict[int, dict[str, Value]] | None:
+    """The stacked metrics of designs varying only self-contained fields given as plain
+    numbers, validated column by column (:func:`certify.overrides.checked_columns`) and
+    evaluated as arrays without a problem object each; None when the designs must be
+    read one by one.  Designs the reader refuses are absent (they are read one by
+    one, and with ``refused="raise"`` the first of them raises here)."""
+    wanted = [m for m in metrics if m in STACKED_METRICS]
+    if not wanted or len(wanted) < len(metrics) or not stackable([problem], method):
+        return None
+    checked = checked_columns(overrides)
+    if checked is None:
+        return None
+    values, accepted = checked
+    if refused != "row" and not accepted.all():
+        design(problem, overrides, int(np.flatnonzero(~accepted)[0]), refused, first_design)
+    members = np.flatnonzero(accepted)
+    if len(members) < STACK_FROM:
+        return None
+    arrays = Designs.of([problem]).with_columns({p: v[members] for p, v in values.items()})
+    with np.errstate(all="ignore"):
+        answer = evaluate_designs(arrays, problem.requirements.region,
+                                  method if method is not None else str(problem.method), wanted)
+    return {int(i): {m: Value(answer.values[m][k], answer.statuses[m][k]) for m in wanted}
+            for k, i in enumerate(members) if answer.decided[k]}
 
 
 #: Fewer designs than this are evaluated one by one (the stacked arrays cost more to set
@@ -280,22 +326,37 @@ def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
         raise ProblemError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
     if refused not in ("raise", "row"):
         raise ProblemError(f"refused: expected 'raise' or 'row', got {refused!r}")
-    designs = design_problems(problem, overrides, refused, first_design)
+    count = design_count(overrides)
+    by_columns = _column_values(problem, overrides, metrics, method, refused, first_design)
+    designs: list[Problem | ProblemError | None]
+    if by_columns is None:
+        designs = list(design_problems(problem, overrides, refused, first_design))
+        known = _stacked_values(designs, metrics, method)  # type: ignore[arg-type]
+    else:
+        designs, known = [None] * count, by_columns
     columns: dict[str, list[Any]] = {path: list(values) for path, values in overrides.items()}
-    known = _stacked_values(designs, metrics, method)
     results: dict[str, list[Value]] = {m: [] for m in metrics}
     reasons: list[str] = []
-    for i, design in enumerate(designs):
+    document = problem_document(problem) if by_columns is not None else None
+    for i in range(count):
         ready = known.get(i, {})
-        if not isinstance(design, ProblemError) and len(ready) < len(metrics):
+        if len(ready) == len(metrics):
+            reasons.append("")
+            for m in metrics:
+                results[m].append(ready[m])
+            continue
+        this = designs[i]
+        if this is None:
+            this = design(problem, overrides, i, refused, first_design, document)
+        if not isinstance(this, ProblemError):
             try:
-                region = certified_set(design, method)
+                region = certified_set(this, method)
             except ProblemError as exc:     # a method that cannot bound this design
                 if refused != "row":
                     raise
-                design = exc
-        if isinstance(design, ProblemError):
-            reasons.append(str(design))
+                this = exc
+        if isinstance(this, ProblemError):
+            reasons.append(str(this))
             for m in metrics:
                 results[m].append(Value(None, REFUSED))
             continue
@@ -316,5 +377,5 @@ def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
         columns[f"{m}_status"] = [r.status for r in results[m]]
     if refused == "row":
         columns["reason"] = reasons
-    return pd.DataFrame(columns, index=pd.RangeIndex(first_design, first_design + len(designs),
+    return pd.DataFrame(columns, index=pd.RangeIndex(first_design, first_design + count,
                                                       name="design"))

@@ -36,6 +36,7 @@ from certify.bounds import CAP_WEIGHTS, QUADRANTS, Orthant
 from certify.problem import Problem
 from certify.sets.planar import CONVEXITY_TOL
 from certify.sets.split import split_by_orthant
+from certify.shapes import TaskRegion
 from certify.vocabulary import MethodName, MotionKind, Status, SwitchingKind
 
 #: The metrics computed here.
@@ -119,26 +120,19 @@ def method_piece(designs: Designs, sigma: Orthant, method: str) -> StackedPiece:
 
 
 def _either(mask: np.ndarray, a: Any, b: Any) -> Any:
-    """The dataclass whose arrays are ``a``'s where ``mask`` holds, ``b``'s elsewhere
-    (along the leading design axis; padded polygons widened to one width)."""
-    out = {}
-    for item in fields(a):
-        x, y = getattr(a, item.name), getattr(b, item.name)
-        if is_dataclass(x):
-            out[item.name] = _either(mask, x, y)
-        elif isinstance(x, np.ndarray) and x.ndim and x.shape[0] == len(mask):
-            if x.shape != y.shape:
-                width = max(x.shape[1], y.shape[1])
-                x, y = _widened(x, width), _widened(y, width)
-            out[item.name] = np.where(mask.reshape(-1, *([1] * (x.ndim - 1))), x, y)
-        elif isinstance(x, tuple) and item.name == "intervals":
-            out[item.name] = tuple(
-                tuple((np.where(mask[:, None], lx[0], ly[0]), np.where(mask, lx[1], ly[1]))
-                      for lx, ly in zip(ix, iy, strict=True))
-                for ix, iy in zip(x, y, strict=True))
-        else:
-            out[item.name] = x
-    return type(a)(**out)
+    """``a``'s arrays where ``mask`` holds, ``b``'s elsewhere, along the leading design
+    axis, through dataclasses and tuples (padded polygons widened to one width)."""
+    if is_dataclass(a):
+        return type(a)(**{item.name: _either(mask, getattr(a, item.name), getattr(b, item.name))
+                          for item in fields(a)})
+    if isinstance(a, tuple):
+        return tuple(_either(mask, x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, np.ndarray) and a.ndim and a.shape[0] == len(mask):
+        if a.shape != b.shape:
+            width = max(a.shape[1], b.shape[1])
+            a, b = _widened(a, width), _widened(b, width)
+        return np.where(mask.reshape(-1, *([1] * (a.ndim - 1))), a, b)
+    return a
 
 
 def _widened(a: np.ndarray, width: int) -> np.ndarray:
@@ -152,8 +146,14 @@ def evaluate_stacked(problems: Sequence[Problem], metrics: Sequence[str],
                      method: str | None = None) -> StackedValues:
     """``metrics`` (of :data:`STACKED_METRICS`) for designs :func:`stackable` together,
     by ``method`` (default: the designs' own)."""
-    designs = Designs.of(problems)
-    method = method if method is not None else str(problems[0].method)
+    return evaluate_designs(Designs.of(problems), problems[0].requirements.region,
+                            method if method is not None else str(problems[0].method), metrics)
+
+
+def evaluate_designs(designs: Designs, task: TaskRegion | None, method: str,
+                     metrics: Sequence[str]) -> StackedValues:
+    """``metrics`` of designs given as arrays, which share a start and the task region
+    ``task``, by ``method`` (one of :data:`STACKED_METHODS`)."""
     n = len(designs)
     decided = np.ones(n, dtype=bool)
     pieces: list[PolygonStack] = []
@@ -184,7 +184,6 @@ def evaluate_stacked(problems: Sequence[Problem], metrics: Sequence[str],
         values["chebyshev_radius"] = [None if e else float(r) for r, e in zip(radius, empty,
                                                                              strict=True)]
         statuses["chebyshev_radius"] = set_status
-    task = problems[0].requirements.region
     if task is not None and ({"certified", "min_tension"} & set(metrics)):
         parts = split_by_orthant(task, designs.start[0, :2])
         if not parts:
@@ -203,7 +202,8 @@ def evaluate_stacked(problems: Sequence[Problem], metrics: Sequence[str],
             values["certified"] = [bool(x) for x in ok]
             statuses["certified"] = [certified if x else Status.NOT_CERTIFIED.value for x in ok]
         if "min_tension" in metrics:
-            value, status, close = _margin(designs, [(bounds_of[index[q]], v) for q, v in parts])
+            value, status, close = _margin(designs, [(bounds_of[index[q]], conditions[index[q]],
+                                                      v) for q, v in parts])
             decided &= ~close
             values["min_tension"] = value
             statuses["min_tension"] = status
@@ -235,15 +235,34 @@ def _chebyshev(pieces: list[PolygonStack], nonempty: np.ndarray,
     threshold = CONVEXITY_TOL * np.maximum(hull_area, 1e-300)
     convex = defect <= threshold
     clear = np.abs(defect - threshold) > MARGIN * np.maximum(hull_area, 1e-300)
-    r_hull, exact_hull = chebyshev_radius(hull)
-    radius = np.where(convex, r_hull, -np.inf)
-    exact = clear & np.where(convex, exact_hull, True)
+    radius = np.full(len(total), -np.inf)
+    exact = clear.copy()
+    # each disc only where it is the answer: the hull's for a convex union, else the pieces'
+    hull_designs = np.flatnonzero(convex)
+    r, ok = chebyshev_radius(_subset(hull, hull_designs))
+    radius[hull_designs] = r
+    exact[hull_designs] &= ok
     for j, piece in enumerate(pieces):
-        r, ok = chebyshev_radius(piece)
-        use = ~convex & nonempty[:, j]
-        radius = np.where(use, np.fmax(radius, np.where(ok, r, -np.inf)), radius)
-        exact &= ~use | ok
+        rows = np.flatnonzero(~convex & nonempty[:, j])
+        r, ok = chebyshev_radius(_subset(piece, rows))
+        radius[rows] = np.fmax(radius[rows], np.where(ok, r, -np.inf))
+        exact[rows] &= ok
     return radius, exact & (radius >= 0)
+
+
+def _subset(polygons: PolygonStack, rows: np.ndarray) -> PolygonStack:
+    """The polygons of the designs ``rows``, padded to their own widest."""
+    count = polygons.count[rows]
+    width = int(count.max(initial=0))
+    return PolygonStack(polygons.vertices[rows, :width], count, polygons.normal[rows, :width],
+                        polygons.offset[rows, :width], polygons.borderline[rows])
+
+
+def _at(numerators: tuple[np.ndarray, np.ndarray], vertices: np.ndarray) -> np.ndarray:
+    """α · p + β (n, 6, W) at each of the set-points ``vertices`` (T, 2): (n, 6, W, T)."""
+    alpha, beta = numerators
+    return alpha[..., 0, None] * vertices[:, 0] + alpha[..., 1, None] * vertices[:, 1] + beta[
+        ..., None]
 
 
 def _margin(designs: Designs, parts: list) -> tuple[list[float | None], list[str], np.ndarray]:
@@ -255,19 +274,23 @@ def _margin(designs: Designs, parts: list) -> tuple[list[float | None], list[str
     upper = np.full((n, 6), -np.inf)
     leaves = np.zeros(n, dtype=bool)
     per_newton = (designs.mass / designs.scale)[:, None]
-    for bounds, vertices in parts:
-        leaves |= np.any(np.einsum("td,nrd->ntr", vertices, bounds.A_extra)
+    for bounds, rows, vertices in parts:
+        vx, vy = vertices[:, 0], vertices[:, 1]
+        leaves |= np.any(bounds.A_extra[:, None, :, 0] * vx[None, :, None]
+                         + bounds.A_extra[:, None, :, 1] * vy[None, :, None]
                          > bounds.b_extra[:, None, :], axis=(1, 2))
-        states = (np.einsum("nvkd,td->ntvk", bounds.M, vertices)
-                  + bounds.c[:, None]).reshape(n, -1, 6)
-        depth = states[..., 2] + designs.depth_offset[:, None]
-        carried = np.einsum("nsk,nik->nsi", states[..., 3:5], designs.force_gain)
-        lever = (np.einsum("nsk,nik->nsi", states[..., 0:2], designs.position_gain)
-                 + designs.offset[:, None, :])
-        N = depth[..., None] * carried + lever * states[..., 5:6]
-        n_min, n_max = N.min(axis=1), N.max(axis=1)
-        ratio_lo, ratio_hi = length_over_depth(designs, states[..., :3].min(axis=1),
-                                               states[..., :3].max(axis=1))
+        # N_i's extremes over the box of states at each task vertex: at the corners
+        # that bind (binding_numerators), the same as over every corner
+        n_min = _at(rows.smallest, vertices).min(axis=(2, 3))
+        # the largest tension matters only where a maximum is set
+        n_max = (np.full_like(n_min, -np.inf) if rows.largest is None
+                 else _at(rows.largest, vertices).max(axis=(2, 3)))
+        # the box of the positions visited: the position intervals' ends at the vertices
+        ends = [[row[:, None, 0] * vx + row[:, None, 1] * vy + const[:, None]
+                 for row, const in interval] for interval in bounds.intervals[:3]]
+        ratio_lo, ratio_hi = length_over_depth(
+            designs, np.stack([np.minimum(*e).min(axis=1) for e in ends], axis=1),
+            np.stack([np.maximum(*e).max(axis=1) for e in ends], axis=1))
         low = np.where(n_min >= 0, ratio_lo, ratio_hi) * n_min
         high = np.where(n_max >= 0, ratio_hi, ratio_lo) * n_max
         lower = np.minimum(lower, per_newton * low)

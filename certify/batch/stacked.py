@@ -11,13 +11,14 @@ single-problem path, term for term; the tests compare the two.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, fields
 
 import numpy as np
 
 from certify.bounds import Orthant
 from certify.bounds.core import static_workspace_corners
+from certify.overrides import component
 from certify.problem import Problem
 from certify.robot import cable_offsets, tension_model
 
@@ -103,6 +104,30 @@ class Designs:
             corners=tuple(r[2] for r in read),
         )
 
+    def with_columns(self, columns: Mapping[str, np.ndarray]) -> Designs:
+        """This one design, once per row of ``columns``, with the self-contained fields
+        they name set (``robot.mass``; ``controller.lambda``, ``controller.eta``,
+        for every axis or one; ``disturbance.force[i]``), checked already
+        (:func:`certify.overrides.checked_columns`)."""
+        n = len(next(iter(columns.values())))
+        out = {item.name: getattr(self, item.name) for item in fields(self)}
+        for name, value in out.items():
+            if isinstance(value, np.ndarray) and name != "layout":
+                out[name] = np.repeat(value[:1], n, axis=0)
+        out["layout"] = np.zeros(n, dtype=int)
+        attribute = {"robot.mass": "mass", "controller.lambda": "surface_slope",
+                     "controller.eta": "reaching_rate", "disturbance.force": "force"}
+        for path, values in columns.items():
+            field, index = component(path)
+            target = out[attribute[field]]
+            if target.ndim == 1:
+                target[:] = values
+            elif index is None:
+                target[:] = values[:, None]
+            elif index < target.shape[1]:      # rotational gains enter nothing here
+                target[:, index] = values
+        return Designs(**out)
+
     def reach(self, sigma: Orthant) -> np.ndarray:
         """(n, 2): how far each design's set-points may lie from the start toward σ
         and stay in its static workspace (:func:`certify.bounds.static_axis_reach`)."""
@@ -129,10 +154,8 @@ class StackedBounds:
     ----------
     intervals : six pairs of (row (n, 2), constant (n,))
         The box of states: per component of :data:`certify.bounds.STATE`, its
-        lower and upper end, affine in the set-point.
-    M : ndarray (n, V, 6, 2)
-    c : ndarray (n, V, 6)
-        The box's corners: the states lie in conv{M_j p + c_j}.
+        lower and upper end, affine in the set-point (the states lie in the box's
+        corners' hull, as a :class:`certify.bounds.Phase` says by listing them).
     A_extra, b_extra : ndarray (n, 2, 2), (n, 2)
         The reach rows D_j ≤ D̄_j.
     position_lo, position_hi : ndarray (n, 3)
@@ -141,8 +164,6 @@ class StackedBounds:
 
     quadrant: Orthant
     intervals: tuple[tuple[Affine, Affine], ...]
-    M: np.ndarray
-    c: np.ndarray
     A_extra: np.ndarray
     b_extra: np.ndarray
     position_lo: np.ndarray
@@ -210,21 +231,13 @@ def _box_bounds(designs: Designs, sigma: Orthant, upper: np.ndarray,
     g = designs.gravity
     G = ((zero_row, g - f[:, 2]), (zero_row, g + f[:, 2]))
     intervals = [positions[0], positions[1], (z, z), forces[0], forces[1], G]
-    branch = [True, True, False, True, True, bool(np.any(f[:, 2] != 0))]
-    choices = [[lo, hi] if split else [lo] for (lo, hi), split in zip(intervals, branch,
-                                                                       strict=True)]
-    corners = list(itertools.product(*choices))
-    M = np.stack([np.stack([bound[0] for bound in corner], axis=1) for corner in corners],
-                 axis=1)
-    c = np.stack([np.stack([bound[1] for bound in corner], axis=1) for corner in corners],
-                 axis=1)
     reach = designs.reach(sigma)
     A_extra = np.broadcast_to(np.diag(s), (n, 2, 2)).copy()
     b_extra = reach + s * x0
     far = x0 + s * reach
     lo = np.column_stack([np.minimum(x0, far), designs.start[:, 2]])
     hi = np.column_stack([np.maximum(x0, far), designs.start[:, 2]])
-    return StackedBounds(tuple(sigma), tuple(intervals), M, c, A_extra, b_extra, lo, hi, reach)
+    return StackedBounds(tuple(sigma), tuple(intervals), A_extra, b_extra, lo, hi, reach)
 
 
 def binding_numerators(designs: Designs, bounds: StackedBounds,
@@ -309,18 +322,24 @@ class StackedRows:
         A coefficient not finite: not decided here (nothing is certified from it).
     vacuous : ndarray (n,) of bool
         A row reads 0 ≤ b < 0: nothing of the quadrant is certified.
+    smallest, largest : (α, β)
+        :func:`binding_numerators` for N_i's smallest and (with a maximum tension
+        set; else None) largest values, which the rows came from.
     """
 
     A: np.ndarray
     b: np.ndarray
     defective: np.ndarray
     vacuous: np.ndarray
+    smallest: tuple[np.ndarray, np.ndarray]
+    largest: tuple[np.ndarray, np.ndarray] | None
 
 
 def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
     """The rows of :func:`certify.conditions.condition_rows`, every design at once."""
     with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
-        alpha, beta = binding_numerators(designs, bounds)
+        smallest = alpha, beta = binding_numerators(designs, bounds)
+        largest = None
         ratio_lo, ratio_hi = length_over_depth(designs, bounds.position_lo, bounds.position_hi)
         per_newton = (designs.scale / designs.mass)[:, None]
         tau_lo = per_newton * designs.min_tension[:, None] / ratio_lo
@@ -329,7 +348,7 @@ def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
         b_parts = [bounds.b_extra, (beta - tau_lo[:, :, None]).reshape(n, -1)]
         has_max = ~np.isnan(designs.max_tension)
         if has_max.any():
-            alpha, beta = binding_numerators(designs, bounds, lower=False)
+            largest = alpha, beta = binding_numerators(designs, bounds, lower=False)
             tau_hi = per_newton * np.where(has_max, designs.max_tension, np.inf)[:, None] / ratio_hi
             A_parts.append(np.where(has_max[:, None, None], alpha.reshape(n, -1, d), 0.0))
             b_parts.append(np.where(has_max[:, None], (tau_hi[:, :, None] - beta).reshape(n, -1),
@@ -346,4 +365,4 @@ def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
         safe = np.where(trivial, 1.0, norms)
         A = np.where(trivial[..., None], 0.0, A / safe[..., None])
         b = np.where(trivial, 1.0, b / safe)
-    return StackedRows(A, b, ~finite, vacuous & finite)
+    return StackedRows(A, b, ~finite, vacuous & finite, smallest, largest)

@@ -221,3 +221,39 @@ def test_overriding_a_design_leaves_the_base_document_as_it_was():
     with_overrides(F3, {"motion.start": [0.1, 0.0, 1.0], "certify.max_tension": 90.0},
                    document=document)
     assert document == before
+
+
+def _refusal(problem, values, index):
+    with pytest.raises(ProblemError) as caught:
+        with_overrides(problem, values, where=f"{problem.path} (design {index})")
+    return str(caught.value)
+
+
+@pytest.mark.parametrize(("path", "column", "bad"), [
+    ("robot.mass", [10.0, -1.0, 12.0, math.nan], [1, 3]),
+    ("controller.eta", np.array([0.1, 0.2, 2e6]), [2]),
+    ("disturbance.force[1]", [1.0, True, 2.0], [1]),
+    ("controller.lambda[0]", np.array([1, 0, 2]), [1]),
+])
+def test_designs_checked_by_column_are_refused_as_the_reader_refuses_them(path, column, bad):
+    df = evaluate(F3, {path: column}, CHEAP, refused="row")
+    for i in range(len(column)):
+        if i in bad:
+            assert df.loc[i, "area_status"] == "refused"
+            assert df.loc[i, "reason"] == _refusal(F3, {path: column[i]}, i)
+        else:
+            assert df.loc[i, "reason"] == "" and df.loc[i, "area_status"] != "refused"
+    with pytest.raises(ProblemError, match=rf"\(design {bad[0]}\): "):
+        evaluate(F3, {path: column}, CHEAP)
+
+
+def test_designs_checked_by_column_equal_designs_read_one_by_one():
+    rng = np.random.default_rng(23)
+    overrides = {"robot.mass": rng.uniform(8.0, 15.0, 20), "controller.eta": rng.uniform(
+        0.05, 0.5, 20)}
+    by_column = evaluate(F3, overrides, CHEAP)
+    # a field outside the self-contained ones sends every design through the reader
+    one_by_one = evaluate(F3, {**overrides, "certify.min_tension": [0.0] * 20}, CHEAP)
+    for m in CHEAP:
+        assert by_column[m].tolist() == one_by_one[m].tolist()
+        assert by_column[f"{m}_status"].tolist() == one_by_one[f"{m}_status"].tolist()
