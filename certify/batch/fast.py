@@ -21,16 +21,20 @@ from typing import Any
 
 import numpy as np
 
+from certify.batch.methods import (
+    cap_binds,
+    paper_bounds,
+    phase_bounds,
+    tight_bounds,
+    windows_apply,
+)
 from certify.batch.polygons import PolygonStack, chebyshev_radius, clip, hull_polygons, rectangles
 from certify.batch.stacked import (
     Designs,
     StackedBounds,
     StackedRows,
-    cap_binds,
     condition_rows,
     length_over_depth,
-    paper_bounds,
-    tight_bounds,
 )
 from certify.bounds import CAP_WEIGHTS, QUADRANTS, Orthant
 from certify.problem import Problem
@@ -42,7 +46,8 @@ from certify.vocabulary import MethodName, MotionKind, Status, SwitchingKind
 #: The metrics computed here.
 STACKED_METRICS = frozenset({"area", "chebyshev_radius", "certified", "min_tension"})
 #: The bound methods computed here (under ideal sliding).
-STACKED_METHODS = frozenset({MethodName.PAPER.value, MethodName.TIGHT.value})
+STACKED_METHODS = frozenset({MethodName.PAPER.value, MethodName.TIGHT.value,
+                             MethodName.PHASE.value})
 #: A verdict or a convexity test this close (relative) to its threshold is left to
 #: the single-problem path.
 MARGIN = 1e-11
@@ -106,6 +111,11 @@ def method_piece(designs: Designs, sigma: Orthant, method: str) -> StackedPiece:
     (:meth:`certify.sets.CertifiedSet.method_bounds`)."""
     if method == MethodName.PAPER.value:
         return stacked_piece(designs, paper_bounds(designs, sigma))
+    if method == MethodName.PHASE.value:
+        # its alternatives (reaching windows, velocity caps) are the single path's to try
+        own = stacked_piece(designs, phase_bounds(designs, sigma))
+        untried = windows_apply(designs, sigma) | cap_binds(designs, sigma)
+        return replace(own, decided=own.decided & ~untried)
     best = stacked_piece(designs, tight_bounds(designs, sigma))
     binds = cap_binds(designs, sigma)
     for weight in CAP_WEIGHTS:
@@ -281,20 +291,16 @@ def _margin(designs: Designs, parts: list) -> tuple[list[float | None], list[str
                          > bounds.b_extra[:, None, :], axis=(1, 2))
         # N_i's extremes over the box of states at each task vertex: at the corners
         # that bind (binding_numerators), the same as over every corner
-        n_min = _at(rows.smallest, vertices).min(axis=(2, 3))
-        # the largest tension matters only where a maximum is set
-        n_max = (np.full_like(n_min, -np.inf) if rows.largest is None
-                 else _at(rows.largest, vertices).max(axis=(2, 3)))
-        # the box of the positions visited: the position intervals' ends at the vertices
-        ends = [[row[:, None, 0] * vx + row[:, None, 1] * vy + const[:, None]
-                 for row, const in interval] for interval in bounds.intervals[:3]]
-        ratio_lo, ratio_hi = length_over_depth(
-            designs, np.stack([np.minimum(*e).min(axis=1) for e in ends], axis=1),
-            np.stack([np.maximum(*e).max(axis=1) for e in ends], axis=1))
-        low = np.where(n_min >= 0, ratio_lo, ratio_hi) * n_min
-        high = np.where(n_max >= 0, ratio_hi, ratio_lo) * n_max
-        lower = np.minimum(lower, per_newton * low)
-        upper = np.maximum(upper, per_newton * high)
+        for p, phase in enumerate(bounds.phases):
+            n_min = _at(rows.smallest[p], vertices).min(axis=(2, 3))
+            # the largest tension matters only where a maximum is set
+            n_max = (np.full_like(n_min, -np.inf) if rows.largest is None
+                     else _at(rows.largest[p], vertices).max(axis=(2, 3)))
+            ratio_lo, ratio_hi = length_over_depth(designs, *phase.positions(vertices))
+            low = np.where(n_min >= 0, ratio_lo, ratio_hi) * n_min
+            high = np.where(n_max >= 0, ratio_hi, ratio_lo) * n_max
+            lower = np.minimum(lower, per_newton * low)
+            upper = np.maximum(upper, per_newton * high)
     value = lower.min(axis=1)
     tmin, tmax = designs.min_tension, designs.max_tension
     ok = value >= tmin

@@ -146,16 +146,52 @@ class Designs:
 Affine = tuple[np.ndarray, np.ndarray]
 
 
+#: A box of states: per component of :data:`certify.bounds.STATE`, its lower and
+#: upper end, each affine in the set-point.
+Box = tuple[tuple[Affine, Affine], ...]
+
+
 @dataclass(frozen=True)
-class StackedBounds:
-    """:class:`certify.bounds.QuadrantBounds` of one quadrant for n designs (one phase).
+class StackedPhase:
+    """One phase of a bound method (:class:`certify.bounds.Phase`) for n designs: its
+    vertices are the corners of one or more boxes of states.
 
     Attributes
     ----------
-    intervals : six pairs of (row (n, 2), constant (n,))
-        The box of states: per component of :data:`certify.bounds.STATE`, its
-        lower and upper end, affine in the set-point (the states lie in the box's
-        corners' hull, as a :class:`certify.bounds.Phase` says by listing them).
+    boxes : tuple of Box
+        Each component's (lower, upper) end as (row (n, 2), constant (n,)); the ends
+        of an interval are ordered over the whole quadrant.
+    """
+
+    boxes: tuple[Box, ...]
+
+    def numerators(self, designs: Designs, lower: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """N_i as α · p + β at the corners where it can be smallest (``lower``) or
+        largest: (n, 6, W, 2), (n, 6, W) (:func:`binding_numerators`)."""
+        parts = [binding_numerators(designs, box, lower) for box in self.boxes]
+        return (np.concatenate([a for a, _ in parts], axis=2),
+                np.concatenate([b for _, b in parts], axis=2))
+
+    def positions(self, set_points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The box (n, 3) lo, hi of the positions this phase's states take for the
+        set-points (T, 2)."""
+        vx, vy = set_points[:, 0], set_points[:, 1]
+        lows, highs = [], []
+        for box in self.boxes:
+            ends = [[row[:, None, 0] * vx + row[:, None, 1] * vy + const[:, None]
+                     for row, const in interval] for interval in box[:3]]
+            lows.append(np.stack([np.minimum(*e).min(axis=1) for e in ends], axis=1))
+            highs.append(np.stack([np.maximum(*e).max(axis=1) for e in ends], axis=1))
+        return np.min(lows, axis=0), np.max(highs, axis=0)
+
+
+@dataclass(frozen=True)
+class StackedBounds:
+    """:class:`certify.bounds.QuadrantBounds` of one quadrant for n designs.
+
+    Attributes
+    ----------
+    phases : tuple of StackedPhase
     A_extra, b_extra : ndarray (n, 2, 2), (n, 2)
         The reach rows D_j ≤ D̄_j.
     position_lo, position_hi : ndarray (n, 3)
@@ -163,7 +199,7 @@ class StackedBounds:
     """
 
     quadrant: Orthant
-    intervals: tuple[tuple[Affine, Affine], ...]
+    phases: tuple[StackedPhase, ...]
     A_extra: np.ndarray
     b_extra: np.ndarray
     position_lo: np.ndarray
@@ -171,76 +207,7 @@ class StackedBounds:
     reach: np.ndarray
 
 
-def paper_bounds(designs: Designs, sigma: Orthant) -> StackedBounds:
-    """The paper's states (Eq. 28) for x-y motion in quadrant σ, every design at once.
-
-    Per axis j with D = σ_j (x_{d,j} − x_{0,j}), f = F_j/m: x between start and
-    set-point, σe ∈ [−λ²D − f, 3f + η]; z held at its start with
-    G ∈ [g − f_z, g + f_z] (:func:`certify.bounds.paper_bounds`).
-    """
-    f = designs.force[:, :2] / designs.mass[:, None]
-    return _box_bounds(designs, sigma, 3 * f + designs.reaching_rate[:, :2], 1.0)
-
-
-def tight_bounds(designs: Designs, sigma: Orthant, weight: float = 1.0) -> StackedBounds:
-    """``tight``'s states under ideal sliding: σe ∈ [−λ²D − f, k], k = f + η, and with
-    ``weight`` θ < 1 the lower end θ(−λ²D − f) + (1 − θ)(−(k + f) − f), the velocity
-    cap's mixture (:func:`certify.bounds.tight_bounds`,
-    :func:`certify.bounds.velocity_capped`)."""
-    f = designs.force[:, :2] / designs.mass[:, None]
-    return _box_bounds(designs, sigma, f + designs.reaching_rate[:, :2], weight)
-
-
-def cap_binds(designs: Designs, sigma: Orthant) -> np.ndarray:
-    """(n,): where the velocity cap can bind, λ²D̄ > k + f on some axis; elsewhere
-    :func:`certify.bounds.velocity_capped` offers nothing different."""
-    f = designs.force[:, :2] / designs.mass[:, None]
-    k = f + designs.reaching_rate[:, :2]
-    return np.any(designs.surface_slope[:, :2] ** 2 * designs.reach(sigma) > k + f, axis=1)
-
-
-def _box_bounds(designs: Designs, sigma: Orthant, upper: np.ndarray,
-                weight: float) -> StackedBounds:
-    """The box of states shared by ``paper`` and ``tight`` under ideal sliding: per
-    moving axis x between start and set-point and σe ∈ [lo, ``upper``] with
-    lo = θ(−λ²D − f) + (1 − θ)(−3f − η), θ = ``weight``; z held."""
-    n = len(designs)
-    s = np.asarray(sigma, dtype=float)
-    x0 = designs.start[:, :2]
-    f = designs.force / designs.mass[:, None]
-    lam2 = designs.surface_slope[:, :2] ** 2
-    capped = -3 * f[:, :2] - designs.reaching_rate[:, :2]      # −(k + f) − f
-    zero_row = np.zeros((n, 2))
-    positions: list[tuple[Affine, Affine]] = []
-    forces: list[tuple[Affine, Affine]] = []
-    for j in range(2):
-        unit = np.zeros((n, 2))
-        unit[:, j] = 1.0
-        at_start = (zero_row, x0[:, j])
-        at_target = (unit, np.zeros(n))
-        positions.append((at_start, at_target) if s[j] > 0 else (at_target, at_start))
-        # σe ≥ −λ²D − f, affine: row −λ²σ e_j, constant λ²σ x_0 − f
-        low = (-(weight * lam2[:, j] * s[j])[:, None] * unit,
-               weight * (lam2[:, j] * s[j] * x0[:, j] - f[:, j]) + (1 - weight) * capped[:, j])
-        high = (zero_row, upper[:, j])
-        if s[j] > 0:
-            forces.append((low, high))
-        else:
-            forces.append(((-high[0], -high[1]), (-low[0], -low[1])))
-    z = (zero_row, designs.start[:, 2])
-    g = designs.gravity
-    G = ((zero_row, g - f[:, 2]), (zero_row, g + f[:, 2]))
-    intervals = [positions[0], positions[1], (z, z), forces[0], forces[1], G]
-    reach = designs.reach(sigma)
-    A_extra = np.broadcast_to(np.diag(s), (n, 2, 2)).copy()
-    b_extra = reach + s * x0
-    far = x0 + s * reach
-    lo = np.column_stack([np.minimum(x0, far), designs.start[:, 2]])
-    hi = np.column_stack([np.maximum(x0, far), designs.start[:, 2]])
-    return StackedBounds(tuple(sigma), tuple(intervals), A_extra, b_extra, lo, hi, reach)
-
-
-def binding_numerators(designs: Designs, bounds: StackedBounds,
+def binding_numerators(designs: Designs, box: Box,
                        lower: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """N_i, as α · p + β, at the corners of the box of states where it can be
     smallest (``lower``) or largest: shapes (n, 6, W, 2) and (n, 6, W).
@@ -258,7 +225,7 @@ def binding_numerators(designs: Designs, bounds: StackedBounds,
     the rows describe the same set as :func:`certify.conditions.tension_rows`'
     over all corners, with 2 (or 8) rows per cable instead of 2^5.
     """
-    x, y, _, e_x, e_y, G = bounds.intervals
+    x, y, _, e_x, e_y, G = box
     fg, pg = designs.force_gain, designs.position_gain          # (n, 6, 2)
     depth = (designs.start[:, 2] + designs.depth_offset)[:, None]
     sign = 1.0 if lower else -1.0
@@ -322,37 +289,39 @@ class StackedRows:
         A coefficient not finite: not decided here (nothing is certified from it).
     vacuous : ndarray (n,) of bool
         A row reads 0 ≤ b < 0: nothing of the quadrant is certified.
-    smallest, largest : (α, β)
-        :func:`binding_numerators` for N_i's smallest and (with a maximum tension
-        set; else None) largest values, which the rows came from.
+    smallest, largest : tuple of (α, β), one per phase
+        :meth:`StackedPhase.numerators` for N_i's smallest and (with a maximum
+        tension set; else None) largest values, which the rows came from.
     """
 
     A: np.ndarray
     b: np.ndarray
     defective: np.ndarray
     vacuous: np.ndarray
-    smallest: tuple[np.ndarray, np.ndarray]
-    largest: tuple[np.ndarray, np.ndarray] | None
+    smallest: tuple[tuple[np.ndarray, np.ndarray], ...]
+    largest: tuple[tuple[np.ndarray, np.ndarray], ...] | None
 
 
 def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
     """The rows of :func:`certify.conditions.condition_rows`, every design at once."""
     with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
-        smallest = alpha, beta = binding_numerators(designs, bounds)
+        smallest = tuple(phase.numerators(designs) for phase in bounds.phases)
         largest = None
         ratio_lo, ratio_hi = length_over_depth(designs, bounds.position_lo, bounds.position_hi)
         per_newton = (designs.scale / designs.mass)[:, None]
         tau_lo = per_newton * designs.min_tension[:, None] / ratio_lo
-        n, _, _, d = alpha.shape
-        A_parts = [bounds.A_extra, -alpha.reshape(n, -1, d)]
-        b_parts = [bounds.b_extra, (beta - tau_lo[:, :, None]).reshape(n, -1)]
+        n, d = len(designs), 2
+        A_parts = [bounds.A_extra] + [-alpha.reshape(n, -1, d) for alpha, _ in smallest]
+        b_parts = [bounds.b_extra] + [(beta - tau_lo[:, :, None]).reshape(n, -1)
+                                      for _, beta in smallest]
         has_max = ~np.isnan(designs.max_tension)
         if has_max.any():
-            largest = alpha, beta = binding_numerators(designs, bounds, lower=False)
+            largest = tuple(phase.numerators(designs, lower=False) for phase in bounds.phases)
             tau_hi = per_newton * np.where(has_max, designs.max_tension, np.inf)[:, None] / ratio_hi
-            A_parts.append(np.where(has_max[:, None, None], alpha.reshape(n, -1, d), 0.0))
-            b_parts.append(np.where(has_max[:, None], (tau_hi[:, :, None] - beta).reshape(n, -1),
-                                    1.0))
+            for alpha, beta in largest:
+                A_parts.append(np.where(has_max[:, None, None], alpha.reshape(n, -1, d), 0.0))
+                b_parts.append(np.where(has_max[:, None],
+                                        (tau_hi[:, :, None] - beta).reshape(n, -1), 1.0))
         A = np.concatenate(A_parts, axis=1)
         b = np.concatenate(b_parts, axis=1)
         finite = np.isfinite(A).all(axis=(1, 2)) & np.isfinite(b).all(axis=1)

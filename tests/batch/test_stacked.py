@@ -17,12 +17,13 @@ from factories import shipped
 
 from certify.batch import METRICS, evaluate
 from certify.batch.fast import STACKED_METRICS, box_of, evaluate_stacked, stackable
+from certify.batch.methods import paper_bounds, phase_bounds
 from certify.batch.polygons import clip
-from certify.batch.stacked import Designs, condition_rows, paper_bounds
+from certify.batch.stacked import Designs, condition_rows
 from certify.bounds import QUADRANTS
 from certify.errors import ProblemError
 from certify.overrides import problem_document, set_field, with_overrides
-from certify.problem import load_problem, problem_from_dict
+from certify.problem import Switching, load_problem, problem_from_dict
 from certify.workspace import certified_set
 
 CHEAP = sorted(STACKED_METRICS)
@@ -61,7 +62,7 @@ def uniform(rng, lo, hi, n):
     return list(rng.uniform(lo, hi, n))
 
 
-@pytest.mark.parametrize("method", ["paper", "tight"])
+@pytest.mark.parametrize("method", ["paper", "tight", "phase"])
 def test_random_table1_designs_equal_the_single_problem_path(method):
     rng = np.random.default_rng(7)
     n = 120
@@ -88,16 +89,29 @@ def test_tight_keeps_the_velocity_capped_piece_where_it_certifies_more():
     assert decided.any()
 
 
+@pytest.mark.parametrize("method", ["paper", "phase"])
 @pytest.mark.parametrize("stem", ["illustrative-rectangular-frame-xy-F3",
                                   "illustrative-robocrane-3-3-xy-F3", "acc2004-table1-xy-F0"])
-def test_other_layouts_equal_the_single_problem_path(stem):
+def test_other_layouts_equal_the_single_problem_path(stem, method):
     base = load_problem(shipped(stem))
     rng = np.random.default_rng(3)
     n = 40
     eta = base.controller.reaching_rate[0]
     assert_rows_equal_single_path(base, {
         "controller.eta": uniform(rng, 0.3 * eta, 3 * eta, n),
-        "disturbance.force[1]": uniform(rng, 0.0, 5.0, n)}, least_decided=0.8)
+        "disturbance.force[1]": uniform(rng, 0.0, 5.0, n)}, method=method, least_decided=0.5)
+
+
+def test_phase_leaves_designs_its_alternatives_could_change_to_the_single_path():
+    # steep surfaces and slow reaching: λT̄ ≥ 0.2 (reaching windows) or λ²D̄ > k + f
+    # (velocity caps) for some designs, whose sets the alternatives enlarge
+    rng = np.random.default_rng(29)
+    n = 30
+    lam = uniform(rng, 0.05, 3.0, n)
+    decided = assert_rows_equal_single_path(F3, {"controller.lambda": lam, "controller.eta":
+                                                 uniform(rng, 0.02, 0.4, n)},
+                                            method="phase", least_decided=0.1)
+    assert not decided.all()
 
 
 def test_a_vertical_disturbance_beyond_the_weight_changes_the_sign_of_g():
@@ -135,16 +149,20 @@ def test_empty_designs_have_no_numbers():
     assert df.loc[0, "area"] == 0.0
 
 
-def test_every_piece_holds_only_certified_set_points():
+@pytest.mark.parametrize("bound", [paper_bounds, phase_bounds])
+def test_every_piece_holds_only_certified_set_points(bound):
     # vertices pulled 1e-7 m toward the piece's centroid are certified by the single
-    # path; pushed 1e-6 m outward, beyond an edge, they are not
+    # path; pushed 1e-6 m outward, beyond an edge, they are not (λ = 0.1: phase's
+    # alternatives offer nothing here)
     rng = np.random.default_rng(17)
     n = 25
+    method = bound.__name__.removesuffix("_bounds")
     designs = [with_overrides(F3, {"controller.eta": e, "disturbance.force[0]": f})
+               .with_method(method)
                for e, f in zip(rng.uniform(0.05, 0.5, n), rng.uniform(0.5, 6.0, n), strict=True)]
     stacked = Designs.of(designs)
     for sigma in QUADRANTS:
-        bounds = paper_bounds(stacked, sigma)
+        bounds = bound(stacked, sigma)
         rows = condition_rows(stacked, bounds)
         piece = clip(box_of(stacked, bounds), rows.A[:, 2:], rows.b[:, 2:])
         for i, design in enumerate(designs):
@@ -176,11 +194,13 @@ def test_a_verdict_at_its_threshold_is_left_to_the_single_problem_path():
         "min_tension"].status
 
 
-def test_only_paper_and_tight_x_y_ideal_designs_are_stacked():
+def test_only_x_y_designs_under_ideal_sliding_are_stacked():
     assert stackable([F3, F3], None)
     assert stackable([F3, F3], "tight")
-    assert not stackable([F3, F3], "phase")
+    assert stackable([F3, F3], "phase")
     assert not stackable([F3, F3.with_method("tight")], None)
+    layered = F3.with_switching(Switching("boundary_layer", layer_width=0.01))
+    assert not stackable([F3, layered], "phase")
     assert not stackable([F3, F3.with_method("phase")], None)
     assert not stackable([F3, load_problem(shipped("acc2004-table1-x-F3"))], None)
     assert not stackable([], None)
