@@ -7,8 +7,9 @@ Prints, in one run:
 2. the per-call cost of each query in-process, beside the cvxpy statement of the
    same optimisation that the query replaced (the tests' reference), and the ratio;
 3. batch throughput (``certify.batch.evaluate``: area, chebyshev_radius, certified,
-   min_tension), stacked (``paper``: every design at once) and design by design
-   (``phase``), beside a loop building one cvxpy problem per design;
+   min_tension), every design at once (``paper``, ``tight``, ``phase``) and design by design
+   (``phase`` with a boundary layer), beside a loop building one cvxpy problem per
+   design;
 4. how cost grows with the number of designs and of simulated set-points, with
    the log-log slope (1 = linear).
 
@@ -136,7 +137,7 @@ def query_costs(path: Path, repeat: int) -> None:
 
 def batch(designs: list[int], per_design: list[int]) -> None:
     from certify.batch import evaluate
-    from certify.problem import load_problem
+    from certify.problem import Switching, load_problem
     from certify.queries import contains, margin
     from certify.queries.chebyshev import chebyshev_lp
     from certify.workspace import certified_set
@@ -153,14 +154,18 @@ def batch(designs: list[int], per_design: list[int]) -> None:
     print("   designs varying eta, mass and F_x (uniform), Table I x-y")
     evaluate(problem, sample(2), metrics)               # imports pandas, fills caches
     rates = {}
-    for method, sizes, how in (("paper", designs, "stacked: every design at once"),
-                               ("phase", per_design, "design by design")):
+    cases = [(m, designs, "every design at once") for m in ("paper", "tight", "phase")]
+    # a boundary layer: no stacked form, each design's set built by the single path
+    layered = problem.with_switching(Switching("boundary_layer", layer_width=0.01))
+    cases.append(("phase, boundary layer", per_design, "design by design"))
+    for method, sizes, how in cases:
         print(f"  method {method} ({how})")
+        base = layered if "boundary" in method else problem
         seconds = []
         for n in sizes:
             overrides = sample(n)
             t = time.perf_counter()
-            evaluate(problem, overrides, metrics, method=method)
+            evaluate(base, overrides, metrics, method=method.split(",")[0])
             seconds.append(time.perf_counter() - t)
             print(f"  {n:7d} designs  {seconds[-1]:9.3f} s   {n / seconds[-1]:9.1f} designs/s")
         if len(sizes) > 1:
@@ -206,9 +211,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--designs", type=int, nargs="+", default=[100, 1000, 10000, 100000],
-                        help="batch sizes of the stacked path (method paper)")
+                        help="batch sizes of the stacked path (paper, tight, phase)")
     parser.add_argument("--per-design", type=int, nargs="+", default=[10, 100, 300],
-                        help="batch sizes of the design-by-design path (method phase)")
+                        help="batch sizes of the design-by-design path (a boundary layer)")
     parser.add_argument("--set-points", type=int, nargs="+", default=[100, 1000, 10000])
     parser.add_argument("--quick", action="store_true",
                         help="fewer repeats, designs and set-points (a smoke run)")

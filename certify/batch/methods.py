@@ -10,6 +10,8 @@ the caller leaves those to the single-problem path.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from certify.batch.stacked import Affine, Box, Designs, StackedBounds, StackedPhase
@@ -45,10 +47,11 @@ def cap_binds(designs: Designs, sigma: Orthant) -> np.ndarray:
     return np.any(designs.surface_slope[:, :2] ** 2 * designs.reach(sigma) > k + f, axis=1)
 
 
-def _box_bounds(designs: Designs, sigma: Orthant, upper: np.ndarray,
-                weight: float) -> StackedBounds:
-    """The box of states shared by ``paper`` and ``tight`` under ideal sliding: per
-    moving axis x between start and set-point and σe ∈ [lo, ``upper``] with
+def _box_bounds(designs: Designs, sigma: Orthant, upper: np.ndarray, weight: float,
+                progress: np.ndarray | None = None) -> StackedBounds:
+    """The box of states of ``paper``, ``tight`` and ``phase``'s early window under
+    ideal sliding: per moving axis x from the start to x_0 + s(x_d − x_0), s =
+    ``progress`` (n, 2) (default 1: to the set-point), and σe ∈ [lo, ``upper``] with
     lo = θ(−λ²D − f) + (1 − θ)(−3f − η), θ = ``weight``; z held."""
     n = len(designs)
     s = np.asarray(sigma, dtype=float)
@@ -62,9 +65,10 @@ def _box_bounds(designs: Designs, sigma: Orthant, upper: np.ndarray,
     for j in range(2):
         unit = np.zeros((n, 2))
         unit[:, j] = 1.0
+        scale = np.ones(n) if progress is None else progress[:, j]
         at_start = (zero_row, x0[:, j])
-        at_target = (unit, np.zeros(n))
-        positions.append((at_start, at_target) if s[j] > 0 else (at_target, at_start))
+        ahead = (scale[:, None] * unit, (1.0 - scale) * x0[:, j])
+        positions.append((at_start, ahead) if s[j] > 0 else (ahead, at_start))
         # σe ≥ −λ²D − f, affine: row −λ²σ e_j, constant λ²σ x_0 − f
         low = (-(weight * lam2[:, j] * s[j])[:, None] * unit,
                weight * (lam2[:, j] * s[j] * x0[:, j] - f[:, j]) + (1 - weight) * capped[:, j])
@@ -111,41 +115,16 @@ def phase_bounds(designs: Designs, sigma: Orthant) -> StackedBounds:
     two λ agree and 1 − λ_j T̄ > 0, else at the corners of [0, 1]².  z is held in
     both, with G ∈ [g − f_z, g + f_z].
     """
-    n = len(designs)
-    s = np.asarray(sigma, dtype=float)
-    x0 = designs.start[:, :2]
     f = designs.force / designs.mass[:, None]
     lam = designs.surface_slope[:, :2]
-    k = f[:, :2] + designs.reaching_rate[:, :2]
     reach = designs.reach(sigma)
     t_bar = reaching_time(designs, sigma)
-    zero_row = np.zeros((n, 2))
-    positions: list[tuple[Affine, Affine]] = []
-    forces: list[tuple[Affine, Affine]] = []
-    for j in range(2):
-        unit = np.zeros((n, 2))
-        unit[:, j] = 1.0
-        # progress by T̄: λT̄D, or the whole move D, the smaller at the farthest set-point
-        scale = np.where(lam[:, j] * t_bar * reach[:, j] <= reach[:, j], lam[:, j] * t_bar, 1.0)
-        # x_0 + σ u_hi with u_hi = scale·D: row scale·e_j, constant (1 − scale) x_0
-        at_start = (zero_row, x0[:, j])
-        ahead = (scale[:, None] * unit, (1.0 - scale) * x0[:, j])
-        positions.append((at_start, ahead) if s[j] > 0 else (ahead, at_start))
-        low = (-(lam[:, j] ** 2 * s[j])[:, None] * unit,
-               lam[:, j] ** 2 * s[j] * x0[:, j] - f[:, j])
-        high = (zero_row, k[:, j])
-        forces.append((low, high) if s[j] > 0 else ((-high[0], -high[1]), (-low[0], -low[1])))
-    z = (zero_row, designs.start[:, 2])
-    g = designs.gravity
-    G = ((zero_row, g - f[:, 2]), (zero_row, g + f[:, 2]))
-    early = StackedPhase(((positions[0], positions[1], (z, z), forces[0], forces[1], G),))
-    late = StackedPhase(_late_boxes(designs, lam, t_bar, f, (z, z), G))
-    A_extra = np.broadcast_to(np.diag(s), (n, 2, 2)).copy()
-    b_extra = reach + s * x0
-    far = x0 + s * reach
-    lo = np.column_stack([np.minimum(x0, far), designs.start[:, 2]])
-    hi = np.column_stack([np.maximum(x0, far), designs.start[:, 2]])
-    return StackedBounds(tuple(sigma), (early, late), A_extra, b_extra, lo, hi, reach)
+    # progress by T̄: λT̄D, or the whole move D, the smaller at the farthest set-point
+    progress = np.where(lam * t_bar[:, None] * reach <= reach, lam * t_bar[:, None], 1.0)
+    early = _box_bounds(designs, sigma, f[:, :2] + designs.reaching_rate[:, :2], 1.0, progress)
+    box = early.phases[0].boxes[0]
+    late = StackedPhase(_late_boxes(designs, lam, t_bar, f, box[2], box[5]))
+    return replace(early, phases=(early.phases[0], late))
 
 
 def _late_boxes(designs: Designs, lam: np.ndarray, t_bar: np.ndarray, f: np.ndarray,
