@@ -44,7 +44,7 @@ from certify.shapes import TaskRegion
 from certify.vocabulary import MethodName, MotionKind, Status, SwitchingKind
 
 #: The metrics computed here.
-STACKED_METRICS = frozenset({"area", "chebyshev_radius", "certified", "min_tension"})
+STACKED_METRICS = frozenset({"area", "chebyshev_radius", "certified", "min_tension", "pass"})
 #: The bound methods computed here (under ideal sliding).
 STACKED_METHODS = frozenset({MethodName.PAPER.value, MethodName.TIGHT.value,
                              MethodName.PHASE.value})
@@ -165,6 +165,8 @@ def evaluate_designs(designs: Designs, task: TaskRegion | None, method: str,
     """``metrics`` of designs given as arrays, which share a start and the task region
     ``task``, by ``method`` (one of :data:`STACKED_METHODS`)."""
     n = len(designs)
+    needed = set(metrics) | ({"area", "certified", "min_tension"} if "pass" in metrics
+                             else set())
     decided = np.ones(n, dtype=bool)
     pieces: list[PolygonStack] = []
     conditions = []
@@ -185,43 +187,113 @@ def evaluate_designs(designs: Designs, task: TaskRegion | None, method: str,
     statuses: dict[str, list[str]] = {}
     certified = Status.CERTIFIED.value
     set_status = [Status.EMPTY.value if e else certified for e in empty]
-    if "area" in metrics:
-        values["area"] = [float(a) for a in np.where(empty, 0.0, total)]
-        statuses["area"] = set_status
-    if "chebyshev_radius" in metrics:
+    values["area"] = [float(a) for a in np.where(empty, 0.0, total)]
+    statuses["area"] = set_status
+    if "chebyshev_radius" in needed:
         radius, exact = _chebyshev(pieces, nonempty, total)
         decided &= exact | empty
         values["chebyshev_radius"] = [None if e else float(r) for r, e in zip(radius, empty,
                                                                              strict=True)]
         statuses["chebyshev_radius"] = set_status
-    if task is not None and ({"certified", "min_tension"} & set(metrics)):
+    contained = np.zeros(n, dtype=bool)
+    if task is not None and ({"certified", "min_tension"} & needed):
         parts = split_by_orthant(task, designs.start[0, :2])
         if not parts:
             decided[:] = False
             parts = []
         index = {q: i for i, q in enumerate(QUADRANTS)}
-        if "certified" in metrics:
-            excess = np.full(n, -np.inf)
-            for q, vertices in parts:
-                rows = conditions[index[q]]
-                part = np.max(np.einsum("td,nrd->ntr", vertices, rows.A) - rows.b[:, None, :],
-                              axis=(1, 2))
-                excess = np.maximum(excess, np.where(rows.vacuous, np.inf, part))
-            decided &= np.abs(excess) > MARGIN
-            ok = excess <= 0.0
-            values["certified"] = [bool(x) for x in ok]
-            statuses["certified"] = [certified if x else Status.NOT_CERTIFIED.value for x in ok]
-        if "min_tension" in metrics:
+        excess = np.full(n, -np.inf)
+        for q, vertices in parts:
+            rows = conditions[index[q]]
+            part = np.max(np.einsum("td,nrd->ntr", vertices, rows.A) - rows.b[:, None, :],
+                          axis=(1, 2))
+            excess = np.maximum(excess, np.where(rows.vacuous, np.inf, part))
+        decided &= np.abs(excess) > MARGIN
+        contained = excess <= 0.0
+        values["certified"] = [bool(x) for x in contained]
+        statuses["certified"] = [certified if x else Status.NOT_CERTIFIED.value
+                                 for x in contained]
+        if "min_tension" in needed:
             value, status, close = _margin(designs, [(bounds_of[index[q]], conditions[index[q]],
                                                       v) for q, v in parts])
             decided &= ~close
             values["min_tension"] = value
             statuses["min_tension"] = status
     for m in ("certified", "min_tension"):
-        if m in metrics and m not in values:
+        if m not in values:
             values[m] = [None] * n
             statuses[m] = ["not_applicable"] * n
-    return StackedValues(values, statuses, decided)
+    if "pass" in metrics:
+        passed, known = _passes(designs, task, method, values, statuses, contained)
+        decided &= known
+        values["pass"] = [bool(x) for x in passed]
+        statuses["pass"] = [certified if x else Status.NOT_CERTIFIED.value for x in passed]
+    return StackedValues({m: values[m] for m in metrics}, {m: statuses[m] for m in metrics},
+                         decided)
+
+
+def _passes(designs: Designs, task: TaskRegion | None, method: str,
+            values: dict[str, list[float | bool | None]], statuses: dict[str, list[str]],
+            contained: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``certify check``'s verdict over every requirement
+    (:func:`certify.requirements.requirements_status`), and where it is decided here.
+
+    ``region`` is the containment verdict, ``min_tension`` the certified bound
+    against the requirement, ``area`` the certified area; ``disturbance_scale`` is
+    settled at its threshold as :func:`certify.requirements.scale_reaches` settles it
+    (certified at required·(1 + 1e-9): passes; not certified at required: fails),
+    otherwise (its search) and ``reaching_rate`` are the single path's.  One failed
+    requirement fails the design whatever the others are.
+    """
+    from certify.queries.robustness import CEILING
+    from certify.requirements import SHORTCUT_MARGIN
+
+    req = designs.required
+    n = len(designs)
+    fails = np.zeros(n, dtype=bool)
+    known = np.ones(n, dtype=bool)
+    if task is not None:
+        fails |= ~contained
+        need = ~np.isnan(req["min_tension"])
+        value = np.array([np.nan if v is None else v for v in values["min_tension"]], dtype=float)
+        short = value - req["min_tension"]
+        fails |= need & (np.isnan(value) | (short < 0))
+        known &= ~(need & ~np.isnan(value) & (np.abs(short) <= MARGIN * (1 + np.abs(value))))
+        scale = req["disturbance_scale"]
+        asked = ~np.isnan(scale) & contained & ~fails
+        if asked.any():
+            rows = np.flatnonzero(asked)
+            upper = np.minimum(scale[rows] * (1 + SHORTCUT_MARGIN), CEILING)
+            above = _certified_at(designs, rows, upper, task, method)
+            at = _certified_at(designs, rows, scale[rows], task, method)
+            fails[rows] |= ~at.certified & at.decided & ~(above.certified & above.decided)
+            known[rows] &= (above.certified & above.decided) | (~at.certified & at.decided)
+        known &= np.isnan(req["reaching_rate"]) | fails
+    area = np.array([float(v) for v in values["area"]])   # type: ignore[arg-type]
+    empty = np.array([s != Status.CERTIFIED.value for s in statuses["area"]])
+    need = ~np.isnan(req["area"])
+    fails |= need & (empty | (area - req["area"] < 0))
+    known &= ~(need & ~empty & (np.abs(area - req["area"]) <= MARGIN * (1 + area)))
+    return ~fails, known | fails
+
+
+@dataclass(frozen=True)
+class _Verdict:
+    certified: np.ndarray
+    decided: np.ndarray
+
+
+def _certified_at(designs: Designs, rows: np.ndarray, scale: np.ndarray,
+                  task: TaskRegion, method: str) -> _Verdict:
+    """Whether ``task`` is certified for designs ``rows`` with the disturbance bound
+    scale·f̂ (:func:`certify.queries.robustness.disturbance_direction`)."""
+    force = designs.force[rows]
+    top = force.max(axis=1, keepdims=True)
+    moving = np.array([1.0, 1.0, 0.0])                  # x-y motion: ones on x and y if zero
+    direction = np.where(top > 0, force / np.where(top > 0, top, 1.0), moving)
+    varied = designs.subset(rows).with_force(scale[:, None] * direction)
+    answer = evaluate_designs(varied, task, method, ["certified"])
+    return _Verdict(np.array(answer.values["certified"], dtype=bool), answer.decided)
 
 
 def box_of(designs: Designs, bounds: StackedBounds) -> PolygonStack:

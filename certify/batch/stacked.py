@@ -11,8 +11,9 @@ single-problem path, term for term; the tests compare the two.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, fields
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, fields, replace
+from typing import Any
 
 import numpy as np
 
@@ -21,6 +22,9 @@ from certify.bounds.core import static_workspace_corners
 from certify.overrides import component
 from certify.problem import Problem
 from certify.robot import cable_offsets, tension_model
+
+#: The requirements :class:`Designs` carries.
+REQUIRED = ("min_tension", "disturbance_scale", "reaching_rate", "area")
 
 
 @dataclass(frozen=True)
@@ -41,6 +45,9 @@ class Designs:
         The layout's :class:`~certify.robot.TensionModel`.
     cable_offset : ndarray (n, 6, 2)
         A_i − B_i, horizontally.
+    required : dict of str to ndarray (n,)
+        The requirements ``min_tension``, ``disturbance_scale``, ``reaching_rate`` and
+        ``area`` (NaN where none is set).
     layout : ndarray (n,) of int
         Which of ``corners`` is each design's.
     corners : tuple of ndarray
@@ -61,6 +68,7 @@ class Designs:
     depth_offset: np.ndarray
     scale: np.ndarray
     cable_offset: np.ndarray
+    required: dict[str, np.ndarray]
     layout: np.ndarray
     corners: tuple[np.ndarray, ...]
 
@@ -100,6 +108,9 @@ class Designs:
             depth_offset=np.array([m.depth_offset for m in models]),
             scale=np.array([m.scale for m in models]),
             cable_offset=np.array(offsets),
+            required={key: np.array([np.nan if getattr(p.requirements, key) is None
+                                     else getattr(p.requirements, key) for p in problems],
+                                    dtype=float) for key in REQUIRED},
             layout=which,
             corners=tuple(r[2] for r in read),
         )
@@ -110,11 +121,7 @@ class Designs:
         for every axis or one; ``disturbance.force[i]``), checked already
         (:func:`certify.overrides.checked_columns`)."""
         n = len(next(iter(columns.values())))
-        out = {item.name: getattr(self, item.name) for item in fields(self)}
-        for name, value in out.items():
-            if isinstance(value, np.ndarray) and name != "layout":
-                out[name] = np.repeat(value[:1], n, axis=0)
-        out["layout"] = np.zeros(n, dtype=int)
+        out = self._per_design(lambda a: np.repeat(a[:1], n, axis=0))
         attribute = {"robot.mass": "mass", "controller.lambda": "surface_slope",
                      "controller.eta": "reaching_rate", "disturbance.force": "force"}
         for path, values in columns.items():
@@ -127,6 +134,26 @@ class Designs:
             elif index < target.shape[1]:      # rotational gains enter nothing here
                 target[:, index] = values
         return Designs(**out)
+
+    def subset(self, rows: np.ndarray) -> Designs:
+        """The designs ``rows``."""
+        return Designs(**self._per_design(lambda a: a[rows]))
+
+    def with_force(self, force: np.ndarray) -> Designs:
+        """These designs with the disturbance bounds ``force`` (n, 3)."""
+        return replace(self, force=np.asarray(force, dtype=float))
+
+    def _per_design(self, take: Callable[[np.ndarray], np.ndarray]) -> dict[str, Any]:
+        """The fields, ``take`` applied to every per-design array."""
+        out: dict[str, Any] = {}
+        for item in fields(self):
+            value = getattr(self, item.name)
+            if isinstance(value, np.ndarray):
+                value = take(value).copy()
+            elif isinstance(value, dict):
+                value = {k: take(v).copy() for k, v in value.items()}
+            out[item.name] = value
+        return out
 
     def reach(self, sigma: Orthant) -> np.ndarray:
         """(n, 2): how far each design's set-points may lie from the start toward σ

@@ -277,3 +277,21 @@ def test_designs_checked_by_column_equal_designs_read_one_by_one():
     for m in CHEAP:
         assert by_column[m].tolist() == one_by_one[m].tolist()
         assert by_column[f"{m}_status"].tolist() == one_by_one[f"{m}_status"].tolist()
+
+
+def test_pass_weighs_every_requirement_as_check_does():
+    rng = np.random.default_rng(31)
+    n = 30
+    # an area floor around the designs' areas, a tension floor, a disturbance scale
+    # near what they tolerate: verdicts either way, some settled by the search
+    assert_rows_equal_single_path(F3, {
+        "requirements.area": uniform(rng, 0.0, 0.06, n),
+        "requirements.min_tension": uniform(rng, 0.0, 8.0, n),
+        "requirements.disturbance_scale": uniform(rng, 0.5, 6.0, n),
+        "controller.eta": uniform(rng, 0.05, 0.4, n)}, least_decided=0.5)
+    # a reaching-rate requirement is the single path's (its search), unless another fails
+    overrides = {"requirements.reaching_rate": [0.05] * n,
+                 "controller.eta": uniform(rng, 0.05, 0.4, n)}
+    decided = assert_rows_equal_single_path(F3, overrides, least_decided=0.0)
+    passing = evaluate(F3, overrides, ["pass"])["pass"].to_numpy(dtype=bool)
+    assert passing.any() and not decided[passing].any()
