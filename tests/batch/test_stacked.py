@@ -21,7 +21,7 @@ from certify.batch.methods import paper_bounds, phase_bounds
 from certify.batch.polygons import clip
 from certify.batch.stacked import Designs, condition_rows
 from certify.bounds import QUADRANTS
-from certify.errors import ProblemError
+from certify.errors import NumericalError, ProblemError
 from certify.overrides import problem_document, set_field, with_overrides
 from certify.problem import Switching, load_problem, problem_from_dict
 from certify.workspace import certified_set
@@ -295,3 +295,31 @@ def test_pass_weighs_every_requirement_as_check_does():
     decided = assert_rows_equal_single_path(F3, overrides, least_decided=0.0)
     passing = evaluate(F3, overrides, ["pass"])["pass"].to_numpy(dtype=bool)
     assert passing.any() and not decided[passing].any()
+
+
+def test_extreme_but_valid_designs_are_answered_as_the_single_path_answers_them():
+    # the ends of the supported ranges (docs/numerics.md): huge gains and forces,
+    # the smallest mass; nothing may be certified from a coefficient that overflowed
+    values = {"robot.mass": [1e-3, 1e6, 1e-3, 11.68, 1e-3],
+              "controller.lambda": [1e4, 1e-4, 1e-4, 1e4, 1.0],
+              "controller.eta": [1e6, 1e-6, 1e6, 1e-6, 1e-6],
+              "disturbance.force[0]": [1e7, 0.0, 5e-324, 1e7, 1e-300]}
+    for method in ("paper", "tight", "phase"):
+        df = evaluate(F3, values, CHEAP, method=method)
+        for i in range(len(df)):
+            design = with_overrides(F3, {p: v[i] for p, v in values.items()}).with_method(method)
+            region = certified_set(design)
+            for m in CHEAP:
+                try:
+                    want = METRICS[m](region)
+                except NumericalError:
+                    want = None
+                status = df.loc[i, f"{m}_status"]
+                if want is None:
+                    assert status == "inconclusive", (method, i, m)
+                    continue
+                assert status == want.status, (method, i, m)
+                if want.value is not None and not isinstance(want.value, bool):
+                    assert float(df.loc[i, m]) == pytest.approx(want.value, rel=1e-9, abs=1e-12)
+            if df.loc[i, "area_status"] == "certified":
+                assert math.isfinite(float(df.loc[i, "area"]))
