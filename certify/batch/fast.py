@@ -36,7 +36,7 @@ from certify.batch.stacked import (
     condition_rows,
     length_over_depth,
 )
-from certify.bounds import CAP_WEIGHTS, QUADRANTS, Orthant
+from certify.bounds import CAP_WEIGHTS, QUADRANTS
 from certify.problem import Problem
 from certify.sets.planar import CONVEXITY_TOL
 from certify.sets.split import split_by_orthant
@@ -95,38 +95,60 @@ class StackedPiece:
         return self.polygon.area
 
 
-def stacked_piece(designs: Designs, bounds: StackedBounds) -> StackedPiece:
-    """The piece of these bounds: the quadrant's reach rectangle cut by the tension
-    rows (:meth:`certify.sets.planar.PolygonPiece.polytope`)."""
-    rows = condition_rows(designs, bounds)
-    cut = clip(box_of(designs, bounds), rows.A[:, 2:], rows.b[:, 2:])
-    polygon = replace(cut, count=np.where(rows.vacuous, 0, cut.count))
-    decided = ~rows.defective & np.all(bounds.reach > 0, axis=1) & ~polygon.borderline
-    return StackedPiece(bounds, rows, polygon, decided)
+def stacked_pieces(designs: Designs, bounds: Sequence[StackedBounds]) -> list[StackedPiece]:
+    """The piece of each of these bounds: its quadrant's reach rectangle cut by its
+    tension rows (:meth:`certify.sets.planar.PolygonPiece.polytope`), every one
+    clipped in one call (the designs of all of them on one axis)."""
+    n = len(designs)
+    rows = [condition_rows(designs, b) for b in bounds]
+    width = max(r.A.shape[1] for r in rows)
+    # the tension rows, after the two reach rows the rectangle already is, padded with
+    # rows that cut nothing
+    A = np.concatenate([np.pad(r.A[:, 2:], ((0, 0), (0, width - r.A.shape[1]), (0, 0)))
+                        for r in rows])
+    b = np.concatenate([np.pad(r.b[:, 2:], ((0, 0), (0, width - r.b.shape[1])),
+                               constant_values=1.0) for r in rows])
+    cut = clip(_joined([box_of(designs, q) for q in bounds]), A, b)
+    pieces = []
+    for k, (q, r) in enumerate(zip(bounds, rows, strict=True)):
+        part = slice(k * n, (k + 1) * n)
+        polygon = PolygonStack(cut.vertices[part], np.where(r.vacuous, 0, cut.count[part]),
+                               cut.normal[part], cut.offset[part], cut.borderline[part])
+        decided = ~r.defective & np.all(q.reach > 0, axis=1) & ~polygon.borderline
+        pieces.append(StackedPiece(q, r, polygon, decided))
+    return pieces
 
 
-def method_piece(designs: Designs, sigma: Orthant, method: str) -> StackedPiece:
-    """The quadrant's piece by ``method``: ``paper``'s own; for ``tight`` its own or,
-    where one certifies more, a velocity-capped alternative
+def method_pieces(designs: Designs, method: str) -> list[StackedPiece]:
+    """Each quadrant's piece by ``method``: ``paper``'s own; ``phase``'s own, where its
+    alternatives have nothing to offer; for ``tight`` its own or, where one
+    certifies more, a velocity-capped alternative
     (:meth:`certify.sets.CertifiedSet.method_bounds`)."""
     if method == MethodName.PAPER.value:
-        return stacked_piece(designs, paper_bounds(designs, sigma))
+        return stacked_pieces(designs, [paper_bounds(designs, q) for q in QUADRANTS])
     if method == MethodName.PHASE.value:
+        own = stacked_pieces(designs, [phase_bounds(designs, q) for q in QUADRANTS])
         # its alternatives (reaching windows, velocity caps) are the single path's to try
-        own = stacked_piece(designs, phase_bounds(designs, sigma))
-        untried = windows_apply(designs, sigma) | cap_binds(designs, sigma)
-        return replace(own, decided=own.decided & ~untried)
-    best = stacked_piece(designs, tight_bounds(designs, sigma))
-    binds = cap_binds(designs, sigma)
-    for weight in CAP_WEIGHTS:
-        other = stacked_piece(designs, tight_bounds(designs, sigma, weight))
-        a, b = other.area, best.area
-        more = binds & (a > b * (1 + 1e-12) + 1e-15)
-        # a comparison within rounding of its threshold is the single path's to make
-        close = binds & (np.abs(a - (b * (1 + 1e-12) + 1e-15)) <= MARGIN * np.maximum(b, 1e-300))
-        best = _either(more, other, best)
-        best = replace(best, decided=best.decided & ~close & (other.decided | ~binds))
-    return best
+        return [replace(piece, decided=piece.decided & ~(windows_apply(designs, q)
+                                                        | cap_binds(designs, q)))
+                for piece, q in zip(own, QUADRANTS, strict=True)]
+    weights = (1.0, *CAP_WEIGHTS)
+    candidates = stacked_pieces(designs, [tight_bounds(designs, q, w) for q in QUADRANTS
+                                          for w in weights])
+    chosen = []
+    for i, q in enumerate(QUADRANTS):
+        best, *others = candidates[i * len(weights):(i + 1) * len(weights)]
+        binds = cap_binds(designs, q)
+        for other in others:
+            a, b = other.area, best.area
+            more = binds & (a > b * (1 + 1e-12) + 1e-15)
+            # a comparison within rounding of its threshold is the single path's to make
+            close = binds & (np.abs(a - (b * (1 + 1e-12) + 1e-15))
+                             <= MARGIN * np.maximum(b, 1e-300))
+            best = _either(more, other, best)
+            best = replace(best, decided=best.decided & ~close & (other.decided | ~binds))
+        chosen.append(best)
+    return chosen
 
 
 def _either(mask: np.ndarray, a: Any, b: Any) -> Any:
@@ -171,8 +193,7 @@ def evaluate_designs(designs: Designs, task: TaskRegion | None, method: str,
     pieces: list[PolygonStack] = []
     conditions = []
     bounds_of = []
-    for sigma in QUADRANTS:
-        chosen = method_piece(designs, sigma, method)
+    for chosen in method_pieces(designs, method):
         decided &= chosen.decided
         pieces.append(chosen.polygon)
         conditions.append(chosen.rows)
@@ -324,12 +345,25 @@ def _chebyshev(pieces: list[PolygonStack], nonempty: np.ndarray,
     r, ok = chebyshev_radius(_subset(hull, hull_designs))
     radius[hull_designs] = r
     exact[hull_designs] &= ok
-    for j, piece in enumerate(pieces):
-        rows = np.flatnonzero(~convex & nonempty[:, j])
-        r, ok = chebyshev_radius(_subset(piece, rows))
-        radius[rows] = np.fmax(radius[rows], np.where(ok, r, -np.inf))
-        exact[rows] &= ok
+    # every piece of a non-convex union, all quadrants in one call
+    rows = [np.flatnonzero(~convex & nonempty[:, j]) for j in range(len(pieces))]
+    subsets = [_subset(piece, r) for piece, r in zip(pieces, rows, strict=True)]
+    r, ok = chebyshev_radius(_joined(subsets))
+    at = np.concatenate(rows)
+    np.fmax.at(radius, at, np.where(ok, r, -np.inf))
+    np.logical_and.at(exact, at, ok)
     return radius, exact & (radius >= 0)
+
+
+def _joined(stacks: Sequence[PolygonStack]) -> PolygonStack:
+    """The designs of every stack, one after another (padded to the widest)."""
+    width = max(s.vertices.shape[1] for s in stacks)
+
+    def joined(name: str) -> np.ndarray:
+        arrays = [getattr(s, name) for s in stacks]
+        return np.concatenate([_widened(a, width) if a.ndim > 1 else a for a in arrays])
+
+    return PolygonStack(*(joined(f.name) for f in fields(PolygonStack)))
 
 
 def _subset(polygons: PolygonStack, rows: np.ndarray) -> PolygonStack:
