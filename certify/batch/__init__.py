@@ -262,7 +262,7 @@ def _column_values(problem: Problem, overrides: Mapping[str, Sequence[Any]],
         return None
     arrays = Designs.of([problem]).with_columns({p: v[members] for p, v in values.items()})
     with np.errstate(all="ignore"):
-        answer = evaluate_designs(arrays, problem.requirements.region,
+        answer = evaluate_designs(arrays, problem.motion.axes, problem.requirements.region,
                                   method if method is not None else str(problem.method), wanted)
     return {int(i): {m: Value(answer.values[m][k], answer.statuses[m][k]) for m in wanted}
             for k, i in enumerate(members) if answer.decided[k]}

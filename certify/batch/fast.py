@@ -22,13 +22,22 @@ from typing import Any
 import numpy as np
 
 from certify.batch.methods import (
+    Axes,
     cap_binds,
     paper_bounds,
     phase_bounds,
     tight_bounds,
     windows_apply,
 )
-from certify.batch.polygons import PolygonStack, chebyshev_radius, clip, hull_polygons, rectangles
+from certify.batch.polygons import (
+    PolygonStack,
+    Segments,
+    chebyshev_radius,
+    clip,
+    cut_segments,
+    hull_polygons,
+    rectangles,
+)
 from certify.batch.stacked import (
     Designs,
     StackedBounds,
@@ -36,11 +45,12 @@ from certify.batch.stacked import (
     condition_rows,
     length_over_depth,
 )
-from certify.bounds import CAP_WEIGHTS, QUADRANTS
+from certify.bounds import CAP_WEIGHTS, orthants
 from certify.problem import Problem
 from certify.sets.planar import CONVEXITY_TOL
 from certify.sets.split import split_by_orthant
 from certify.shapes import TaskRegion
+from certify.tolerance import GEOMETRY_TOL
 from certify.vocabulary import MethodName, MotionKind, Status, SwitchingKind
 
 #: The metrics computed here.
@@ -48,6 +58,8 @@ STACKED_METRICS = frozenset({"area", "chebyshev_radius", "certified", "min_tensi
 #: The bound methods computed here (under ideal sliding).
 STACKED_METHODS = frozenset({MethodName.PAPER.value, MethodName.TIGHT.value,
                              MethodName.PHASE.value})
+#: The motions computed here: those of the horizontal axes.
+STACKED_MOTIONS = frozenset({MotionKind.X, MotionKind.Y, MotionKind.XY})
 #: A verdict or a convexity test this close (relative) to its threshold is left to
 #: the single-problem path.
 MARGIN = 1e-11
@@ -64,14 +76,15 @@ class StackedValues:
 
 
 def stackable(problems: Sequence[Problem], method: str | None) -> bool:
-    """Whether these designs can be evaluated together here: x-y motion, one of
+    """Whether these designs can be evaluated together here: one of
+    :data:`STACKED_MOTIONS`, one of
     :data:`STACKED_METHODS` for all, ideal sliding, one start and one task region."""
     if not problems:
         return False
     first = problems[0]
     for p in problems:
         chosen = method if method is not None else str(p.method)
-        if (p.motion.kind is not MotionKind.XY or chosen not in STACKED_METHODS
+        if (p.motion.kind not in STACKED_MOTIONS or chosen not in STACKED_METHODS
                 or chosen != (method if method is not None else str(first.method))
                 or p.switching.kind is not SwitchingKind.IDEAL
                 or p.motion.start != first.motion.start
@@ -82,17 +95,19 @@ def stackable(problems: Sequence[Problem], method: str | None) -> bool:
 
 @dataclass(frozen=True)
 class StackedPiece:
-    """One quadrant's piece of every design: the bounds it was built from, its rows,
-    its polygon, and whether it is decided here."""
+    """One orthant's piece of every design: the bounds it was built from, its rows,
+    its shape (a polygon, or a segment for a one-axis motion), and whether it is
+    decided here."""
 
     bounds: StackedBounds
     rows: StackedRows
-    polygon: PolygonStack
+    shape: PolygonStack | Segments
     decided: np.ndarray
 
     @property
     def area(self) -> np.ndarray:
-        return self.polygon.area
+        """(n,): the area, or the length of a segment."""
+        return self.shape.area
 
 
 def stacked_pieces(designs: Designs, bounds: Sequence[StackedBounds]) -> list[StackedPiece]:
@@ -101,6 +116,8 @@ def stacked_pieces(designs: Designs, bounds: Sequence[StackedBounds]) -> list[St
     clipped in one call (the designs of all of them on one axis)."""
     n = len(designs)
     rows = [condition_rows(designs, b) for b in bounds]
+    if rows[0].A.shape[2] == 1:
+        return [_segment_piece(designs, q, r) for q, r in zip(bounds, rows, strict=True)]
     width = max(r.A.shape[1] for r in rows)
     # the tension rows, after the two reach rows the rectangle already is, padded with
     # rows that cut nothing
@@ -119,26 +136,41 @@ def stacked_pieces(designs: Designs, bounds: Sequence[StackedBounds]) -> list[St
     return pieces
 
 
-def method_pieces(designs: Designs, method: str) -> list[StackedPiece]:
-    """Each quadrant's piece by ``method``: ``paper``'s own; ``phase``'s own, where its
+def _segment_piece(designs: Designs, bounds: StackedBounds, rows: StackedRows) -> StackedPiece:
+    """The piece of a one-axis motion: the orthant's row σ(p − p_0) ≥ 0 and the rows."""
+    s = float(bounds.quadrant[0])
+    x0 = bounds.start[:, 0]
+    n = len(designs)
+    A = np.concatenate([np.full((n, 1, 1), -s), rows.A], axis=1)
+    b = np.concatenate([(-s * x0)[:, None], rows.b], axis=1)
+    segments = cut_segments(A, b)
+    segments = replace(segments, lo=np.where(rows.vacuous, np.inf, segments.lo),
+                       hi=np.where(rows.vacuous, -np.inf, segments.hi))
+    decided = ~rows.defective & np.all(bounds.reach > 0, axis=1) & ~segments.borderline
+    return StackedPiece(bounds, rows, segments, decided)
+
+
+def method_pieces(designs: Designs, axes: Axes, method: str) -> list[StackedPiece]:
+    """Each orthant's piece by ``method``: ``paper``'s own; ``phase``'s own, where its
     alternatives have nothing to offer; for ``tight`` its own or, where one
     certifies more, a velocity-capped alternative
     (:meth:`certify.sets.CertifiedSet.method_bounds`)."""
+    every = orthants(len(axes))
     if method == MethodName.PAPER.value:
-        return stacked_pieces(designs, [paper_bounds(designs, q) for q in QUADRANTS])
+        return stacked_pieces(designs, [paper_bounds(designs, axes, q) for q in every])
     if method == MethodName.PHASE.value:
-        own = stacked_pieces(designs, [phase_bounds(designs, q) for q in QUADRANTS])
+        own = stacked_pieces(designs, [phase_bounds(designs, axes, q) for q in every])
         # its alternatives (reaching windows, velocity caps) are the single path's to try
-        return [replace(piece, decided=piece.decided & ~(windows_apply(designs, q)
-                                                        | cap_binds(designs, q)))
-                for piece, q in zip(own, QUADRANTS, strict=True)]
+        return [replace(piece, decided=piece.decided & ~(windows_apply(designs, axes, q)
+                                                        | cap_binds(designs, axes, q)))
+                for piece, q in zip(own, every, strict=True)]
     weights = (1.0, *CAP_WEIGHTS)
-    candidates = stacked_pieces(designs, [tight_bounds(designs, q, w) for q in QUADRANTS
+    candidates = stacked_pieces(designs, [tight_bounds(designs, axes, q, w) for q in every
                                           for w in weights])
     chosen = []
-    for i, q in enumerate(QUADRANTS):
+    for i, q in enumerate(every):
         best, *others = candidates[i * len(weights):(i + 1) * len(weights)]
-        binds = cap_binds(designs, q)
+        binds = cap_binds(designs, axes, q)
         for other in others:
             a, b = other.area, best.area
             more = binds & (a > b * (1 + 1e-12) + 1e-15)
@@ -178,31 +210,34 @@ def evaluate_stacked(problems: Sequence[Problem], metrics: Sequence[str],
                      method: str | None = None) -> StackedValues:
     """``metrics`` (of :data:`STACKED_METRICS`) for designs :func:`stackable` together,
     by ``method`` (default: the designs' own)."""
-    return evaluate_designs(Designs.of(problems), problems[0].requirements.region,
+    return evaluate_designs(Designs.of(problems), problems[0].motion.axes,
+                            problems[0].requirements.region,
                             method if method is not None else str(problems[0].method), metrics)
 
 
-def evaluate_designs(designs: Designs, task: TaskRegion | None, method: str,
+def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
                      metrics: Sequence[str]) -> StackedValues:
-    """``metrics`` of designs given as arrays, which share a start and the task region
-    ``task``, by ``method`` (one of :data:`STACKED_METHODS`)."""
+    """``metrics`` of designs given as arrays, moving ``axes`` (x, y or both), which
+    share a start and the task region ``task``, by ``method`` (one of
+    :data:`STACKED_METHODS`)."""
     n = len(designs)
     needed = set(metrics) | ({"area", "certified", "min_tension"} if "pass" in metrics
                              else set())
     decided = np.ones(n, dtype=bool)
-    pieces: list[PolygonStack] = []
-    conditions = []
-    bounds_of = []
-    for chosen in method_pieces(designs, method):
-        decided &= chosen.decided
-        pieces.append(chosen.polygon)
-        conditions.append(chosen.rows)
-        bounds_of.append(chosen.bounds)
-    areas = np.stack([p.area for p in pieces], axis=1)                  # (n, 4)
+    chosen = method_pieces(designs, axes, method)
+    for piece in chosen:
+        decided &= piece.decided
+    conditions = [piece.rows for piece in chosen]
+    bounds_of = [piece.bounds for piece in chosen]
+    areas = np.stack([piece.area for piece in chosen], axis=1)         # (n, orthants)
     total = areas.sum(axis=1)
-    nonempty = np.stack([p.count >= 3 for p in pieces], axis=1)
-    # slivers are decided by the single-problem path's tolerances
-    decided &= np.all(~nonempty | (areas > 1e-10), axis=1)
+    shapes = [piece.shape for piece in chosen]
+    if len(axes) == 1:
+        nonempty = np.stack([~s.empty for s in shapes], axis=1)         # type: ignore[union-attr]
+    else:
+        nonempty = np.stack([s.count >= 3 for s in shapes], axis=1)     # type: ignore[union-attr]
+        # slivers are decided by the single-problem path's tolerances
+        decided &= np.all(~nonempty | (areas > 1e-10), axis=1)
     empty = ~nonempty.any(axis=1)
     values: dict[str, list[float | bool | None]] = {}
     statuses: dict[str, list[str]] = {}
@@ -211,18 +246,19 @@ def evaluate_designs(designs: Designs, task: TaskRegion | None, method: str,
     values["area"] = [float(a) for a in np.where(empty, 0.0, total)]
     statuses["area"] = set_status
     if "chebyshev_radius" in needed:
-        radius, exact = _chebyshev(pieces, nonempty, total)
+        radius, exact = (_longest_half(shapes) if len(axes) == 1  # type: ignore[arg-type]
+                         else _chebyshev(shapes, nonempty, total))  # type: ignore[arg-type]
         decided &= exact | empty
         values["chebyshev_radius"] = [None if e else float(r) for r, e in zip(radius, empty,
                                                                              strict=True)]
         statuses["chebyshev_radius"] = set_status
     contained = np.zeros(n, dtype=bool)
     if task is not None and ({"certified", "min_tension"} & needed):
-        parts = split_by_orthant(task, designs.start[0, :2])
+        parts = split_by_orthant(task, designs.start[0, list(axes)])
         if not parts:
             decided[:] = False
             parts = []
-        index = {q: i for i, q in enumerate(QUADRANTS)}
+        index = {q: i for i, q in enumerate(orthants(len(axes)))}
         excess = np.full(n, -np.inf)
         for q, vertices in parts:
             rows = conditions[index[q]]
@@ -245,7 +281,7 @@ def evaluate_designs(designs: Designs, task: TaskRegion | None, method: str,
             values[m] = [None] * n
             statuses[m] = ["not_applicable"] * n
     if "pass" in metrics:
-        passed, known = _passes(designs, task, method, values, statuses, contained)
+        passed, known = _passes(designs, axes, task, method, values, statuses, contained)
         decided &= known
         values["pass"] = [bool(x) for x in passed]
         statuses["pass"] = [certified if x else Status.NOT_CERTIFIED.value for x in passed]
@@ -253,7 +289,7 @@ def evaluate_designs(designs: Designs, task: TaskRegion | None, method: str,
                          decided)
 
 
-def _passes(designs: Designs, task: TaskRegion | None, method: str,
+def _passes(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
             values: dict[str, list[float | bool | None]], statuses: dict[str, list[str]],
             contained: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``certify check``'s verdict over every requirement
@@ -285,8 +321,8 @@ def _passes(designs: Designs, task: TaskRegion | None, method: str,
         if asked.any():
             rows = np.flatnonzero(asked)
             upper = np.minimum(scale[rows] * (1 + SHORTCUT_MARGIN), CEILING)
-            above = _certified_at(designs, rows, upper, task, method)
-            at = _certified_at(designs, rows, scale[rows], task, method)
+            above = _certified_at(designs, axes, rows, upper, task, method)
+            at = _certified_at(designs, axes, rows, scale[rows], task, method)
             fails[rows] |= ~at.certified & at.decided & ~(above.certified & above.decided)
             known[rows] &= (above.certified & above.decided) | (~at.certified & at.decided)
         known &= np.isnan(req["reaching_rate"]) | fails
@@ -304,23 +340,23 @@ class _Verdict:
     decided: np.ndarray
 
 
-def _certified_at(designs: Designs, rows: np.ndarray, scale: np.ndarray,
+def _certified_at(designs: Designs, axes: Axes, rows: np.ndarray, scale: np.ndarray,
                   task: TaskRegion, method: str) -> _Verdict:
     """Whether ``task`` is certified for designs ``rows`` with the disturbance bound
     scale·f̂ (:func:`certify.queries.robustness.disturbance_direction`)."""
     force = designs.force[rows]
     top = force.max(axis=1, keepdims=True)
-    moving = np.array([1.0, 1.0, 0.0])                  # x-y motion: ones on x and y if zero
+    moving = np.array([1.0 if j in axes else 0.0 for j in range(3)])   # ones if zero
     direction = np.where(top > 0, force / np.where(top > 0, top, 1.0), moving)
     varied = designs.subset(rows).with_force(scale[:, None] * direction)
-    answer = evaluate_designs(varied, task, method, ["certified"])
+    answer = evaluate_designs(varied, axes, task, method, ["certified"])
     return _Verdict(np.array(answer.values["certified"], dtype=bool), answer.decided)
 
 
 def box_of(designs: Designs, bounds: StackedBounds) -> PolygonStack:
     """The quadrant's set-points within the reach rows: the rectangle from the start
     to the start + σ D̄, which the tension rows then cut."""
-    start = designs.start[:, :2]
+    start = bounds.start
     far = start + np.asarray(bounds.quadrant) * bounds.reach
     return rectangles(np.minimum(start, far), np.maximum(start, far))
 
@@ -355,6 +391,26 @@ def _chebyshev(pieces: list[PolygonStack], nonempty: np.ndarray,
     return radius, exact & (radius >= 0)
 
 
+def _longest_half(segments: Sequence[Segments]) -> tuple[np.ndarray, np.ndarray]:
+    """Half the length of the longest certified interval of a one-axis motion
+    (:func:`certify.queries.chebyshev.longest_interval`), the two segments merged
+    where they meet (within :data:`certify.tolerance.GEOMETRY_TOL`), and where that
+    is decided here: not where the merge is within rounding of its tolerance, nor
+    where no interval has length."""
+    minus, plus = (segments[1], segments[0]) if len(segments) == 2 else (segments[0], None)
+    assert plus is not None
+    length_minus = np.where(minus.empty, 0.0, minus.hi - minus.lo)
+    length_plus = np.where(plus.empty, 0.0, plus.hi - plus.lo)
+    reach = GEOMETRY_TOL * np.maximum(1.0, np.abs(plus.lo))
+    gap = plus.lo - (minus.hi + reach)
+    both = ~minus.empty & ~plus.empty
+    merged = both & (gap <= 0)
+    longest = np.where(merged, np.maximum(plus.hi, minus.hi) - minus.lo,
+                       np.maximum(length_minus, length_plus))
+    decided = ~(both & (np.abs(gap) <= MARGIN * (1.0 + np.abs(plus.lo)))) & (longest > 1e-12)
+    return 0.5 * longest, decided
+
+
 def _joined(stacks: Sequence[PolygonStack]) -> PolygonStack:
     """The designs of every stack, one after another (padded to the widest)."""
     width = max(s.vertices.shape[1] for s in stacks)
@@ -375,10 +431,9 @@ def _subset(polygons: PolygonStack, rows: np.ndarray) -> PolygonStack:
 
 
 def _at(numerators: tuple[np.ndarray, np.ndarray], vertices: np.ndarray) -> np.ndarray:
-    """α · p + β (n, 6, W) at each of the set-points ``vertices`` (T, 2): (n, 6, W, T)."""
+    """α · p + β (n, 6, W) at each of the set-points ``vertices`` (T, d): (n, 6, W, T)."""
     alpha, beta = numerators
-    return alpha[..., 0, None] * vertices[:, 0] + alpha[..., 1, None] * vertices[:, 1] + beta[
-        ..., None]
+    return alpha @ vertices.T + beta[..., None]
 
 
 def _margin(designs: Designs, parts: list) -> tuple[list[float | None], list[str], np.ndarray]:
@@ -391,10 +446,7 @@ def _margin(designs: Designs, parts: list) -> tuple[list[float | None], list[str
     leaves = np.zeros(n, dtype=bool)
     per_newton = (designs.mass / designs.scale)[:, None]
     for bounds, rows, vertices in parts:
-        vx, vy = vertices[:, 0], vertices[:, 1]
-        leaves |= np.any(bounds.A_extra[:, None, :, 0] * vx[None, :, None]
-                         + bounds.A_extra[:, None, :, 1] * vy[None, :, None]
-                         > bounds.b_extra[:, None, :], axis=(1, 2))
+        leaves |= np.any(bounds.A_extra @ vertices.T > bounds.b_extra[:, :, None], axis=(1, 2))
         # N_i's extremes over the box of states at each task vertex: at the corners
         # that bind (binding_numerators), the same as over every corner
         for p, phase in enumerate(bounds.phases):

@@ -291,3 +291,43 @@ def _solve3(M: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     with np.errstate(divide="ignore", invalid="ignore"):
         x = (adj @ v[..., None])[..., 0] / det[:, None]
     return x, det
+
+
+@dataclass(frozen=True)
+class Segments:
+    """One interval [lo, hi] per design: the piece of a one-axis motion on one side
+    of the start (:class:`certify.sets.interval.Segment`); empty where lo > hi.
+
+    Attributes
+    ----------
+    lo, hi : ndarray (n,)
+    borderline : ndarray (n,) of bool
+        Ends within rounding of each other: not decided here.
+    """
+
+    lo: np.ndarray
+    hi: np.ndarray
+    borderline: np.ndarray
+
+    @property
+    def empty(self) -> np.ndarray:
+        # exact, as the single path: ends crossed by rounding hold no set-point
+        return self.lo > self.hi
+
+    @property
+    def area(self) -> np.ndarray:
+        """(n,): the length, 0 when empty."""
+        return np.where(self.empty, 0.0, np.maximum(self.hi - self.lo, 0.0))
+
+
+def cut_segments(A: np.ndarray, b: np.ndarray) -> Segments:
+    """{p : a_r p ≤ b_r} of unit rows (n, R, 1), (n, R) (zero rows cut nothing): the
+    largest b/a of the rows with a < 0 to the smallest with a > 0."""
+    a = A[..., 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = b / np.where(a == 0, 1.0, a)
+    lo = np.where(a < 0, ratio, -np.inf).max(axis=1)
+    hi = np.where(a > 0, ratio, np.inf).min(axis=1)
+    scale = 1.0 + np.maximum(np.abs(np.where(np.isfinite(lo), lo, 0.0)),
+                             np.abs(np.where(np.isfinite(hi), hi, 0.0)))
+    return Segments(lo, hi, np.abs(hi - lo) <= EMPTY_TOL * 1e-3 * scale)

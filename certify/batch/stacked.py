@@ -155,21 +155,22 @@ class Designs:
             out[item.name] = value
         return out
 
-    def reach(self, sigma: Orthant) -> np.ndarray:
-        """(n, 2): how far each design's set-points may lie from the start toward σ
-        and stay in its static workspace (:func:`certify.bounds.static_axis_reach`)."""
+    def reach(self, sigma: Orthant, axes: tuple[int, ...] = (0, 1)) -> np.ndarray:
+        """(n, len(axes)): how far each design's set-points may lie from the start
+        along each moving axis toward σ and stay in its static workspace
+        (:func:`certify.bounds.static_axis_reach`)."""
         s = np.asarray(sigma, dtype=float)
-        out = np.zeros((len(self), 2))
+        out = np.zeros((len(self), len(axes)))
         for layout, corner in enumerate(self.corners):
             mine = self.layout == layout
             if len(corner) and mine.any():
                 # max_k σ_j (corner_kj − start_j) = max_k σ_j corner_kj − σ_j start_j
-                far = np.max(s * corner, axis=0)
-                out[mine] = np.maximum(far - s * self.start[mine, :2], 0.0)
+                far = np.max(s * corner[:, axes], axis=0)
+                out[mine] = np.maximum(far - s * self.start[mine][:, axes], 0.0)
         return out
 
 
-#: An affine function of the set-point per design: (row (n, 2), constant (n,)).
+#: An affine function of the set-point per design: (row (n, d), constant (n,)).
 Affine = tuple[np.ndarray, np.ndarray]
 
 
@@ -194,19 +195,18 @@ class StackedPhase:
 
     def numerators(self, designs: Designs, lower: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """N_i as α · p + β at the corners where it can be smallest (``lower``) or
-        largest: (n, 6, W, 2), (n, 6, W) (:func:`binding_numerators`)."""
+        largest: (n, 6, W, d), (n, 6, W) (:func:`binding_numerators`)."""
         parts = [binding_numerators(designs, box, lower) for box in self.boxes]
         return (np.concatenate([a for a, _ in parts], axis=2),
                 np.concatenate([b for _, b in parts], axis=2))
 
     def positions(self, set_points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The box (n, 3) lo, hi of the positions this phase's states take for the
-        set-points (T, 2)."""
-        vx, vy = set_points[:, 0], set_points[:, 1]
+        set-points (T, d)."""
         lows, highs = [], []
         for box in self.boxes:
-            ends = [[row[:, None, 0] * vx + row[:, None, 1] * vy + const[:, None]
-                     for row, const in interval] for interval in box[:3]]
+            ends = [[row @ set_points.T + const[:, None] for row, const in interval]
+                    for interval in box[:3]]
             lows.append(np.stack([np.minimum(*e).min(axis=1) for e in ends], axis=1))
             highs.append(np.stack([np.maximum(*e).max(axis=1) for e in ends], axis=1))
         return np.min(lows, axis=0), np.max(highs, axis=0)
@@ -218,14 +218,17 @@ class StackedBounds:
 
     Attributes
     ----------
+    start : ndarray (n, d)
+        The start, as a set-point.
     phases : tuple of StackedPhase
-    A_extra, b_extra : ndarray (n, 2, 2), (n, 2)
-        The reach rows D_j ≤ D̄_j.
+    A_extra, b_extra : ndarray (n, d, d), (n, d)
+        The reach rows D_j ≤ D̄_j of the d moving axes.
     position_lo, position_hi : ndarray (n, 3)
-    reach : ndarray (n, 2)
+    reach : ndarray (n, d)
     """
 
     quadrant: Orthant
+    start: np.ndarray
     phases: tuple[StackedPhase, ...]
     A_extra: np.ndarray
     b_extra: np.ndarray
@@ -237,7 +240,7 @@ class StackedBounds:
 def binding_numerators(designs: Designs, box: Box,
                        lower: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """N_i, as α · p + β, at the corners of the box of states where it can be
-    smallest (``lower``) or largest: shapes (n, 6, W, 2) and (n, 6, W).
+    smallest (``lower``) or largest: shapes (n, 6, W, d) and (n, 6, W).
 
     .. math::  N_i = d\\,(g_{ix} e_x + g_{iy} e_y) + (ν_{ix} x + ν_{iy} y + a_i)\\, G
 
@@ -310,7 +313,7 @@ class StackedRows:
 
     Attributes
     ----------
-    A, b : ndarray (n, R, 2), (n, R)
+    A, b : ndarray (n, R, d), (n, R)
         Rows with vanishing coefficients are zero rows with b = 1.
     defective : ndarray (n,) of bool
         A coefficient not finite: not decided here (nothing is certified from it).
@@ -337,7 +340,7 @@ def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
         ratio_lo, ratio_hi = length_over_depth(designs, bounds.position_lo, bounds.position_hi)
         per_newton = (designs.scale / designs.mass)[:, None]
         tau_lo = per_newton * designs.min_tension[:, None] / ratio_lo
-        n, d = len(designs), 2
+        n, d = len(designs), bounds.A_extra.shape[2]
         A_parts = [bounds.A_extra] + [-alpha.reshape(n, -1, d) for alpha, _ in smallest]
         b_parts = [bounds.b_extra] + [(beta - tau_lo[:, :, None]).reshape(n, -1)
                                       for _, beta in smallest]

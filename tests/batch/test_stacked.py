@@ -73,6 +73,19 @@ def test_random_table1_designs_equal_the_single_problem_path(method):
         "controller.lambda": uniform(rng, 0.05, 0.3, n)}, method=method)
 
 
+@pytest.mark.parametrize("method", ["paper", "tight", "phase"])
+@pytest.mark.parametrize("stem", ["acc2004-table1-x-F3", "acc2004-table1-y-F0"])
+def test_one_axis_designs_equal_the_single_problem_path(stem, method):
+    base = load_problem(shipped(stem))
+    rng = np.random.default_rng(37)
+    n = 40
+    assert_rows_equal_single_path(base, {
+        "controller.eta": uniform(rng, 0.02, 0.6, n), "robot.mass": uniform(rng, 6.0, 20.0, n),
+        "disturbance.force[0]": uniform(rng, 0.0, 8.0, n),
+        "disturbance.force[1]": uniform(rng, 0.0, 8.0, n),
+        "controller.lambda": uniform(rng, 0.05, 0.3, n)}, method=method, least_decided=0.5)
+
+
 def test_tight_keeps_the_velocity_capped_piece_where_it_certifies_more():
     # a steep surface (λ²D̄ > k + f): the cap binds, and some quadrant's piece is an
     # alternative's; the rows still equal the single path
@@ -162,7 +175,7 @@ def test_every_piece_holds_only_certified_set_points(bound):
                for e, f in zip(rng.uniform(0.05, 0.5, n), rng.uniform(0.5, 6.0, n), strict=True)]
     stacked = Designs.of(designs)
     for sigma in QUADRANTS:
-        bounds = bound(stacked, sigma)
+        bounds = bound(stacked, (0, 1), sigma)
         rows = condition_rows(stacked, bounds)
         piece = clip(box_of(stacked, bounds), rows.A[:, 2:], rows.b[:, 2:])
         for i, design in enumerate(designs):
@@ -203,6 +216,9 @@ def test_only_x_y_designs_under_ideal_sliding_are_stacked():
     assert not stackable([F3, layered], "phase")
     assert not stackable([F3, F3.with_method("phase")], None)
     assert not stackable([F3, load_problem(shipped("acc2004-table1-x-F3"))], None)
+    assert stackable([load_problem(shipped("acc2004-table1-y-F3"))] * 2, None)
+    for stem in ("acc2004-table1-z-F3", "acc2004-table1-xyz-F0"):
+        assert not stackable([load_problem(shipped(stem))] * 2, None)
     assert not stackable([], None)
 
 
@@ -297,17 +313,20 @@ def test_pass_weighs_every_requirement_as_check_does():
     assert passing.any() and not decided[passing].any()
 
 
-def test_extreme_but_valid_designs_are_answered_as_the_single_path_answers_them():
+@pytest.mark.parametrize("stem", ["acc2004-table1-xy-F3", "acc2004-table1-x-F3"])
+def test_extreme_but_valid_designs_are_answered_as_the_single_path_answers_them(stem):
     # the ends of the supported ranges (docs/numerics.md): huge gains and forces,
     # the smallest mass; nothing may be certified from a coefficient that overflowed
     values = {"robot.mass": [1e-3, 1e6, 1e-3, 11.68, 1e-3],
               "controller.lambda": [1e4, 1e-4, 1e-4, 1e4, 1.0],
               "controller.eta": [1e6, 1e-6, 1e6, 1e-6, 1e-6],
               "disturbance.force[0]": [1e7, 0.0, 5e-324, 1e7, 1e-300]}
+    base = load_problem(shipped(stem))
     for method in ("paper", "tight", "phase"):
-        df = evaluate(F3, values, CHEAP, method=method)
+        df = evaluate(base, values, CHEAP, method=method)
         for i in range(len(df)):
-            design = with_overrides(F3, {p: v[i] for p, v in values.items()}).with_method(method)
+            design = with_overrides(base, {p: v[i] for p, v in values.items()}).with_method(
+                method)
             region = certified_set(design)
             for m in CHEAP:
                 try:
