@@ -62,28 +62,27 @@ def uniform(rng, lo, hi, n):
     return list(rng.uniform(lo, hi, n))
 
 
+def random_designs(seed, n):
+    """η, mass, both horizontal force bounds and λ drawn uniformly (λ small enough
+    that phase's alternatives rarely apply)."""
+    rng = np.random.default_rng(seed)
+    return {"controller.eta": uniform(rng, 0.02, 0.6, n),
+            "robot.mass": uniform(rng, 6.0, 20.0, n),
+            "disturbance.force[0]": uniform(rng, 0.0, 8.0, n),
+            "disturbance.force[1]": uniform(rng, 0.0, 8.0, n),
+            "controller.lambda": uniform(rng, 0.05, 0.3, n)}
+
+
 @pytest.mark.parametrize("method", ["paper", "tight", "phase"])
 def test_random_table1_designs_equal_the_single_problem_path(method):
-    rng = np.random.default_rng(7)
-    n = 120
-    assert_rows_equal_single_path(F3, {
-        "controller.eta": uniform(rng, 0.02, 0.6, n), "robot.mass": uniform(rng, 6.0, 20.0, n),
-        "disturbance.force[0]": uniform(rng, 0.0, 8.0, n),
-        "disturbance.force[1]": uniform(rng, 0.0, 8.0, n),
-        "controller.lambda": uniform(rng, 0.05, 0.3, n)}, method=method)
+    assert_rows_equal_single_path(F3, random_designs(7, 120), method=method)
 
 
 @pytest.mark.parametrize("method", ["paper", "tight", "phase"])
 @pytest.mark.parametrize("stem", ["acc2004-table1-x-F3", "acc2004-table1-y-F0"])
 def test_one_axis_designs_equal_the_single_problem_path(stem, method):
-    base = load_problem(shipped(stem))
-    rng = np.random.default_rng(37)
-    n = 40
-    assert_rows_equal_single_path(base, {
-        "controller.eta": uniform(rng, 0.02, 0.6, n), "robot.mass": uniform(rng, 6.0, 20.0, n),
-        "disturbance.force[0]": uniform(rng, 0.0, 8.0, n),
-        "disturbance.force[1]": uniform(rng, 0.0, 8.0, n),
-        "controller.lambda": uniform(rng, 0.05, 0.3, n)}, method=method, least_decided=0.5)
+    assert_rows_equal_single_path(load_problem(shipped(stem)), random_designs(37, 40),
+                                  method=method, least_decided=0.5)
 
 
 def test_tight_keeps_the_velocity_capped_piece_where_it_certifies_more():
