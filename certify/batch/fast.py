@@ -1,12 +1,13 @@
-"""The cheap metrics of many x-y designs at once, by the box bounds of ``paper`` and
-``tight``.
+"""The cheap metrics of many designs at once: x, y and x-y motions under ideal
+sliding, by ``paper``, ``tight`` or ``phase``.
 
-For designs that share a motion, a start and a task region and are bounded by
-``paper`` or ``tight`` (ideal sliding), :func:`evaluate_stacked` computes ``area``,
-``chebyshev_radius``, ``certified`` and ``min_tension`` with every design on a
-leading array axis: the bounds and rows of :mod:`certify.batch.stacked`, the
-pieces clipped from each quadrant's reach rectangle (:mod:`certify.batch.polygons`),
-the answers as :mod:`certify.queries` defines them.  A design whose answer is
+For designs that share a motion, a start and a task region, :func:`evaluate_stacked`
+computes ``area``, ``chebyshev_radius``, ``certified``, ``min_tension`` and
+``pass`` with every design on a leading array axis: the methods' states
+(:mod:`certify.batch.methods`) and their rows (:mod:`certify.batch.stacked`),
+the pieces cut from each orthant's reach rectangle or segment
+(:mod:`certify.batch.polygons`), the answers as :mod:`certify.queries` and
+:mod:`certify.requirements` define them.  A design whose answer is
 not clearly decided here (a borderline emptiness, convexity, verdict or
 optimum, a coefficient out of range) is returned as undecided, and the caller
 answers it by the single-problem path: the rows of a table never depend on

@@ -1,11 +1,11 @@
-"""The seed paper's bounds and tension conditions for many x-y designs at once.
+"""Designs as arrays, their states and their tension conditions, many at once.
 
-:func:`certify.bounds.paper_bounds` and :mod:`certify.conditions` with a leading
-design axis: per quadrant σ of x-y motion, every design's box of states (Eq. 28,
-the disturbance folded into e), its vertices M_j p + c_j, the numerators
-N_ij(p) = α_ij · p + β_ij at them and the rows A p ≤ b they give, as arrays
-(n, ...) instead of one problem at a time.  The formulas are those of the
-single-problem path, term for term; the tests compare the two.
+:class:`Designs` holds what the bounds read of each design; :class:`StackedBounds`
+is :class:`certify.bounds.QuadrantBounds` with a leading design axis, each phase a
+union of boxes of states affine in the set-point; :func:`condition_rows` are
+:mod:`certify.conditions`' rows A p ≤ b, from the corners where each cable's
+numerator N_ij(p) = α_ij · p + β_ij can bind (:func:`binding_numerators`).  The
+formulas are those of the single-problem path; the tests compare the two.
 """
 
 from __future__ import annotations
