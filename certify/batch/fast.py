@@ -42,6 +42,7 @@ from certify.batch.polygons import (
 from certify.batch.stacked import (
     Designs,
     StackedBounds,
+    StackedPhase,
     StackedRows,
     condition_rows,
     length_over_depth,
@@ -59,6 +60,8 @@ STACKED_METRICS = frozenset({"area", "chebyshev_radius", "certified", "min_tensi
 #: The bound methods computed here (under ideal sliding).
 STACKED_METHODS = frozenset({MethodName.PAPER.value, MethodName.TIGHT.value,
                              MethodName.PHASE.value})
+#: The switching semantics computed here.
+STACKED_SWITCHING = frozenset({SwitchingKind.IDEAL, SwitchingKind.BOUNDARY_LAYER})
 #: The motions computed here: those of the horizontal axes.
 STACKED_MOTIONS = frozenset({MotionKind.X, MotionKind.Y, MotionKind.XY})
 #: A verdict or a convexity test this close (relative) to its threshold is left to
@@ -87,7 +90,11 @@ def stackable(problems: Sequence[Problem], method: str | None) -> bool:
         chosen = method if method is not None else str(p.method)
         if (p.motion.kind not in STACKED_MOTIONS or chosen not in STACKED_METHODS
                 or chosen != (method if method is not None else str(first.method))
-                or p.switching.kind is not SwitchingKind.IDEAL
+                or p.switching.kind is not first.switching.kind
+                or p.switching.kind not in STACKED_SWITCHING
+                # the paper's bounds assume ideal sliding (a refusal otherwise)
+                or (chosen == MethodName.PAPER.value
+                    and p.switching.kind is not SwitchingKind.IDEAL)
                 or p.motion.start != first.motion.start
                 or p.requirements.region != first.requirements.region):
             return False
@@ -132,7 +139,8 @@ def stacked_pieces(designs: Designs, bounds: Sequence[StackedBounds]) -> list[St
         part = slice(k * n, (k + 1) * n)
         polygon = PolygonStack(cut.vertices[part], np.where(r.vacuous, 0, cut.count[part]),
                                cut.normal[part], cut.offset[part], cut.borderline[part])
-        decided = ~r.defective & np.all(q.reach > 0, axis=1) & ~polygon.borderline
+        decided = (~r.defective & np.all(q.reach > 0, axis=1) & ~polygon.borderline
+                   & (q.position_lo[:, 2] + designs.depth_offset > 0))
         pieces.append(StackedPiece(q, r, polygon, decided))
     return pieces
 
@@ -147,7 +155,8 @@ def _segment_piece(designs: Designs, bounds: StackedBounds, rows: StackedRows) -
     segments = cut_segments(A, b)
     segments = replace(segments, lo=np.where(rows.vacuous, np.inf, segments.lo),
                        hi=np.where(rows.vacuous, -np.inf, segments.hi))
-    decided = ~rows.defective & np.all(bounds.reach > 0, axis=1) & ~segments.borderline
+    decided = (~rows.defective & np.all(bounds.reach > 0, axis=1) & ~segments.borderline
+               & (bounds.position_lo[:, 2] + designs.depth_offset > 0))
     return StackedPiece(bounds, rows, segments, decided)
 
 
@@ -160,11 +169,21 @@ def method_pieces(designs: Designs, axes: Axes, method: str) -> list[StackedPiec
     if method == MethodName.PAPER.value:
         return stacked_pieces(designs, [paper_bounds(designs, axes, q) for q in every])
     if method == MethodName.PHASE.value:
-        own = stacked_pieces(designs, [phase_bounds(designs, axes, q) for q in every])
-        # its alternatives (reaching windows, velocity caps) are the single path's to try
-        return [replace(piece, decided=piece.decided & ~(windows_apply(designs, axes, q)
-                                                        | cap_binds(designs, axes, q)))
-                for piece, q in zip(own, every, strict=True)]
+        layer = ~np.isnan(designs.layer_width)
+        own_bounds = [phase_bounds(designs, axes, q) for q in every]
+        # tight's box, repeated into phase's shape, so that either can be kept per design
+        pieces = stacked_pieces(designs, own_bounds + (
+            [_shaped_like(tight_bounds(designs, axes, q), b) for q, b in zip(
+                every, own_bounds, strict=True)] if layer.any() else []))
+        chosen = []
+        for i, q in enumerate(every):
+            own = pieces[i]
+            # ideal sliding: its alternatives (reaching windows, velocity caps) are the
+            # single path's to try; a boundary layer: tight's piece where it is larger
+            own = replace(own, decided=own.decided & ~(windows_apply(designs, axes, q)
+                                                       | cap_binds(designs, axes, q)))
+            chosen.append(_larger(own, pieces[len(every) + i], layer) if layer.any() else own)
+        return chosen
     weights = (1.0, *CAP_WEIGHTS)
     candidates = stacked_pieces(designs, [tight_bounds(designs, axes, q, w) for q in every
                                           for w in weights])
@@ -173,15 +192,30 @@ def method_pieces(designs: Designs, axes: Axes, method: str) -> list[StackedPiec
         best, *others = candidates[i * len(weights):(i + 1) * len(weights)]
         binds = cap_binds(designs, axes, q)
         for other in others:
-            a, b = other.area, best.area
-            more = binds & (a > b * (1 + 1e-12) + 1e-15)
-            # a comparison within rounding of its threshold is the single path's to make
-            close = binds & (np.abs(a - (b * (1 + 1e-12) + 1e-15))
-                             <= MARGIN * np.maximum(b, 1e-300))
-            best = _either(more, other, best)
-            best = replace(best, decided=best.decided & ~close & (other.decided | ~binds))
+            best = _larger(best, other, binds)
         chosen.append(best)
     return chosen
+
+
+def _shaped_like(bounds: StackedBounds, template: StackedBounds) -> StackedBounds:
+    """``bounds`` (one phase of one box) with its box repeated into as many phases and
+    boxes as ``template`` has: the same states (repeats add only repeated rows)."""
+    box = bounds.phases[0].boxes[0]
+    return replace(bounds, phases=tuple(StackedPhase((box,) * len(phase.boxes))
+                                        for phase in template.phases))
+
+
+def _larger(best: StackedPiece, other: StackedPiece, offered: np.ndarray) -> StackedPiece:
+    """``other`` where it is offered (an alternative with something to offer) and
+    certifies more (a larger measure beyond rounding,
+    :func:`certify.sets.base._certifies_more`), ``best`` elsewhere; a comparison
+    within rounding of its threshold is left to the single path."""
+    a, b = other.area, best.area
+    threshold = b * (1 + 1e-12) + 1e-15
+    more = offered & (a > threshold)
+    close = offered & (np.abs(a - threshold) <= MARGIN * np.maximum(b, 1e-300))
+    chosen = _either(more, other, best)
+    return replace(chosen, decided=chosen.decided & ~close & (other.decided | ~offered))
 
 
 def _either(mask: np.ndarray, a: Any, b: Any) -> Any:

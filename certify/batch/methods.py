@@ -1,10 +1,11 @@
-"""The bound methods for many designs at once, under ideal sliding, for motions of
-the horizontal axes (x, y or x-y).
+"""The bound methods for many designs at once, for motions of the horizontal axes
+(x, y or x-y), under ideal sliding or a boundary layer.
 
 :func:`certify.bounds.paper_bounds`, :func:`~certify.bounds.tight_bounds` (and its
 velocity-capped alternatives) and :func:`~certify.bounds.phase_bounds` with a
 leading design axis: the same states, term for term, as
-:class:`~certify.batch.stacked.StackedBounds`.  ``axes`` are the moving axes
+:class:`~certify.batch.stacked.StackedBounds`, widened by each axis's
+:class:`~certify.bounds.Band` (:func:`bands`).  ``axes`` are the moving axes
 (0 for x, 1 for y), one set-point coordinate and one sign of the orthant σ each;
 the other horizontal axis and z are held.  Which designs a method's other
 alternatives could change is said by :func:`cap_binds` and :func:`windows_apply`;
@@ -13,36 +14,85 @@ the caller leaves those to the single-problem path.
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from certify.batch.stacked import Affine, Box, Designs, StackedBounds, StackedPhase
 from certify.bounds import Orthant
+from certify.bounds.band import LAYER_DECAY
 from certify.bounds.methods import WINDOWS_FROM
 
 Axes = tuple[int, ...]
+Interval = tuple[Affine, Affine]
+
+
+@dataclass(frozen=True)
+class Bands:
+    """:class:`certify.bounds.Band` of every design and axis: each field (n, 3), for
+    x, y, z (:func:`certify.bounds.axis_band`; under a boundary layer the band does
+    not depend on the reach or the late window's start)."""
+
+    overshoot: np.ndarray
+    undershoot: np.ndarray
+    speed: np.ndarray
+    e_low: np.ndarray
+    e_high: np.ndarray
+    beta_low: np.ndarray
+    beta_high: np.ndarray
+    eps_low: np.ndarray
+    eps_high: np.ndarray
+    rate: np.ndarray
+    settle: np.ndarray
+
+
+def bands(designs: Designs) -> Bands:
+    """Every axis's band: ideal sliding's (β ∈ [−f, f], rate η, no widening), or a
+    boundary layer φ's: with s̄ = φf/k, overshoot = undershoot = s̄/λ, speed 2s̄,
+    e_low = 2λs̄, e_high = λ(φ + s̄), β ∈ [−λs̄ − f, λs̄ + f + swing], ε ∈ [−s̄/λ,
+    s̄/λ + φ²/k], settle (φ/k) ln(1/E_τ)."""
+    f = designs.force / designs.mass[:, None]
+    lam, eta = designs.surface_slope[:, :3], designs.reaching_rate[:, :3]
+    k = f + eta
+    phi = designs.layer_width[:, None]
+    layer = np.broadcast_to(~np.isnan(phi), f.shape)
+    zero = np.zeros_like(f)
+    with np.errstate(all="ignore"):
+        s_bar = phi * f / k
+        swing = (lam + k / phi) * (phi - s_bar) * LAYER_DECAY
+        wide = dict(overshoot=s_bar / lam, undershoot=s_bar / lam, speed=2 * s_bar,
+                    e_low=2 * lam * s_bar, e_high=lam * (phi + s_bar),
+                    beta_low=-lam * s_bar - f, beta_high=lam * s_bar + f + swing,
+                    eps_low=-s_bar / lam, eps_high=s_bar / lam + phi**2 / k, rate=eta,
+                    settle=(phi / k) * np.log(1.0 / LAYER_DECAY) + zero)
+    ideal = dict(overshoot=zero, undershoot=zero, speed=zero, e_low=zero, e_high=zero,
+                 beta_low=-f, beta_high=f, eps_low=zero, eps_high=zero, rate=eta, settle=zero)
+    return Bands(**{name: np.where(layer, wide[name], ideal[name]) for name in ideal})
 
 
 def paper_bounds(designs: Designs, axes: Axes, sigma: Orthant) -> StackedBounds:
-    """The paper's states (Eq. 28) in orthant σ, every design at once.
+    """The paper's states (Eq. 28) in orthant σ, every design at once (ideal sliding).
 
     Per moving axis j with D = σ_j (x_{d,j} − x_{0,j}), f = F_j/m: x between start
     and set-point, σe ∈ [−λ²D − f, 3f + η]; a held axis at its start with
     e ∈ [−f, f]; z held with G ∈ [g − f_z, g + f_z] (:func:`certify.bounds.paper_bounds`).
     """
     f = designs.force / designs.mass[:, None]
-    return _box_bounds(designs, axes, sigma, 3 * f + designs.reaching_rate[:, :3], 1.0)
+    return _box_bounds(designs, axes, sigma, bands(designs), upper=3 * f + designs.reaching_rate[
+        :, :3], widened=False)
 
 
 def tight_bounds(designs: Designs, axes: Axes, sigma: Orthant,
                  weight: float = 1.0) -> StackedBounds:
-    """``tight``'s states under ideal sliding: σe ∈ [−λ²D − f, k], k = f + η, and with
-    ``weight`` θ < 1 the lower end θ(−λ²D − f) + (1 − θ)(−(k + f) − f), the velocity
+    """``tight``'s states: σ(x − x_0) ∈ [−undershoot, D + overshoot],
+    σe ∈ [−λ²D − f − e_low, k + e_high], k = f + η, and with ``weight`` θ < 1
+    (ideal sliding) the lower end θ(−λ²D − f) + (1 − θ)(−(k + f) − f), the velocity
     cap's mixture (:func:`certify.bounds.tight_bounds`,
     :func:`certify.bounds.velocity_capped`)."""
+    band = bands(designs)
     f = designs.force / designs.mass[:, None]
-    return _box_bounds(designs, axes, sigma, f + designs.reaching_rate[:, :3], weight)
+    return _box_bounds(designs, axes, sigma, band,
+                       upper=f + designs.reaching_rate[:, :3] + band.e_high, weight=weight)
 
 
 def cap_binds(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
@@ -50,106 +100,140 @@ def cap_binds(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
     elsewhere :func:`certify.bounds.velocity_capped` offers nothing different."""
     f = designs.force[:, axes] / designs.mass[:, None]
     k = f + designs.reaching_rate[:, axes]
-    return np.any(designs.surface_slope[:, axes] ** 2 * designs.reach(sigma, axes) > k + f,
-                  axis=1)
+    # the cap is ideal sliding's only
+    return np.isnan(designs.layer_width) & np.any(
+        designs.surface_slope[:, axes] ** 2 * designs.reach(sigma, axes) > k + f, axis=1)
 
 
-def _box_bounds(designs: Designs, axes: Axes, sigma: Orthant, upper: np.ndarray,
-                weight: float, progress: np.ndarray | None = None) -> StackedBounds:
-    """The box of states of ``paper``, ``tight`` and ``phase``'s early window under
-    ideal sliding: per moving axis x from the start to x_0 + s(x_d − x_0), s =
-    ``progress`` (n, len(axes)) (default 1: to the set-point), and σe ∈ [lo,
-    ``upper``] with lo = θ(−λ²D − f) + (1 − θ)(−3f − η), θ = ``weight``; the held
-    axes at their start with e ∈ [−f, f]."""
+def _held(designs: Designs, band: Bands, j: int,
+          d: int) -> tuple[Interval, Interval, np.ndarray]:
+    """A held axis j: at its start with e ∈ [−f, f] (ideal sliding, or undisturbed), or
+    wobbling within its band (:func:`certify.bounds.methods._held`); and the wobble."""
+    n = len(designs)
+    f = designs.force[:, j] / designs.mass
+    k = f + designs.reaching_rate[:, j]
+    rest = np.isnan(designs.layer_width) | (f == 0)
+    wobble = np.where(rest, 0.0, np.maximum(band.overshoot[:, j], band.undershoot[:, j]))
+    spread = np.where(rest, f, np.maximum(k + band.e_high[:, j], f + band.e_low[:, j]))
+    zero_row = np.zeros((n, d))
+    x0 = designs.start[:, j]
+    return (((zero_row, x0 - wobble), (zero_row, x0 + wobble)),
+            ((zero_row, -spread), (zero_row, spread)), wobble)
+
+
+def _box_bounds(designs: Designs, axes: Axes, sigma: Orthant, band: Bands, *,
+                upper: np.ndarray, weight: float = 1.0, widened: bool = True,
+                progress: tuple[np.ndarray, np.ndarray] | None = None) -> StackedBounds:
+    """A box of states: per moving axis σ(x − x_0) ∈ [−undershoot, s D + a] with
+    (s, a) = ``progress`` (default (1, overshoot): to the set-point and past it by the
+    band) and σe ∈ [lo, ``upper``], lo = θ(−λ²D − f − e_low) + (1 − θ)(−3f − η),
+    θ = ``weight``; the held axes and z within their bands.  ``widened`` False: the
+    paper's box, which ignores the band."""
     n, d = len(designs), len(axes)
     s = np.asarray(sigma, dtype=float)
     start = designs.start
     f = designs.force / designs.mass[:, None]
     lam2 = designs.surface_slope[:, :3] ** 2
     capped = -3 * f - designs.reaching_rate[:, :3]             # −(k + f) − f
+    over = band.overshoot if widened else np.zeros_like(f)
+    under = band.undershoot if widened else np.zeros_like(f)
+    e_low = band.e_low if widened else np.zeros_like(f)
     zero_row = np.zeros((n, d))
-    positions: list[tuple[Affine, Affine]] = []
-    forces: list[tuple[Affine, Affine]] = []
-    for j in range(2):
-        x0 = start[:, j]
+    positions: list[Interval] = []
+    forces: list[Interval] = []
+    limits_lo, limits_hi = start.copy(), start.copy()
+    for j in range(3):
         if j not in axes:
-            held = (zero_row, x0)
-            positions.append((held, held))
-            forces.append(((zero_row, -f[:, j]), (zero_row, f[:, j])))
+            position, force, wobble = _held(designs, band, j, d)
+            positions.append(position)
+            forces.append(force)
+            limits_lo[:, j], limits_hi[:, j] = start[:, j] - wobble, start[:, j] + wobble
             continue
         col = axes.index(j)
         unit = np.zeros((n, d))
         unit[:, col] = 1.0
         sj = s[col]
-        scale = np.ones(n) if progress is None else progress[:, col]
-        at_start = (zero_row, x0)
-        ahead = (scale[:, None] * unit, (1.0 - scale) * x0)
-        positions.append((at_start, ahead) if sj > 0 else (ahead, at_start))
-        # σe ≥ −λ²D − f, affine: row −λ²σ e_j, constant λ²σ x_0 − f
+        x0 = start[:, j]
+        scale, add = (np.ones(n), over[:, j]) if progress is None else (progress[0][:, col],
+                                                                        progress[1][:, col])
+        behind = (zero_row, x0 - sj * under[:, j])
+        ahead = (scale[:, None] * unit, (1.0 - scale) * x0 + sj * add)
+        positions.append((behind, ahead) if sj > 0 else (ahead, behind))
+        # σe ≥ −λ²D − f − e_low, affine: row −λ²σ e_j, constant λ²σ x_0 − f − e_low
         low = (-(weight * lam2[:, j] * sj)[:, None] * unit,
-               weight * (lam2[:, j] * sj * x0 - f[:, j]) + (1 - weight) * capped[:, j])
+               weight * (lam2[:, j] * sj * x0 - f[:, j] - e_low[:, j])
+               + (1 - weight) * capped[:, j])
         high = (zero_row, upper[:, j])
         forces.append((low, high) if sj > 0 else ((-high[0], -high[1]), (-low[0], -low[1])))
-    z = (zero_row, start[:, 2])
     g = designs.gravity
-    G = ((zero_row, g - f[:, 2]), (zero_row, g + f[:, 2]))
-    intervals = (positions[0], positions[1], (z, z), forces[0], forces[1], G)
+    (_, e_z_high), (_, e_z_low) = forces[2][1], forces[2][0]
+    G = ((zero_row, g - e_z_high), (zero_row, g - e_z_low))
+    intervals = (positions[0], positions[1], positions[2], forces[0], forces[1], G)
     reach = designs.reach(sigma, axes)
     A_extra = np.broadcast_to(np.diag(s), (n, d, d)).copy()
     x0 = start[:, axes]
     b_extra = reach + s * x0
-    far = x0 + s * reach
-    lo, hi = start.copy(), start.copy()
-    lo[:, axes], hi[:, axes] = np.minimum(x0, far), np.maximum(x0, far)
-    return StackedBounds(tuple(sigma), x0, (StackedPhase((intervals,)),), A_extra, b_extra, lo,
-                         hi, reach)
+    near = x0 - s * under[:, axes]
+    far = x0 + s * (reach + over[:, axes])
+    limits_lo[:, axes], limits_hi[:, axes] = np.minimum(near, far), np.maximum(near, far)
+    return StackedBounds(tuple(sigma), x0, (StackedPhase((intervals,)),), A_extra, b_extra,
+                         limits_lo, limits_hi, reach)
 
 
 def windows_apply(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
-    """(n,): where ``phase``'s reaching-window alternatives are tried, λT̄ ≥
-    :data:`certify.bounds.methods.WINDOWS_FROM` on some moving axis
+    """(n,): where ``phase``'s reaching-window alternatives are tried (ideal sliding),
+    λT̄ ≥ :data:`certify.bounds.methods.WINDOWS_FROM` on some moving axis
     (:func:`certify.bounds.methods.reaching_windows_bounds`)."""
     lam = designs.surface_slope[:, axes]
-    return np.max(lam, axis=1) * reaching_time(designs, axes, sigma) >= WINDOWS_FROM
+    return (np.isnan(designs.layer_width)
+            & (np.max(lam, axis=1) * reaching_time(designs, axes, sigma) >= WINDOWS_FROM))
 
 
 def reaching_time(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
-    """T̄ = max_j λ_j D̄_j / η_j over the moving axes (n,): every axis slides from then
-    on (ideal sliding)."""
-    lam, eta = designs.surface_slope[:, axes], designs.reaching_rate[:, axes]
-    return np.max(lam * designs.reach(sigma, axes) / eta, axis=1)
+    """T̄ = max_j λ_j D̄_j / rate_j over the moving axes (n,): every axis is on its
+    surface (or in its layer) from then on."""
+    lam, rate = designs.surface_slope[:, axes], bands(designs).rate[:, axes]
+    return np.max(lam * designs.reach(sigma, axes) / rate, axis=1)
 
 
 def phase_bounds(designs: Designs, axes: Axes, sigma: Orthant) -> StackedBounds:
-    """``phase``'s states under ideal sliding (:func:`certify.bounds.phase_bounds`).
+    """``phase``'s states (:func:`certify.bounds.phase_bounds`).
 
-    *Early* (t ≤ T̄): per moving axis u = σ(x − x_0) ∈ [0, u_hi] with u_hi = λT̄D
-    where λT̄ ≤ 1 (else D), and σe ∈ [−λ²D − f, k]: a box.  *Late* (t ≥ T̄):
-    x = x_d − σφD, σe = −λ²φD + β with β ∈ [−f, f] and the fractions φ at the
-    wedge's vertices (0, 0), (1, 1/κ), (1/κ, 1), (1, 1), κ = max_j e^{λ_j T̄}/(1 − λ_j T̄),
-    when two axes move with one λ and 1 − λ_j T̄ > 0, else at the corners of
-    [0, 1] per axis.  Held axes keep their box in both windows.
+    *Early* (t ≤ T_late = T̄ + the bands' settling): per moving axis
+    u = σ(x − x_0) ∈ [−undershoot, u_hi] with u_hi = (λD + speed) T_late where that
+    is less at the farthest set-point than D + overshoot (else the latter), and
+    ``tight``'s σe: a box.  *Late*: r = φD + ε, x = x_d − σr, σe = −λ²r + β with β
+    and ε over the band's ranges and the fractions φ at the wedge's vertices
+    (0, 0), (1, 1/κ), (1/κ, 1), (1, 1), κ = max_j e^{λ_j T̄}/(1 − λ_j T̄), when two
+    axes move with one λ and 1 − λ_j T̄ > 0, else at the corners of [0, 1] per
+    axis.  Held axes keep their box in both windows.
     """
+    band = bands(designs)
     f = designs.force / designs.mass[:, None]
     lam = designs.surface_slope[:, axes]
     reach = designs.reach(sigma, axes)
     t_bar = reaching_time(designs, axes, sigma)
-    # progress by T̄: λT̄D, or the whole move D, the smaller at the farthest set-point
-    progress = np.where(lam * t_bar[:, None] * reach <= reach, lam * t_bar[:, None], 1.0)
-    early = _box_bounds(designs, axes, sigma, f + designs.reaching_rate[:, :3], 1.0,
-                        progress)
-    box = early.phases[0].boxes[0]
-    late = StackedPhase(_late_boxes(designs, axes, t_bar, f, box))
+    t_late = t_bar + np.max(band.settle[:, axes], axis=1)
+    speed, over = band.speed[:, axes], band.overshoot[:, axes]
+    # progress by T_late: (λD + speed) T_late, or the whole move D + overshoot, the
+    # smaller at the farthest set-point
+    by_time = lam * t_late[:, None] * reach + speed * t_late[:, None] <= reach + over
+    progress = (np.where(by_time, lam * t_late[:, None], 1.0),
+                np.where(by_time, speed * t_late[:, None], over))
+    early = _box_bounds(designs, axes, sigma, band,
+                        upper=f + designs.reaching_rate[:, :3] + band.e_high, progress=progress)
+    late = StackedPhase(_late_boxes(designs, axes, sigma, t_bar, band, early.phases[0].boxes[0]))
     return replace(early, phases=(early.phases[0], late))
 
 
-def _late_boxes(designs: Designs, axes: Axes, t_bar: np.ndarray, f: np.ndarray,
-                early: Box) -> tuple[Box, ...]:
-    """The late window's states as one box per vertex φ of the fractions: x_j =
-    (1 − φ_j) x_{d,j} + φ_j x_{0,j} and e_j = −λ_j² φ_j (x_{d,j} − x_{0,j}) + σβ_j with
-    σβ_j ∈ [−f_j, f_j] on a moving axis, the early box's components elsewhere (the
-    corners of every box are the single path's vertices)."""
+def _late_boxes(designs: Designs, axes: Axes, sigma: Orthant, t_bar: np.ndarray,
+                band: Bands, early: Box) -> tuple[Box, ...]:
+    """The late window's states as one box per vertex φ of the fractions and end of
+    each moving axis's ε: x_j = x_{d,j} − σ_j(φ_j D_j + ε_j) and
+    σe_j = −λ_j²(φ_j D_j + ε_j) + β_j with β_j over the band's range; the early box's
+    components elsewhere (the corners of every box are the single path's vertices)."""
     n, d = len(designs), len(axes)
+    s = np.asarray(sigma, dtype=float)
     lam = designs.surface_slope[:, axes]
     zero, one = np.zeros(n), np.ones(n)
     if d == 2:
@@ -162,17 +246,32 @@ def _late_boxes(designs: Designs, axes: Axes, t_bar: np.ndarray, f: np.ndarray,
         fractions = [(zero, zero), (one, inv), (np.where(wedge, inv, 0.0), one), (one, one)]
     else:
         fractions = [(zero,), (one,)]
+    layer = bool(np.any(~np.isnan(designs.layer_width)))
+    offsets = [(band.eps_low[:, j], band.eps_high[:, j]) if layer else (zero,) for j in axes]
     boxes = []
     for phi in fractions:
-        parts = list(early)
-        for col, j in enumerate(axes):
-            unit = np.zeros((n, d))
-            unit[:, col] = 1.0
-            x0 = designs.start[:, j]
-            x = ((1.0 - phi[col])[:, None] * unit, phi[col] * x0)
-            e_row = -(lam[:, col] ** 2 * phi[col])[:, None] * unit
-            e_const = lam[:, col] ** 2 * phi[col] * x0
-            parts[j] = (x, x)
-            parts[3 + j] = ((e_row, e_const - f[:, j]), (e_row, e_const + f[:, j]))
-        boxes.append(tuple(parts))
+        for eps in _product(offsets):
+            parts = list(early)
+            for col, j in enumerate(axes):
+                unit = np.zeros((n, d))
+                unit[:, col] = 1.0
+                x0, sj = designs.start[:, j], s[col]
+                lam2 = lam[:, col] ** 2
+                # r = φD + ε: x = (1 − φ) x_d + φ x_0 − σε, e = −λ²φ(x_d − x_0) − σλ²ε + σβ
+                x = ((1.0 - phi[col])[:, None] * unit, phi[col] * x0 - sj * eps[col])
+                e_row = -(lam2 * phi[col])[:, None] * unit
+                e_const = lam2 * phi[col] * x0 - sj * lam2 * eps[col]
+                beta = ((band.beta_low[:, j], band.beta_high[:, j]) if sj > 0
+                        else (-band.beta_high[:, j], -band.beta_low[:, j]))
+                parts[j] = (x, x)
+                parts[3 + j] = ((e_row, e_const + beta[0]), (e_row, e_const + beta[1]))
+            boxes.append(tuple(parts))
     return tuple(boxes)
+
+
+def _product(choices: list[tuple[np.ndarray, ...]]) -> list[tuple[np.ndarray, ...]]:
+    """Every combination of one entry per list (itertools.product over arrays)."""
+    out: list[tuple[np.ndarray, ...]] = [()]
+    for options in choices:
+        out = [(*combo, option) for combo in out for option in options]
+    return out

@@ -39,6 +39,8 @@ class Designs:
     start : ndarray (n, 3)
     min_tension, max_tension : ndarray (n,)
         The tension limits (max NaN where none is set).
+    layer_width : ndarray (n,)
+        φ of a boundary layer (NaN under ideal sliding).
     force_gain, position_gain : ndarray (n, 6, 2)
     offset : ndarray (n, 6)
     depth_offset, scale : ndarray (n,)
@@ -62,6 +64,7 @@ class Designs:
     start: np.ndarray
     min_tension: np.ndarray
     max_tension: np.ndarray
+    layer_width: np.ndarray
     force_gain: np.ndarray
     position_gain: np.ndarray
     offset: np.ndarray
@@ -102,6 +105,9 @@ class Designs:
             min_tension=np.array([p.tension_limits.minimum for p in problems]),
             max_tension=np.array([np.nan if p.tension_limits.maximum is None
                                   else p.tension_limits.maximum for p in problems]),
+            layer_width=np.array([np.nan if p.switching.layer_width is None
+                                  or p.switching.kind != "boundary_layer"
+                                  else p.switching.layer_width for p in problems]),
             force_gain=np.array([m.force_gain for m in models]),
             position_gain=np.array([m.position_gain for m in models]),
             offset=np.array([m.offset for m in models]),
@@ -244,20 +250,20 @@ def binding_numerators(designs: Designs, box: Box,
 
     .. math::  N_i = d\\,(g_{ix} e_x + g_{iy} e_y) + (ν_{ix} x + ν_{iy} y + a_i)\\, G
 
-    is linear in each of e_x, e_y (coefficient d g_ik, d = z_0 + δ > 0 with the
-    depth held) and x, y (coefficient ν_ik G), and each lies between ends that
-    are ordered over the whole quadrant (x between start and set-point; the
-    lower end of σe is at most −f < 0 < the upper end, with D ≥ 0).  So the
-    smallest N_i over the box is at the end the coefficient's sign picks, for e
-    always and for x, y when G keeps one sign; only G's two ends (and x, y's
-    when G changes sign) are branched on.
-    Every other corner's row is implied by one of these over the quadrant, so
-    the rows describe the same set as :func:`certify.conditions.tension_rows`'
-    over all corners, with 2 (or 8) rows per cable instead of 2^5.
+    is linear in each of e_x, e_y (coefficient d g_ik, d = z + δ > 0, the depth
+    held: constant, or between a band's ends) and x, y (coefficient ν_ik G), and
+    each lies between ends that are ordered over the whole orthant (x between
+    start and set-point, widened by the band; the lower end of σe below the
+    upper).  So the smallest N_i over the box is at the end the coefficient's
+    sign picks, for e always and for x, y when G keeps one sign; only G's two
+    ends and d's (and x, y's when G changes sign) are branched on.  Every other
+    corner's row is implied by one of these over the orthant, so the rows
+    describe the same set as :func:`certify.conditions.tension_rows`' over all
+    corners, with 2 to 16 rows per cable instead of 2^6.  The caller makes sure
+    d > 0.
     """
-    x, y, _, e_x, e_y, G = box
+    x, y, z, e_x, e_y, G = box
     fg, pg = designs.force_gain, designs.position_gain          # (n, 6, 2)
-    depth = (designs.start[:, 2] + designs.depth_offset)[:, None]
     sign = 1.0 if lower else -1.0
 
     def pick(interval: tuple[Affine, Affine], use_high: np.ndarray) -> Affine:
@@ -265,27 +271,33 @@ def binding_numerators(designs: Designs, box: Box,
         return (np.where(use_high[..., None], row_hi[:, None, :], row_lo[:, None, :]),
                 np.where(use_high, c_hi[:, None], c_lo[:, None]))
 
-    # N falls with e_k where d g_ik < 0: the upper end is then the smaller N
-    carried = [pick(e, sign * depth * fg[:, :, k] < 0) for k, e in enumerate((e_x, e_y))]
-    alpha_e = depth[..., None] * (fg[:, :, 0, None] * carried[0][0]
-                                  + fg[:, :, 1, None] * carried[1][0])
-    beta_e = depth * (fg[:, :, 0] * carried[0][1] + fg[:, :, 1] * carried[1][1])
+    # the depth d = z + δ > 0 is held (a constant, or a band's two ends): N falls with
+    # e_k where g_ik < 0, so the upper end is then the smaller N, whatever d is
+    carried = [pick(e, sign * fg[:, :, k] < 0) for k, e in enumerate((e_x, e_y))]
+    alpha_g = fg[:, :, 0, None] * carried[0][0] + fg[:, :, 1, None] * carried[1][0]
+    beta_g = fg[:, :, 0] * carried[0][1] + fg[:, :, 1] * carried[1][1]
+    depth_ends = [z[0][1], z[1][1]]
+    if np.array_equal(depth_ends[0], depth_ends[1]):
+        depth_ends = depth_ends[:1]
     G_ends = (G[0][1], G[1][1])
     one_sign = bool(np.all(G_ends[0] >= 0) or np.all(G_ends[1] <= 0))
     alphas, betas = [], []
-    for G_value in G_ends:
-        Gv = G_value[:, None]
-        if one_sign:
-            choices = [[pick(q, sign * Gv * pg[:, :, k] < 0)] for k, q in enumerate((x, y))]
-        else:
-            choices = [[pick(q, np.zeros_like(pg[:, :, k], dtype=bool)),
-                        pick(q, np.ones_like(pg[:, :, k], dtype=bool))] for k, q in
-                       enumerate((x, y))]
-        for px, py in itertools.product(*choices):
-            alphas.append(alpha_e + Gv[..., None] * (pg[:, :, 0, None] * px[0]
-                                                     + pg[:, :, 1, None] * py[0]))
-            betas.append(beta_e + Gv * (pg[:, :, 0] * px[1] + pg[:, :, 1] * py[1]
-                                        + designs.offset))
+    for depth_end in depth_ends:
+        depth = (depth_end + designs.depth_offset)[:, None]
+        alpha_e, beta_e = depth[..., None] * alpha_g, depth * beta_g
+        for G_value in G_ends:
+            Gv = G_value[:, None]
+            if one_sign:
+                choices = [[pick(q, sign * Gv * pg[:, :, k] < 0)] for k, q in enumerate((x, y))]
+            else:
+                choices = [[pick(q, np.zeros_like(pg[:, :, k], dtype=bool)),
+                            pick(q, np.ones_like(pg[:, :, k], dtype=bool))] for k, q in
+                           enumerate((x, y))]
+            for px, py in itertools.product(*choices):
+                alphas.append(alpha_e + Gv[..., None] * (pg[:, :, 0, None] * px[0]
+                                                         + pg[:, :, 1, None] * py[0]))
+                betas.append(beta_e + Gv * (pg[:, :, 0] * px[1] + pg[:, :, 1] * py[1]
+                                            + designs.offset))
     return np.stack(alphas, axis=2), np.stack(betas, axis=2)
 
 

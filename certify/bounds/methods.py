@@ -135,7 +135,7 @@ def paper_bounds(problem: Problem, quadrant: Orthant) -> QuadrantBounds:
         raise ProblemError(
             f"{problem.path}: certify.method 'paper' assumes ideal sliding (the seed's "
             f"Section III.B); use 'tight' or 'phase' with switching = "
-            f"{problem.switching.kind!r}")
+            f"{problem.switching.kind.value!r}")
     position, force, limits = [], [], []
     for frame in frames(problem, quadrant):
         if not frame.moving:

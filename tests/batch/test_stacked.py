@@ -85,6 +85,29 @@ def test_one_axis_designs_equal_the_single_problem_path(stem, method):
                                   method=method, least_decided=0.5)
 
 
+@pytest.mark.parametrize("method", ["tight", "phase"])
+@pytest.mark.parametrize("stem", ["acc2004-table1-xy-F3", "acc2004-table1-x-F3",
+                                  "illustrative-robocrane-3-3-xy-F3"])
+def test_boundary_layer_designs_equal_the_single_problem_path(stem, method):
+    # layers from 1e-4 to 0.1 m/s: every axis's band widens the states, the held
+    # axes wobble, and phase keeps tight's piece where that is larger
+    rng = np.random.default_rng(41)
+    n = 30
+    assert_rows_equal_single_path(load_problem(shipped(stem)), {
+        "certify.switching": ["boundary_layer"] * n,
+        "certify.layer_width": list(10 ** rng.uniform(-4, -1, n)),
+        "controller.eta": uniform(rng, 0.05, 0.5, n),
+        "disturbance.force[0]": uniform(rng, 0.0, 6.0, n)}, method=method, least_decided=0.8)
+
+
+def test_paper_under_a_boundary_layer_is_refused_as_the_single_path_refuses_it():
+    overrides = {"certify.switching": ["boundary_layer"] * 3,
+                 "certify.layer_width": [0.01, 0.02, 0.03]}
+    df = evaluate(F3, overrides, CHEAP, method="paper", refused="row")
+    assert list(df["area_status"]) == ["refused"] * 3
+    assert df.loc[0, "reason"].endswith("with switching = 'boundary_layer'")
+
+
 def test_tight_keeps_the_velocity_capped_piece_where_it_certifies_more():
     # a steep surface (λ²D̄ > k + f): the cap binds, and some quadrant's piece is an
     # alternative's; the rows still equal the single path
