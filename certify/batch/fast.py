@@ -61,7 +61,7 @@ STACKED_METRICS = frozenset({"area", "chebyshev_radius", "certified", "min_tensi
 STACKED_METHODS = frozenset({MethodName.PAPER.value, MethodName.TIGHT.value,
                              MethodName.PHASE.value})
 #: The switching semantics computed here.
-STACKED_SWITCHING = frozenset({SwitchingKind.IDEAL, SwitchingKind.BOUNDARY_LAYER})
+STACKED_SWITCHING = frozenset(SwitchingKind)
 #: The motions computed here: those of the horizontal axes.
 STACKED_MOTIONS = frozenset({MotionKind.X, MotionKind.Y, MotionKind.XY})
 #: A verdict or a convexity test this close (relative) to its threshold is left to
@@ -140,7 +140,7 @@ def stacked_pieces(designs: Designs, bounds: Sequence[StackedBounds]) -> list[St
         polygon = PolygonStack(cut.vertices[part], np.where(r.vacuous, 0, cut.count[part]),
                                cut.normal[part], cut.offset[part], cut.borderline[part])
         decided = (~r.defective & np.all(q.reach > 0, axis=1) & ~polygon.borderline
-                   & (q.position_lo[:, 2] + designs.depth_offset > 0))
+                   & (q.position_lo[:, 2] + designs.depth_offset > 0) & ~q.refused)
         pieces.append(StackedPiece(q, r, polygon, decided))
     return pieces
 
@@ -156,7 +156,7 @@ def _segment_piece(designs: Designs, bounds: StackedBounds, rows: StackedRows) -
     segments = replace(segments, lo=np.where(rows.vacuous, np.inf, segments.lo),
                        hi=np.where(rows.vacuous, -np.inf, segments.hi))
     decided = (~rows.defective & np.all(bounds.reach > 0, axis=1) & ~segments.borderline
-               & (bounds.position_lo[:, 2] + designs.depth_offset > 0))
+               & (bounds.position_lo[:, 2] + designs.depth_offset > 0) & ~bounds.refused)
     return StackedPiece(bounds, rows, segments, decided)
 
 
@@ -169,7 +169,7 @@ def method_pieces(designs: Designs, axes: Axes, method: str) -> list[StackedPiec
     if method == MethodName.PAPER.value:
         return stacked_pieces(designs, [paper_bounds(designs, axes, q) for q in every])
     if method == MethodName.PHASE.value:
-        layer = ~np.isnan(designs.layer_width)
+        layer = ~designs.ideal
         own_bounds = [phase_bounds(designs, axes, q) for q in every]
         # tight's box, repeated into phase's shape, so that either can be kept per design
         pieces = stacked_pieces(designs, own_bounds + (

@@ -30,8 +30,9 @@ Interval = tuple[Affine, Affine]
 @dataclass(frozen=True)
 class Bands:
     """:class:`certify.bounds.Band` of every design and axis: each field (n, 3), for
-    x, y, z (:func:`certify.bounds.axis_band`; under a boundary layer the band does
-    not depend on the reach or the late window's start)."""
+    x, y, z (:func:`certify.bounds.axis_band`), and ``sound`` (n, 3): where the
+    single path can bound the axis (sampled switching needs λT < 1/√2 and η above
+    the sampling error; elsewhere it refuses)."""
 
     overshoot: np.ndarray
     undershoot: np.ndarray
@@ -44,19 +45,29 @@ class Bands:
     eps_high: np.ndarray
     rate: np.ndarray
     settle: np.ndarray
+    sound: np.ndarray
 
 
-def bands(designs: Designs) -> Bands:
-    """Every axis's band: ideal sliding's (β ∈ [−f, f], rate η, no widening), or a
-    boundary layer φ's: with s̄ = φf/k, overshoot = undershoot = s̄/λ, speed 2s̄,
-    e_low = 2λs̄, e_high = λ(φ + s̄), β ∈ [−λs̄ − f, λs̄ + f + swing], ε ∈ [−s̄/λ,
-    s̄/λ + φ²/k], settle (φ/k) ln(1/E_τ)."""
+def bands(designs: Designs, reach: np.ndarray | None = None,
+          t_bar: np.ndarray | None = None) -> Bands:
+    """Every axis's band, with the reach D̄ (n, 3) of each axis (0 for a held one,
+    the default) and the late window's start T̄ (n,) where the semantics need them:
+    ideal sliding's (β ∈ [−f, f], rate η, no widening); a boundary layer φ's (with
+    s̄ = φf/k: overshoot = undershoot = s̄/λ, speed 2s̄, e_low = 2λs̄,
+    e_high = λ(φ + s̄), β ∈ [−λs̄ − f, λs̄ + f + swing], ε ∈ [−s̄/λ, s̄/λ + φ²/k],
+    settle (φ/k) ln(1/E_τ)); sampled switching's (the chattering s_T, the speed cap
+    V, the sampling error λT(λV + k + f) and the drift of
+    :func:`certify.bounds.band.sampled_drift`)."""
     f = designs.force / designs.mass[:, None]
     lam, eta = designs.surface_slope[:, :3], designs.reaching_rate[:, :3]
     k = f + eta
-    phi = designs.layer_width[:, None]
-    layer = np.broadcast_to(~np.isnan(phi), f.shape)
     zero = np.zeros_like(f)
+    reach = zero if reach is None else reach
+    tb = (np.zeros(len(designs)) if t_bar is None else t_bar)[:, None]
+    phi = designs.layer_width[:, None]
+    T = designs.sample_time[:, None]
+    layer = np.broadcast_to(~np.isnan(phi), f.shape)
+    sampled = np.broadcast_to(~np.isnan(T), f.shape)
     with np.errstate(all="ignore"):
         s_bar = phi * f / k
         swing = (lam + k / phi) * (phi - s_bar) * LAYER_DECAY
@@ -65,9 +76,38 @@ def bands(designs: Designs) -> Bands:
                     beta_low=-lam * s_bar - f, beta_high=lam * s_bar + f + swing,
                     eps_low=-s_bar / lam, eps_high=s_bar / lam + phi**2 / k, rate=eta,
                     settle=(phi / k) * np.log(1.0 / LAYER_DECAY) + zero)
+        base = (k + f) * T * (1 + lam * T)
+        s_T = np.maximum((base + lam**3 * T**2 * reach) / (1 - lam**2 * T**2),
+                         base / (1 - 2 * (lam * T) ** 2))
+        V = np.maximum(lam * reach + s_T, 2 * s_T)
+        eps_rate = lam * T * (lam * V + k + f)
+        beta = lam * s_T + k + lam**2 * V * T
+        drift = np.minimum(s_T / lam, _drift(s_T, T, eta - eps_rate, f + eps_rate, lam))
+        chatter = dict(overshoot=drift, undershoot=drift, speed=2 * s_T,
+                       e_low=2 * lam * s_T + eta, e_high=2 * lam * s_T, beta_low=-beta,
+                       beta_high=beta, eps_low=-s_T / lam - 2 * s_T * tb,
+                       eps_high=2 * s_T / lam, rate=eta - eps_rate, settle=zero)
+        sound = ~sampled | ((lam * T < 1) & (2 * (lam * T) ** 2 < 1) & (eta > eps_rate))
     ideal = dict(overshoot=zero, undershoot=zero, speed=zero, e_low=zero, e_high=zero,
                  beta_low=-f, beta_high=f, eps_low=zero, eps_high=zero, rate=eta, settle=zero)
-    return Bands(**{name: np.where(layer, wide[name], ideal[name]) for name in ideal})
+    return Bands(**{name: np.where(layer, wide[name], np.where(sampled, chatter[name],
+                                                               ideal[name]))
+                    for name in ideal}, sound=sound)
+
+
+def _drift(s_T: np.ndarray, T: np.ndarray, rate: np.ndarray, swing: np.ndarray,
+           lam: np.ndarray) -> np.ndarray:
+    """:func:`certify.bounds.band.sampled_drift`, every design and axis at once."""
+    with np.errstate(all="ignore"):
+        K = s_T / T
+        mbar = s_T / (1.0 + np.sqrt(rate / K))
+        delta = mbar**2 / K
+        w_high = np.maximum(np.maximum((s_T - mbar) ** 2 / (2 * rate),
+                                       (mbar + s_T) ** 2 / (2 * K)), delta)
+        w_low = np.minimum(np.minimum(0.0, delta - (mbar + s_T) ** 2 / (2 * K)),
+                           delta - (s_T - mbar) ** 2 / (2 * rate))
+        drift = mbar / lam + (w_high - w_low)
+    return np.where((rate > 0) & (s_T > 0) & ~(swing * T > mbar), drift, np.inf)
 
 
 def paper_bounds(designs: Designs, axes: Axes, sigma: Orthant) -> StackedBounds:
@@ -89,10 +129,17 @@ def tight_bounds(designs: Designs, axes: Axes, sigma: Orthant,
     (ideal sliding) the lower end θ(−λ²D − f) + (1 − θ)(−(k + f) − f), the velocity
     cap's mixture (:func:`certify.bounds.tight_bounds`,
     :func:`certify.bounds.velocity_capped`)."""
-    band = bands(designs)
+    band = bands(designs, _reach(designs, axes, sigma))
     f = designs.force / designs.mass[:, None]
     return _box_bounds(designs, axes, sigma, band,
                        upper=f + designs.reaching_rate[:, :3] + band.e_high, weight=weight)
+
+
+def _reach(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
+    """(n, 3): each axis's reach D̄ toward σ, 0 for a held axis (what its band takes)."""
+    out = np.zeros((len(designs), 3))
+    out[:, axes] = designs.reach(sigma, axes)
+    return out
 
 
 def cap_binds(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
@@ -101,7 +148,7 @@ def cap_binds(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
     f = designs.force[:, axes] / designs.mass[:, None]
     k = f + designs.reaching_rate[:, axes]
     # the cap is ideal sliding's only
-    return np.isnan(designs.layer_width) & np.any(
+    return designs.ideal & np.any(
         designs.surface_slope[:, axes] ** 2 * designs.reach(sigma, axes) > k + f, axis=1)
 
 
@@ -112,13 +159,23 @@ def _held(designs: Designs, band: Bands, j: int,
     n = len(designs)
     f = designs.force[:, j] / designs.mass
     k = f + designs.reaching_rate[:, j]
-    rest = np.isnan(designs.layer_width) | (f == 0)
+    rest = designs.ideal | (f == 0)
     wobble = np.where(rest, 0.0, np.maximum(band.overshoot[:, j], band.undershoot[:, j]))
     spread = np.where(rest, f, np.maximum(k + band.e_high[:, j], f + band.e_low[:, j]))
     zero_row = np.zeros((n, d))
     x0 = designs.start[:, j]
     return (((zero_row, x0 - wobble), (zero_row, x0 + wobble)),
             ((zero_row, -spread), (zero_row, spread)), wobble)
+
+
+def _refused(designs: Designs, axes: Axes, band: Bands) -> np.ndarray:
+    """(n,): a band the single path cannot make sound, on a moving axis or on a held
+    one it bounds by its band (disturbed, not ideal)."""
+    f = designs.force / designs.mass[:, None]
+    held = [j for j in range(3) if j not in axes]
+    banded = ~designs.ideal[:, None] & (f[:, held] != 0)
+    return (np.any(~band.sound[:, axes], axis=1)
+            | np.any(banded & ~band.sound[:, held], axis=1))
 
 
 def _box_bounds(designs: Designs, axes: Axes, sigma: Orthant, band: Bands, *,
@@ -177,7 +234,7 @@ def _box_bounds(designs: Designs, axes: Axes, sigma: Orthant, band: Bands, *,
     far = x0 + s * (reach + over[:, axes])
     limits_lo[:, axes], limits_hi[:, axes] = np.minimum(near, far), np.maximum(near, far)
     return StackedBounds(tuple(sigma), x0, (StackedPhase((intervals,)),), A_extra, b_extra,
-                         limits_lo, limits_hi, reach)
+                         limits_lo, limits_hi, reach, _refused(designs, axes, band))
 
 
 def windows_apply(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
@@ -185,15 +242,17 @@ def windows_apply(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
     λT̄ ≥ :data:`certify.bounds.methods.WINDOWS_FROM` on some moving axis
     (:func:`certify.bounds.methods.reaching_windows_bounds`)."""
     lam = designs.surface_slope[:, axes]
-    return (np.isnan(designs.layer_width)
-            & (np.max(lam, axis=1) * reaching_time(designs, axes, sigma) >= WINDOWS_FROM))
+    return designs.ideal & (np.max(lam, axis=1) * reaching_time(designs, axes, sigma)
+                            >= WINDOWS_FROM)
 
 
 def reaching_time(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
     """T̄ = max_j λ_j D̄_j / rate_j over the moving axes (n,): every axis is on its
     surface (or in its layer) from then on."""
-    lam, rate = designs.surface_slope[:, axes], bands(designs).rate[:, axes]
-    return np.max(lam * designs.reach(sigma, axes) / rate, axis=1)
+    lam = designs.surface_slope[:, axes]
+    rate = bands(designs, _reach(designs, axes, sigma)).rate[:, axes]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.max(lam * designs.reach(sigma, axes) / rate, axis=1)
 
 
 def phase_bounds(designs: Designs, axes: Axes, sigma: Orthant) -> StackedBounds:
@@ -208,11 +267,11 @@ def phase_bounds(designs: Designs, axes: Axes, sigma: Orthant) -> StackedBounds:
     axes move with one λ and 1 − λ_j T̄ > 0, else at the corners of [0, 1] per
     axis.  Held axes keep their box in both windows.
     """
-    band = bands(designs)
     f = designs.force / designs.mass[:, None]
     lam = designs.surface_slope[:, axes]
     reach = designs.reach(sigma, axes)
     t_bar = reaching_time(designs, axes, sigma)
+    band = bands(designs, _reach(designs, axes, sigma), t_bar)
     t_late = t_bar + np.max(band.settle[:, axes], axis=1)
     speed, over = band.speed[:, axes], band.overshoot[:, axes]
     # progress by T_late: (λD + speed) T_late, or the whole move D + overshoot, the
@@ -246,7 +305,7 @@ def _late_boxes(designs: Designs, axes: Axes, sigma: Orthant, t_bar: np.ndarray,
         fractions = [(zero, zero), (one, inv), (np.where(wedge, inv, 0.0), one), (one, one)]
     else:
         fractions = [(zero,), (one,)]
-    layer = bool(np.any(~np.isnan(designs.layer_width)))
+    layer = bool(np.any(~designs.ideal))
     offsets = [(band.eps_low[:, j], band.eps_high[:, j]) if layer else (zero,) for j in axes]
     boxes = []
     for phi in fractions:

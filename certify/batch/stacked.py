@@ -39,8 +39,8 @@ class Designs:
     start : ndarray (n, 3)
     min_tension, max_tension : ndarray (n,)
         The tension limits (max NaN where none is set).
-    layer_width : ndarray (n,)
-        φ of a boundary layer (NaN under ideal sliding).
+    layer_width, sample_time : ndarray (n,)
+        φ of a boundary layer, T of sampled switching (NaN under the other semantics).
     force_gain, position_gain : ndarray (n, 6, 2)
     offset : ndarray (n, 6)
     depth_offset, scale : ndarray (n,)
@@ -65,6 +65,7 @@ class Designs:
     min_tension: np.ndarray
     max_tension: np.ndarray
     layer_width: np.ndarray
+    sample_time: np.ndarray
     force_gain: np.ndarray
     position_gain: np.ndarray
     offset: np.ndarray
@@ -77,6 +78,11 @@ class Designs:
 
     def __len__(self) -> int:
         return len(self.mass)
+
+    @property
+    def ideal(self) -> np.ndarray:
+        """(n,): under ideal sliding."""
+        return np.isnan(self.layer_width) & np.isnan(self.sample_time)
 
     @classmethod
     def of(cls, problems: Sequence[Problem]) -> Designs:
@@ -108,6 +114,9 @@ class Designs:
             layer_width=np.array([np.nan if p.switching.layer_width is None
                                   or p.switching.kind != "boundary_layer"
                                   else p.switching.layer_width for p in problems]),
+            sample_time=np.array([np.nan if p.switching.sample_time is None
+                                  or p.switching.kind != "sampled"
+                                  else p.switching.sample_time for p in problems]),
             force_gain=np.array([m.force_gain for m in models]),
             position_gain=np.array([m.position_gain for m in models]),
             offset=np.array([m.offset for m in models]),
@@ -231,6 +240,9 @@ class StackedBounds:
         The reach rows D_j ≤ D̄_j of the d moving axes.
     position_lo, position_hi : ndarray (n, 3)
     reach : ndarray (n, d)
+    refused : ndarray (n,) of bool
+        Designs the single path refuses to bound (a sample time too long for a
+        sound band): not decided here.
     """
 
     quadrant: Orthant
@@ -241,6 +253,7 @@ class StackedBounds:
     position_lo: np.ndarray
     position_hi: np.ndarray
     reach: np.ndarray
+    refused: np.ndarray
 
 
 def binding_numerators(designs: Designs, box: Box,

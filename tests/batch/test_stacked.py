@@ -100,6 +100,41 @@ def test_boundary_layer_designs_equal_the_single_problem_path(stem, method):
         "disturbance.force[0]": uniform(rng, 0.0, 6.0, n)}, method=method, least_decided=0.8)
 
 
+@pytest.mark.parametrize("method", ["tight", "phase"])
+@pytest.mark.parametrize("stem", ["acc2004-table1-xy-F3", "acc2004-table1-y-F3"])
+def test_sampled_designs_equal_the_single_problem_path_refusals_included(stem, method):
+    # sample times up to where λT and the sampling error make the single path refuse
+    base = load_problem(shipped(stem))
+    rng = np.random.default_rng(43)
+    n = 30
+    overrides = {"certify.switching": ["sampled"] * n,
+                 "certify.sample_time": list(10 ** rng.uniform(-4, 0, n)),
+                 "controller.lambda": uniform(rng, 0.05, 2.0, n),
+                 "controller.eta": uniform(rng, 0.05, 0.5, n)}
+    df = evaluate(base, overrides, CHEAP, method=method, refused="row")
+    designs = [with_overrides(base, {p: v[i] for p, v in overrides.items()}).with_method(method)
+               for i in range(n)]
+    refusals = 0
+    for i, design in enumerate(designs):
+        try:
+            expected = single_path(design, CHEAP)
+        except ProblemError as exc:
+            refusals += 1
+            assert df.loc[i, "area_status"] == "refused"
+            # the same refusal, the batch's naming the design
+            assert df.loc[i, "reason"].endswith(str(exc).split(": ", 1)[1])
+            assert f"(design {i})" in df.loc[i, "reason"]
+            continue
+        for m in CHEAP:
+            assert df.loc[i, f"{m}_status"] == expected[m].status, (i, m)
+            if expected[m].value is not None and not isinstance(expected[m].value, bool):
+                assert float(df.loc[i, m]) == pytest.approx(expected[m].value, rel=1e-9,
+                                                            abs=1e-12)
+    assert 0 < refusals < n
+    decided = evaluate_stacked(designs, CHEAP).decided
+    assert decided.sum() >= 0.3 * (n - refusals)
+
+
 def test_paper_under_a_boundary_layer_is_refused_as_the_single_path_refuses_it():
     overrides = {"certify.switching": ["boundary_layer"] * 3,
                  "certify.layer_width": [0.01, 0.02, 0.03]}
