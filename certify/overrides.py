@@ -180,9 +180,28 @@ _SELF_CONTAINED: dict[str, tuple[str, str, bool, bool, int | None]] = {
 def _replaced(problem: Problem, values: Mapping[str, Any], where: str) -> Problem | None:
     """``problem`` with ``values`` replaced, each checked as the reader checks it,
     when every path is one of :data:`_SELF_CONTAINED` given as one number (a gain
-    for every axis, or one component); None otherwise (the document is re-read)."""
+    for every axis, or one component), no field is named twice, and every value is
+    accepted; None otherwise: the document is re-read, so that the reader decides
+    which of several refused values it names and in what words."""
+    if not _apart(values):
+        return None
     parts = {"robot": problem.robot, "controller": problem.controller,
              "disturbance": problem.disturbance}
+    try:
+        return _replaced_parts(problem, values, where, parts)
+    except ProblemError:
+        return None
+
+
+def _apart(paths: Mapping[str, Any]) -> bool:
+    """Whether no field is named twice (a component and the whole vector, say),
+    where the order in which they are written decides what the document says."""
+    fields = [component(path)[0] for path in paths]
+    return len(set(fields)) == len(fields)
+
+
+def _replaced_parts(problem: Problem, values: Mapping[str, Any], where: str,
+                    parts: dict[str, Any]) -> Problem | None:
     for path, raw in values.items():
         field, index = component(path)
         spec = _SELF_CONTAINED.get(field)
@@ -226,6 +245,8 @@ def checked_columns(overrides: Mapping[str, Sequence[Any]],
     :func:`with_overrides`'s for it."""
     columns: dict[str, np.ndarray] = {}
     accepted: np.ndarray | None = None
+    if not _apart(overrides):
+        return None
     for path, values in overrides.items():
         field, index = component(path)
         spec = _SELF_CONTAINED.get(field)

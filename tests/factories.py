@@ -130,3 +130,24 @@ def own_bound_set(problem: Problem, method: str | None = None) -> Any:
 
     bound = replace(get_method(method or problem.method), alternatives=())
     return SET_KINDS[problem.motion.dimension](problem, bound)
+
+
+def read_overridden(problem: Problem, values: dict[str, Any],
+                    where: str = "W") -> tuple[Problem | None, str | None]:
+    """The problem reader's verdict on ``problem`` with ``values`` at their dotted
+    paths, written into a deep copy of its document in order: (problem, None), or
+    (None, the refusal's message).  The oracle for the validation shortcuts of
+    :mod:`certify.overrides`."""
+    import copy
+
+    from certify.errors import ProblemError
+    from certify.overrides import problem_document, set_field
+    from certify.problem import problem_from_dict
+
+    doc = copy.deepcopy(problem_document(problem))
+    try:
+        for path, value in values.items():
+            set_field(doc, path, value.tolist() if hasattr(value, "tolist") else value)
+        return problem_from_dict(doc, where, problem.sha256), None
+    except ProblemError as exc:
+        return None, str(exc)

@@ -217,7 +217,7 @@ def _stacked_values(designs: Sequence[Problem | ProblemError], metrics: Sequence
                     method: str | None) -> dict[int, dict[str, Value]]:
     """The metrics :mod:`certify.batch.fast` computes for many designs at once, for the
     designs it decides: design index → metric → value.  Designs are taken together
-    when they share a start and a task region; the rest are left to the
+    when they share a motion, a start and a task region; the rest are left to the
     single-problem path."""
     wanted = [m for m in metrics if m in STACKED_METRICS]
     if not wanted:
@@ -225,7 +225,7 @@ def _stacked_values(designs: Sequence[Problem | ProblemError], metrics: Sequence
     groups: dict[tuple[Any, ...], list[int]] = {}
     for i, design in enumerate(designs):
         if not isinstance(design, ProblemError):
-            key = (design.motion.start, design.requirements.region)
+            key = (design.motion.kind, design.motion.start, design.requirements.region)
             groups.setdefault(key, []).append(i)
     known: dict[int, dict[str, Value]] = {}
     for members in groups.values():

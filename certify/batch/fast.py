@@ -81,14 +81,15 @@ class StackedValues:
 
 def stackable(problems: Sequence[Problem], method: str | None) -> bool:
     """Whether these designs can be evaluated together here: one of
-    :data:`STACKED_MOTIONS`, one of
+    :data:`STACKED_MOTIONS` (the same for all), one of
     :data:`STACKED_METHODS` for all, ideal sliding, one start and one task region."""
     if not problems:
         return False
     first = problems[0]
     for p in problems:
         chosen = method if method is not None else str(p.method)
-        if (p.motion.kind not in STACKED_MOTIONS or chosen not in STACKED_METHODS
+        if (p.motion.kind not in STACKED_MOTIONS or p.motion.kind is not first.motion.kind
+                or chosen not in STACKED_METHODS
                 or chosen != (method if method is not None else str(first.method))
                 or p.switching.kind is not first.switching.kind
                 or p.switching.kind not in STACKED_SWITCHING
@@ -342,31 +343,49 @@ def _passes(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
 
     req = designs.required
     n = len(designs)
-    fails = np.zeros(n, dtype=bool)
-    known = np.ones(n, dtype=bool)
+    # per requirement: where it fails, and where its verdict is not settled here (a
+    # comparison within rounding of its threshold, a search); a clear failure fails
+    # the design whatever the others are
+    fails: list[np.ndarray] = []
+    unsure: list[np.ndarray] = []
     if task is not None:
-        fails |= ~contained
+        fails.append(~contained)            # the containment verdict is margin-checked
+        unsure.append(np.zeros(n, dtype=bool))
         need = ~np.isnan(req["min_tension"])
         value = np.array([np.nan if v is None else v for v in values["min_tension"]], dtype=float)
         short = value - req["min_tension"]
-        fails |= need & (np.isnan(value) | (short < 0))
-        known &= ~(need & ~np.isnan(value) & (np.abs(short) <= MARGIN * (1 + np.abs(value))))
+        fails.append(need & (np.isnan(value) | (short < 0)))
+        unsure.append(need & ~np.isnan(value) & (np.abs(short) <= MARGIN * (1 + np.abs(value))))
         scale = req["disturbance_scale"]
-        asked = ~np.isnan(scale) & contained & ~fails
-        if asked.any():
-            rows = np.flatnonzero(asked)
+        asked = ~np.isnan(scale)
+        fail, open_ = np.zeros(n, dtype=bool), asked.copy()
+        clear = ~_clear_failures(fails, unsure)
+        rows = np.flatnonzero(asked & clear)
+        if len(rows):
             upper = np.minimum(scale[rows] * (1 + SHORTCUT_MARGIN), CEILING)
             above = _certified_at(designs, axes, rows, upper, task, method)
             at = _certified_at(designs, axes, rows, scale[rows], task, method)
-            fails[rows] |= ~at.certified & at.decided & ~(above.certified & above.decided)
-            known[rows] &= (above.certified & above.decided) | (~at.certified & at.decided)
-        known &= np.isnan(req["reaching_rate"]) | fails
+            passes = above.certified & above.decided
+            fail[rows] = ~passes & ~at.certified & at.decided
+            open_[rows] = ~passes & ~fail[rows]
+        fails.append(fail)
+        unsure.append(open_)
+        rate = ~np.isnan(req["reaching_rate"])            # its search is the single path's
+        fails.append(np.zeros(n, dtype=bool))
+        unsure.append(rate)
     area = np.array([float(v) for v in values["area"]])   # type: ignore[arg-type]
     empty = np.array([s != Status.CERTIFIED.value for s in statuses["area"]])
     need = ~np.isnan(req["area"])
-    fails |= need & (empty | (area - req["area"] < 0))
-    known &= ~(need & ~empty & (np.abs(area - req["area"]) <= MARGIN * (1 + area)))
-    return ~fails, known | fails
+    fails.append(need & (empty | (area - req["area"] < 0)))
+    unsure.append(need & ~empty & (np.abs(area - req["area"]) <= MARGIN * (1 + area)))
+    failed = _clear_failures(fails, unsure)
+    known = failed | ~np.any(unsure, axis=0)
+    return ~np.any(fails, axis=0), known
+
+
+def _clear_failures(fails: list[np.ndarray], unsure: list[np.ndarray]) -> np.ndarray:
+    """(n,): some requirement fails and its verdict is settled."""
+    return np.any([f & ~u for f, u in zip(fails, unsure, strict=True)], axis=0)
 
 
 @dataclass(frozen=True)

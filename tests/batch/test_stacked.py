@@ -7,7 +7,6 @@ shortcut of ``certify.overrides`` says exactly what the file reader says."""
 
 from __future__ import annotations
 
-import copy
 import math
 
 import numpy as np
@@ -22,8 +21,8 @@ from certify.batch.polygons import clip
 from certify.batch.stacked import Designs, condition_rows
 from certify.bounds import QUADRANTS
 from certify.errors import NumericalError, ProblemError
-from certify.overrides import problem_document, set_field, with_overrides
-from certify.problem import Switching, load_problem, problem_from_dict
+from certify.overrides import with_overrides
+from certify.problem import Switching, load_problem
 from certify.workspace import certified_set
 
 CHEAP = sorted(STACKED_METRICS)
@@ -277,43 +276,6 @@ def test_only_x_y_designs_under_ideal_sliding_are_stacked():
     for stem in ("acc2004-table1-z-F3", "acc2004-table1-xyz-F0"):
         assert not stackable([load_problem(shipped(stem))] * 2, None)
     assert not stackable([], None)
-
-
-def _reader(problem, values, where):
-    doc = copy.deepcopy(problem_document(problem))
-    for path, value in values.items():
-        set_field(doc, path, value.tolist() if hasattr(value, "tolist") else value)
-    return problem_from_dict(doc, where, problem.sha256)
-
-
-VALUES = [1.0, 2, 0.0, -1.0, math.nan, math.inf, -math.inf, 1e300, 5e-324, 1e-3, 1e6, 1e7,
-          1e7 + 1, True, "x", np.float64(3.5), np.int64(4), 1e-4, 1e4, 1e-6, [1.0, 2.0]]
-PATHS = ["robot.mass", "controller.eta", "controller.lambda", "controller.eta[2]",
-         "controller.lambda[5]", "disturbance.force[0]", "disturbance.force[2]",
-         "disturbance.force[3]", "controller.eta[6]", "robot.gravity", "certify.min_tension"]
-
-
-@pytest.mark.parametrize("path", PATHS)
-def test_the_validation_shortcut_says_what_the_reader_says(path):
-    for value in VALUES:
-        try:
-            quick, quick_error = with_overrides(F3, {path: value}, where="W"), None
-        except ProblemError as exc:
-            quick, quick_error = None, str(exc)
-        try:
-            read, read_error = _reader(F3, {path: value}, "W"), None
-        except ProblemError as exc:
-            read, read_error = None, str(exc)
-        assert quick_error == read_error, (path, value)
-        assert quick == read, (path, value)
-
-
-def test_overriding_a_design_leaves_the_base_document_as_it_was():
-    document = problem_document(F3)
-    before = copy.deepcopy(document)
-    with_overrides(F3, {"motion.start": [0.1, 0.0, 1.0], "certify.max_tension": 90.0},
-                   document=document)
-    assert document == before
 
 
 def _refusal(problem, values, index):
