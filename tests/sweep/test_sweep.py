@@ -7,6 +7,7 @@ field; plots are drawn."""
 from __future__ import annotations
 
 import os
+import random
 import signal
 import subprocess
 import sys
@@ -210,7 +211,9 @@ def test_engines_are_chosen_by_the_options():
 
 # --------------------------------------------------------------------------- checkpoints
 
-SLOW_GRID = """metrics = ["area", "chebyshev_radius", "certified", "min_tension"]
+# box_area is evaluated design by design: slow enough that every kill below lands
+# while the sweep runs
+SLOW_GRID = """metrics = ["area", "chebyshev_radius", "certified", "min_tension", "box_area"]
 method = "phase"
 chunk_size = 2
 [grid]
@@ -235,8 +238,11 @@ def _cli(*args: str, cwd: Path | None = None) -> subprocess.Popen:
 
 
 #: When the run is killed: once this many chunks are on disk, or after this many
-#: seconds (while it starts, or between two chunks' writes).
-KILLS = [("chunks", 1), ("chunks", 12), ("seconds", 0.3), ("seconds", 1.1)]
+#: seconds (while it starts, or between two chunks' writes), three of them drawn at
+#: random (seeded, so that a failure can be replayed).
+_MOMENTS = random.Random(13)
+KILLS = [("chunks", 1), ("chunks", 12), ("seconds", 0.3), ("seconds", 1.1),
+         *(("seconds", round(_MOMENTS.uniform(0.2, 2.5), 3)) for _ in range(3))]
 
 
 @pytest.mark.parametrize(("when", "after"), KILLS)
@@ -251,6 +257,7 @@ def test_resume_after_sigkill_equals_a_clean_run(tmp_path, clean_run, when, afte
                 else time.time() - started >= after):
             break
         time.sleep(0.01)
+    assert proc.poll() is None, "the sweep ended before the kill: nothing was tested"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     assert not out.exists()
