@@ -8,7 +8,7 @@ Prints, in one run:
    same optimisation that the query replaced (the tests' reference), and the ratio;
 3. batch throughput (``certify.batch.evaluate``: area, chebyshev_radius, certified,
    min_tension), every design at once (``paper``, ``tight``, ``phase``; a boundary
-   layer) and design by design (sampled switching), beside a loop building one cvxpy
+   layer) and design by design (a vertical motion), beside a loop building one cvxpy
    problem per design;
 4. how cost grows with the number of designs and of simulated set-points, with
    the log-log slope (1 = linear).
@@ -157,12 +157,12 @@ def batch(designs: list[int], per_design: list[int]) -> None:
     cases = [(m, designs, "every design at once") for m in ("paper", "tight", "phase")]
     layered = problem.with_switching(Switching("boundary_layer", layer_width=0.01))
     cases.append(("phase, boundary layer", designs[:-1], "every design at once"))
-    # sampled switching: no stacked form, each design's set built by the single path
-    sampled = problem.with_switching(Switching("sampled", sample_time=0.001))
-    cases.append(("phase, sampled", per_design, "design by design"))
+    # vertical motion: no stacked form, each design's set built by the single path
+    vertical = load_problem(ROOT / "problems" / "acc2004-table1-z-F3.toml")
+    cases.append(("paper, z motion", per_design, "design by design"))
     for method, sizes, how in cases:
         print(f"  method {method} ({how})")
-        base = layered if "boundary" in method else sampled if "sampled" in method else problem
+        base = layered if "boundary" in method else vertical if "z motion" in method else problem
         seconds = []
         for n in sizes:
             overrides = sample(n)
@@ -215,7 +215,7 @@ def main() -> None:
     parser.add_argument("--designs", type=int, nargs="+", default=[100, 1000, 10000, 100000],
                         help="batch sizes of the stacked path (paper, tight, phase)")
     parser.add_argument("--per-design", type=int, nargs="+", default=[10, 100, 300],
-                        help="batch sizes of the design-by-design path (sampled switching)")
+                        help="batch sizes of the design-by-design path (z motion)")
     parser.add_argument("--set-points", type=int, nargs="+", default=[100, 1000, 10000])
     parser.add_argument("--quick", action="store_true",
                         help="fewer repeats, designs and set-points (a smoke run)")

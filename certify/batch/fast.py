@@ -141,7 +141,7 @@ def stacked_pieces(designs: Designs, bounds: Sequence[StackedBounds]) -> list[St
         polygon = PolygonStack(cut.vertices[part], np.where(r.vacuous, 0, cut.count[part]),
                                cut.normal[part], cut.offset[part], cut.borderline[part])
         decided = (~r.defective & np.all(q.reach > 0, axis=1) & ~polygon.borderline
-                   & (q.position_lo[:, 2] + designs.depth_offset > 0) & ~q.refused)
+                   & (q.position_lo[:, 2] + designs.depth_offset > 0) & ~q.unsettled)
         pieces.append(StackedPiece(q, r, polygon, decided))
     return pieces
 
@@ -157,7 +157,7 @@ def _segment_piece(designs: Designs, bounds: StackedBounds, rows: StackedRows) -
     segments = replace(segments, lo=np.where(rows.vacuous, np.inf, segments.lo),
                        hi=np.where(rows.vacuous, -np.inf, segments.hi))
     decided = (~rows.defective & np.all(bounds.reach > 0, axis=1) & ~segments.borderline
-               & (bounds.position_lo[:, 2] + designs.depth_offset > 0) & ~bounds.refused)
+               & (bounds.position_lo[:, 2] + designs.depth_offset > 0) & ~bounds.unsettled)
     return StackedPiece(bounds, rows, segments, decided)
 
 
@@ -181,8 +181,9 @@ def method_pieces(designs: Designs, axes: Axes, method: str) -> list[StackedPiec
             own = pieces[i]
             # ideal sliding: its alternatives (reaching windows, velocity caps) are the
             # single path's to try; a boundary layer: tight's piece where it is larger
+            binds, near = cap_binds(designs, axes, q)
             own = replace(own, decided=own.decided & ~(windows_apply(designs, axes, q)
-                                                       | cap_binds(designs, axes, q)))
+                                                       | binds | near))
             chosen.append(_larger(own, pieces[len(every) + i], layer) if layer.any() else own)
         return chosen
     weights = (1.0, *CAP_WEIGHTS)
@@ -191,10 +192,10 @@ def method_pieces(designs: Designs, axes: Axes, method: str) -> list[StackedPiec
     chosen = []
     for i, q in enumerate(every):
         best, *others = candidates[i * len(weights):(i + 1) * len(weights)]
-        binds = cap_binds(designs, axes, q)
+        binds, near = cap_binds(designs, axes, q)
         for other in others:
             best = _larger(best, other, binds)
-        chosen.append(best)
+        chosen.append(replace(best, decided=best.decided & ~near))
     return chosen
 
 

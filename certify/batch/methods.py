@@ -31,8 +31,8 @@ Interval = tuple[Affine, Affine]
 class Bands:
     """:class:`certify.bounds.Band` of every design and axis: each field (n, 3), for
     x, y, z (:func:`certify.bounds.axis_band`), and ``sound`` (n, 3): where the
-    single path can bound the axis (sampled switching needs λT < 1/√2 and η above
-    the sampling error; elsewhere it refuses)."""
+    single path clearly can bound the axis (sampled switching needs λT < 1/√2 and η
+    above the sampling error; it refuses beyond, and at the limits it decides)."""
 
     overshoot: np.ndarray
     undershoot: np.ndarray
@@ -87,12 +87,27 @@ def bands(designs: Designs, reach: np.ndarray | None = None,
                        e_low=2 * lam * s_T + eta, e_high=2 * lam * s_T, beta_low=-beta,
                        beta_high=beta, eps_low=-s_T / lam - 2 * s_T * tb,
                        eps_high=2 * s_T / lam, rate=eta - eps_rate, settle=zero)
-        sound = ~sampled | ((lam * T < 1) & (2 * (lam * T) ** 2 < 1) & (eta > eps_rate))
+        # the single path's limits, with a margin: its rounding may differ by an ulp,
+        # and a design at a limit is its to refuse or not
+        clear = 1 - 1e-12
+        sound = ~sampled | ((lam * T < clear) & (2 * (lam * T) ** 2 < clear)
+                            & (eta * clear > eps_rate)
+                            & _drift_settled(s_T, T, eta - eps_rate, f + eps_rate))
     ideal = dict(overshoot=zero, undershoot=zero, speed=zero, e_low=zero, e_high=zero,
                  beta_low=-f, beta_high=f, eps_low=zero, eps_high=zero, rate=eta, settle=zero)
     return Bands(**{name: np.where(layer, wide[name], np.where(sampled, chatter[name],
                                                                ideal[name]))
                     for name in ideal}, sound=sound)
+
+
+def _drift_settled(s_T: np.ndarray, T: np.ndarray, rate: np.ndarray,
+                   swing: np.ndarray) -> np.ndarray:
+    """Where :func:`certify.bounds.band.sampled_drift`'s conditions (rate > 0, s_T > 0,
+    swing·T ≤ m̄) are not within rounding of their thresholds."""
+    with np.errstate(all="ignore"):
+        mbar = s_T / (1.0 + np.sqrt(rate / (s_T / T)))
+        return ((np.abs(rate) > _ROUNDING * np.abs(swing)) & (s_T > 0)
+                & ~(np.abs(swing * T - mbar) <= _ROUNDING * np.abs(mbar)))
 
 
 def _drift(s_T: np.ndarray, T: np.ndarray, rate: np.ndarray, swing: np.ndarray,
@@ -142,14 +157,22 @@ def _reach(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
     return out
 
 
-def cap_binds(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
-    """(n,): where the velocity cap can bind, λ²D̄ > k + f on some moving axis;
-    elsewhere :func:`certify.bounds.velocity_capped` offers nothing different."""
+def cap_binds(designs: Designs, axes: Axes, sigma: Orthant) -> tuple[np.ndarray, np.ndarray]:
+    """(n,) each: where the velocity cap can bind, λ²D̄ > k + f on some moving axis
+    (elsewhere :func:`certify.bounds.velocity_capped` offers nothing different), and
+    where that test is within rounding of its threshold (the single path's to make)."""
     f = designs.force[:, axes] / designs.mass[:, None]
     k = f + designs.reaching_rate[:, axes]
+    cap = designs.surface_slope[:, axes] ** 2 * designs.reach(sigma, axes)
     # the cap is ideal sliding's only
-    return designs.ideal & np.any(
-        designs.surface_slope[:, axes] ** 2 * designs.reach(sigma, axes) > k + f, axis=1)
+    binds = designs.ideal & np.any(cap > k + f, axis=1)
+    near = designs.ideal & np.any(np.abs(cap - (k + f)) <= _ROUNDING * (k + f), axis=1)
+    return binds, near
+
+
+#: A choice between formulas this close (relative) to its threshold is left to the
+#: single path, whose rounding may differ by an ulp.
+_ROUNDING = 1e-12
 
 
 def _held(designs: Designs, band: Bands, j: int,
@@ -168,9 +191,9 @@ def _held(designs: Designs, band: Bands, j: int,
             ((zero_row, -spread), (zero_row, spread)), wobble)
 
 
-def _refused(designs: Designs, axes: Axes, band: Bands) -> np.ndarray:
-    """(n,): a band the single path cannot make sound, on a moving axis or on a held
-    one it bounds by its band (disturbed, not ideal)."""
+def _unsettled(designs: Designs, axes: Axes, band: Bands) -> np.ndarray:
+    """(n,): a band the single path cannot make sound (or not clearly), on a moving
+    axis or on a held one it bounds by its band (disturbed, not ideal)."""
     f = designs.force / designs.mass[:, None]
     held = [j for j in range(3) if j not in axes]
     banded = ~designs.ideal[:, None] & (f[:, held] != 0)
@@ -234,7 +257,7 @@ def _box_bounds(designs: Designs, axes: Axes, sigma: Orthant, band: Bands, *,
     far = x0 + s * (reach + over[:, axes])
     limits_lo[:, axes], limits_hi[:, axes] = np.minimum(near, far), np.maximum(near, far)
     return StackedBounds(tuple(sigma), x0, (StackedPhase((intervals,)),), A_extra, b_extra,
-                         limits_lo, limits_hi, reach, _refused(designs, axes, band))
+                         limits_lo, limits_hi, reach, _unsettled(designs, axes, band))
 
 
 def windows_apply(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
@@ -242,8 +265,9 @@ def windows_apply(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
     λT̄ ≥ :data:`certify.bounds.methods.WINDOWS_FROM` on some moving axis
     (:func:`certify.bounds.methods.reaching_windows_bounds`)."""
     lam = designs.surface_slope[:, axes]
+    # within rounding of the threshold counts as tried: the caller leaves both alike
     return designs.ideal & (np.max(lam, axis=1) * reaching_time(designs, axes, sigma)
-                            >= WINDOWS_FROM)
+                            >= WINDOWS_FROM * (1 - _ROUNDING))
 
 
 def reaching_time(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
@@ -276,11 +300,14 @@ def phase_bounds(designs: Designs, axes: Axes, sigma: Orthant) -> StackedBounds:
     speed, over = band.speed[:, axes], band.overshoot[:, axes]
     # progress by T_late: (λD + speed) T_late, or the whole move D + overshoot, the
     # smaller at the farthest set-point
-    by_time = lam * t_late[:, None] * reach + speed * t_late[:, None] <= reach + over
+    timed = lam * t_late[:, None] * reach + speed * t_late[:, None]
+    by_time = timed <= reach + over
+    near = np.any(np.abs(timed - (reach + over)) <= _ROUNDING * (reach + over), axis=1)
     progress = (np.where(by_time, lam * t_late[:, None], 1.0),
                 np.where(by_time, speed * t_late[:, None], over))
     early = _box_bounds(designs, axes, sigma, band,
                         upper=f + designs.reaching_rate[:, :3] + band.e_high, progress=progress)
+    early = replace(early, unsettled=early.unsettled | near)
     late = StackedPhase(_late_boxes(designs, axes, sigma, t_bar, band, early.phases[0].boxes[0]))
     return replace(early, phases=(early.phases[0], late))
 

@@ -179,9 +179,9 @@ class Designs:
         for layout, corner in enumerate(self.corners):
             mine = self.layout == layout
             if len(corner) and mine.any():
-                # max_k σ_j (corner_kj − start_j) = max_k σ_j corner_kj − σ_j start_j
-                far = np.max(s * corner[:, axes], axis=0)
-                out[mine] = np.maximum(far - s * self.start[mine][:, axes], 0.0)
+                # max_k σ_j (corner_kj − start_j), as the single path rounds it
+                gap = s * (corner[None, :, axes] - self.start[mine][:, None, axes])
+                out[mine] = np.maximum(gap.max(axis=1), 0.0)
         return out
 
 
@@ -240,9 +240,10 @@ class StackedBounds:
         The reach rows D_j ≤ D̄_j of the d moving axes.
     position_lo, position_hi : ndarray (n, 3)
     reach : ndarray (n, d)
-    refused : ndarray (n,) of bool
-        Designs the single path refuses to bound (a sample time too long for a
-        sound band): not decided here.
+    unsettled : ndarray (n,) of bool
+        Designs not decided here: the single path refuses to bound them (a sample
+        time too long for a sound band), or one of its choices between formulas is
+        within rounding of its threshold.
     """
 
     quadrant: Orthant
@@ -253,7 +254,7 @@ class StackedBounds:
     position_lo: np.ndarray
     position_hi: np.ndarray
     reach: np.ndarray
-    refused: np.ndarray
+    unsettled: np.ndarray
 
 
 def binding_numerators(designs: Designs, box: Box,
