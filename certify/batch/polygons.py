@@ -164,6 +164,16 @@ def _cutting_rows(poly: PolygonStack, A: np.ndarray, b: np.ndarray,
               - b[:, :, None])                                                 # (n, R, K)
     depth = np.where(valid[:, None, :], excess, -np.inf).max(axis=2)
     cutting = depth > CUT_TOL * scale[:, None]
+    # a row repeated (methods list repeated corners) cuts once: after the first, the
+    # others cut nothing, so only the first of equal rows is kept
+    order = np.argsort(np.where(cutting, -depth, np.inf), axis=1, kind="stable")
+    A_sorted = np.take_along_axis(A, order[..., None], axis=1)
+    b_sorted = np.take_along_axis(b, order, axis=1)
+    repeat = np.zeros_like(cutting)
+    repeat[:, 1:] = (np.all(A_sorted[:, 1:] == A_sorted[:, :-1], axis=2)
+                     & (b_sorted[:, 1:] == b_sorted[:, :-1]))
+    np.put_along_axis(cutting, order, np.take_along_axis(cutting, order, axis=1) & ~repeat,
+                      axis=1)
     width = int(cutting.sum(axis=1).max(initial=0))
     order = np.argsort(np.where(cutting, -depth, np.inf), axis=1, kind="stable")[:, :width]
     keep = np.take_along_axis(cutting, order, axis=1)
