@@ -11,9 +11,9 @@ its status column says which.
 
 The metrics are those of the single-problem path (:mod:`certify.queries`,
 :mod:`certify.check`), so a row equals what ``certify query`` / ``certify check``
-answer for that design.  The cheap ones of x, y and x-y designs under ideal
-sliding (``area``, ``chebyshev_radius``, ``certified``, ``min_tension``, ``pass``)
-are computed for every design at once, by any method (:mod:`certify.batch.fast`);
+answer for that design.  The cheap ones of x, y and x-y designs (``area``,
+``chebyshev_radius``, ``certified``, ``min_tension``, ``pass``) are computed for
+every design at once, by any method and switching (:mod:`certify.batch.fast`);
 the rest, and any design whose answer is borderline there, design by design.
 """
 

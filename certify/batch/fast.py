@@ -1,5 +1,5 @@
-"""The cheap metrics of many designs at once: x, y and x-y motions under ideal
-sliding, by ``paper``, ``tight`` or ``phase``.
+"""The cheap metrics of many designs at once: x, y and x-y motions, by ``paper``,
+``tight`` or ``phase``, under any switching semantics.
 
 For designs that share a motion, a start and a task region, :func:`evaluate_stacked`
 computes ``area``, ``chebyshev_radius``, ``certified``, ``min_tension`` and
@@ -57,7 +57,8 @@ from certify.vocabulary import MethodName, MotionKind, Status, SwitchingKind
 
 #: The metrics computed here.
 STACKED_METRICS = frozenset({"area", "chebyshev_radius", "certified", "min_tension", "pass"})
-#: The bound methods computed here (under ideal sliding).
+#: The bound methods computed here (``paper`` under ideal sliding only, as the single
+#: path).
 STACKED_METHODS = frozenset({MethodName.PAPER.value, MethodName.TIGHT.value,
                              MethodName.PHASE.value})
 #: The switching semantics computed here.
@@ -82,7 +83,8 @@ class StackedValues:
 def stackable(problems: Sequence[Problem], method: str | None) -> bool:
     """Whether these designs can be evaluated together here: one of
     :data:`STACKED_MOTIONS` (the same for all), one of
-    :data:`STACKED_METHODS` for all, ideal sliding, one start and one task region."""
+    :data:`STACKED_METHODS` for all, one switching semantics, one start and one task
+    region."""
     if not problems:
         return False
     first = problems[0]

@@ -1,5 +1,5 @@
 """The bound methods for many designs at once, for motions of the horizontal axes
-(x, y or x-y), under ideal sliding or a boundary layer.
+(x, y or x-y), under every switching semantics.
 
 :func:`certify.bounds.paper_bounds`, :func:`~certify.bounds.tight_bounds` (and its
 velocity-capped alternatives) and :func:`~certify.bounds.phase_bounds` with a
