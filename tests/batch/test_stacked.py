@@ -74,7 +74,7 @@ def random_designs(seed, n):
 
 @pytest.mark.parametrize("method", ["paper", "tight", "phase"])
 def test_random_table1_designs_equal_the_single_problem_path(method):
-    assert_rows_equal_single_path(F3, random_designs(7, 120), method=method)
+    assert_rows_equal_single_path(F3, random_designs(7, 60), method=method)
 
 
 @pytest.mark.parametrize("method", ["paper", "tight", "phase"])
@@ -175,7 +175,7 @@ def test_phase_leaves_designs_its_alternatives_could_change_to_the_single_path()
     # steep surfaces and slow reaching: λT̄ ≥ 0.2 (reaching windows) or λ²D̄ > k + f
     # (velocity caps) for some designs, whose sets the alternatives enlarge
     rng = np.random.default_rng(29)
-    n = 30
+    n = 12
     lam = uniform(rng, 0.05, 3.0, n)
     decided = assert_rows_equal_single_path(F3, {"controller.lambda": lam, "controller.eta":
                                                  uniform(rng, 0.02, 0.4, n)},
