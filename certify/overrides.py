@@ -13,7 +13,7 @@ import copy
 import math
 import re
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -177,20 +177,73 @@ _SELF_CONTAINED: dict[str, tuple[str, str, bool, bool, int | None]] = {
 }
 
 
+class ScalarOverride(NamedTuple):
+    """A path naming one number of a :data:`_SELF_CONTAINED` field: the field, the
+    component (None: the whole field, a gain for every axis), the problem's part and
+    attribute holding it, and the reader's check (positive, nonnegative, length)."""
+
+    field: str
+    index: int | None
+    owner: str
+    attribute: str
+    positive: bool
+    nonnegative: bool
+    length: int | None
+
+    @property
+    def name(self) -> str:
+        """The field as the reader names it in a message."""
+        return self.field if self.index is None else f"{self.field}[{self.index}]"
+
+
+def scalar_override(path: str) -> ScalarOverride | None:
+    """The self-contained number ``path`` names, or None when it names anything else
+    (another field, a whole vector, a component beyond the vector): those are the
+    reader's to check."""
+    field, index = component(path)
+    spec = _SELF_CONTAINED.get(field)
+    if spec is None:
+        return None
+    length = spec[4]
+    if index is None and length is not None and field not in _PER_AXIS:
+        return None
+    if index is not None and (length is None or index >= length):
+        return None
+    return ScalarOverride(field, index, *spec)
+
+
 def _replaced(problem: Problem, values: Mapping[str, Any], where: str) -> Problem | None:
     """``problem`` with ``values`` replaced, each checked as the reader checks it,
-    when every path is one of :data:`_SELF_CONTAINED` given as one number (a gain
-    for every axis, or one component), no field is named twice, and every value is
-    accepted; None otherwise: the document is re-read, so that the reader decides
-    which of several refused values it names and in what words."""
+    when every path is a :func:`scalar_override` given as one number, no field is
+    named twice, and every value is accepted; None otherwise: the document is
+    re-read, so that the reader decides which of several refused values it names and
+    in what words."""
     if not _apart(values):
         return None
     parts = {"robot": problem.robot, "controller": problem.controller,
              "disturbance": problem.disturbance}
-    try:
-        return _replaced_parts(problem, values, where, parts)
-    except ProblemError:
-        return None
+    for path, raw in values.items():
+        target = scalar_override(path)
+        value = _plain(raw)
+        if target is None or isinstance(value, list | dict):
+            return None
+        owner = parts[target.owner]
+        try:
+            if target.index is None:
+                new: Any = (number(where, target.name, value, positive=target.positive)
+                            if target.length is None else
+                            scalar_or_vector(where, target.name, value, target.length,
+                                             positive=target.positive))
+            else:
+                current = list(getattr(owner, target.attribute))
+                current[target.index] = number(where, target.name, value,
+                                               positive=target.positive,
+                                               nonnegative=target.nonnegative)
+                new = tuple(current)
+        except ProblemError:
+            return None
+        parts[target.owner] = _with(owner, **{target.attribute: new})
+    return _with(problem, path=where, **parts)
 
 
 def _apart(paths: Mapping[str, Any]) -> bool:
@@ -198,31 +251,6 @@ def _apart(paths: Mapping[str, Any]) -> bool:
     where the order in which they are written decides what the document says."""
     fields = [component(path)[0] for path in paths]
     return len(set(fields)) == len(fields)
-
-
-def _replaced_parts(problem: Problem, values: Mapping[str, Any], where: str,
-                    parts: dict[str, Any]) -> Problem | None:
-    for path, raw in values.items():
-        field, index = component(path)
-        spec = _SELF_CONTAINED.get(field)
-        value = _plain(raw)
-        if spec is None or isinstance(value, list | dict):
-            return None
-        owner, attribute, positive, nonnegative, length = spec
-        if index is None:
-            if length is not None and field not in _PER_AXIS:
-                return None                  # a whole vector: the reader's own checks
-            new: Any = (number(where, field, value, positive=positive) if length is None
-                        else scalar_or_vector(where, field, value, length, positive=positive))
-        else:
-            if length is None or index >= length:
-                return None                  # the reader's message for it
-            current = list(getattr(parts[owner], attribute))
-            current[index] = number(where, f"{field}[{index}]", value, positive=positive,
-                                    nonnegative=nonnegative)
-            new = tuple(current)
-        parts[owner] = _with(parts[owner], **{attribute: new})
-    return _with(problem, path=where, **parts)
 
 
 def _with(value: Any, **changes: Any) -> Any:
@@ -238,7 +266,7 @@ def _with(value: Any, **changes: Any) -> Any:
 def checked_columns(overrides: Mapping[str, Sequence[Any]],
                     ) -> tuple[dict[str, np.ndarray], np.ndarray] | None:
     """The overrides as float columns, and which designs the reader accepts, when every
-    path is a self-contained field (:data:`_SELF_CONTAINED`) given one plain number
+    path is a :func:`scalar_override` given one plain number
     per design: each value is checked as :func:`with_overrides` checks it, every
     design at once.  None otherwise (vectors, booleans, other fields: the designs
     are then read one by one).  A refused design's message is
@@ -248,13 +276,8 @@ def checked_columns(overrides: Mapping[str, Sequence[Any]],
     if not _apart(overrides):
         return None
     for path, values in overrides.items():
-        field, index = component(path)
-        spec = _SELF_CONTAINED.get(field)
-        if spec is None:
-            return None
-        _, _, positive, nonnegative, length = spec
-        if (index is None and length is not None and field not in _PER_AXIS) or (
-                index is not None and (length is None or index >= length)):
+        target = scalar_override(path)
+        if target is None:
             return None
         array = np.asarray(values)
         # a list mixing booleans and numbers converts to numbers: the reader refuses them
@@ -263,8 +286,8 @@ def checked_columns(overrides: Mapping[str, Sequence[Any]],
                 and any(isinstance(v, bool | np.bool_) for v in values)):
             return None
         x = array.astype(float)
-        name = field if index is None else f"{field}[{index}]"
-        ok = numbers_accepted(name, x, positive=positive, nonnegative=nonnegative)
+        ok = numbers_accepted(target.name, x, positive=target.positive,
+                              nonnegative=target.nonnegative)
         columns[path] = x
         accepted = ok if accepted is None else accepted & ok
     if accepted is None:

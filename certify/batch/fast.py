@@ -37,6 +37,8 @@ from certify.batch.polygons import (
     clip,
     cut_segments,
     hull_polygons,
+    joined,
+    padded,
     rectangles,
 )
 from certify.batch.stacked import (
@@ -136,16 +138,23 @@ def stacked_pieces(designs: Designs, bounds: Sequence[StackedBounds]) -> list[St
                         for r in rows])
     b = np.concatenate([np.pad(r.b[:, 2:], ((0, 0), (0, width - r.b.shape[1])),
                                constant_values=1.0) for r in rows])
-    cut = clip(_joined([box_of(designs, q) for q in bounds]), A, b)
+    cut = clip(joined([box_of(q) for q in bounds]), A, b)
     pieces = []
     for k, (q, r) in enumerate(zip(bounds, rows, strict=True)):
         part = slice(k * n, (k + 1) * n)
         polygon = PolygonStack(cut.vertices[part], np.where(r.vacuous, 0, cut.count[part]),
                                cut.normal[part], cut.offset[part], cut.borderline[part])
-        decided = (~r.defective & np.all(q.reach > 0, axis=1) & ~polygon.borderline
-                   & (q.position_lo[:, 2] + designs.depth_offset > 0) & ~q.unsettled)
-        pieces.append(StackedPiece(q, r, polygon, decided))
+        pieces.append(StackedPiece(q, r, polygon, _settled(designs, q, r, polygon.borderline)))
     return pieces
+
+
+def _settled(designs: Designs, bounds: StackedBounds, rows: StackedRows,
+             borderline: np.ndarray) -> np.ndarray:
+    """(n,): a piece decided here: finite rows, a reach with room, a shape not
+    borderline, the depth positive (the binding corners need it), and nothing the
+    bounds leave to the single path."""
+    return (~rows.defective & np.all(bounds.reach > 0, axis=1) & ~borderline
+            & (bounds.position_lo[:, 2] + designs.depth_offset > 0) & ~bounds.unsettled)
 
 
 def _segment_piece(designs: Designs, bounds: StackedBounds, rows: StackedRows) -> StackedPiece:
@@ -158,9 +167,8 @@ def _segment_piece(designs: Designs, bounds: StackedBounds, rows: StackedRows) -
     segments = cut_segments(A, b)
     segments = replace(segments, lo=np.where(rows.vacuous, np.inf, segments.lo),
                        hi=np.where(rows.vacuous, -np.inf, segments.hi))
-    decided = (~rows.defective & np.all(bounds.reach > 0, axis=1) & ~segments.borderline
-               & (bounds.position_lo[:, 2] + designs.depth_offset > 0) & ~bounds.unsettled)
-    return StackedPiece(bounds, rows, segments, decided)
+    return StackedPiece(bounds, rows, segments,
+                        _settled(designs, bounds, rows, segments.borderline))
 
 
 def method_pieces(designs: Designs, axes: Axes, method: str) -> list[StackedPiece]:
@@ -233,16 +241,9 @@ def _either(mask: np.ndarray, a: Any, b: Any) -> Any:
     if isinstance(a, np.ndarray) and a.ndim and a.shape[0] == len(mask):
         if a.shape != b.shape:
             width = max(a.shape[1], b.shape[1])
-            a, b = _widened(a, width), _widened(b, width)
+            a, b = padded(a, width), padded(b, width)
         return np.where(mask.reshape(-1, *([1] * (a.ndim - 1))), a, b)
     return a
-
-
-def _widened(a: np.ndarray, width: int) -> np.ndarray:
-    if a.shape[1] >= width:
-        return a
-    filler = np.repeat(a[:, :1], width - a.shape[1], axis=1)
-    return np.concatenate([a, filler], axis=1)
 
 
 def evaluate_stacked(problems: Sequence[Problem], metrics: Sequence[str],
@@ -260,8 +261,8 @@ def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, meth
     share a start and the task region ``task``, by ``method`` (one of
     :data:`STACKED_METHODS`)."""
     n = len(designs)
-    needed = set(metrics) | ({"area", "certified", "min_tension"} if "pass" in metrics
-                             else set())
+    # area is always computed: it decides emptiness
+    needed = set(metrics) | ({"certified", "min_tension"} if "pass" in metrics else set())
     decided = np.ones(n, dtype=bool)
     chosen = method_pieces(designs, axes, method)
     for piece in chosen:
@@ -410,7 +411,7 @@ def _certified_at(designs: Designs, axes: Axes, rows: np.ndarray, scale: np.ndar
     return _Verdict(np.array(answer.values["certified"], dtype=bool), answer.decided)
 
 
-def box_of(designs: Designs, bounds: StackedBounds) -> PolygonStack:
+def box_of(bounds: StackedBounds) -> PolygonStack:
     """The quadrant's set-points within the reach rows: the rectangle from the start
     to the start + σ D̄, which the tension rows then cut."""
     start = bounds.start
@@ -435,13 +436,13 @@ def _chebyshev(pieces: list[PolygonStack], nonempty: np.ndarray,
     exact = clear.copy()
     # each disc only where it is the answer: the hull's for a convex union, else the pieces'
     hull_designs = np.flatnonzero(convex)
-    r, ok = chebyshev_radius(_subset(hull, hull_designs))
+    r, ok = chebyshev_radius(hull.subset(hull_designs))
     radius[hull_designs] = r
     exact[hull_designs] &= ok
     # every piece of a non-convex union, all quadrants in one call
     rows = [np.flatnonzero(~convex & nonempty[:, j]) for j in range(len(pieces))]
-    subsets = [_subset(piece, r) for piece, r in zip(pieces, rows, strict=True)]
-    r, ok = chebyshev_radius(_joined(subsets))
+    r, ok = chebyshev_radius(joined([piece.subset(r) for piece, r in zip(pieces, rows,
+                                                                           strict=True)]))
     at = np.concatenate(rows)
     np.fmax.at(radius, at, np.where(ok, r, -np.inf))
     np.logical_and.at(exact, at, ok)
@@ -466,25 +467,6 @@ def _longest_half(segments: Sequence[Segments]) -> tuple[np.ndarray, np.ndarray]
                        np.maximum(length_minus, length_plus))
     decided = ~(both & (np.abs(gap) <= MARGIN * (1.0 + np.abs(plus.lo)))) & (longest > 1e-12)
     return 0.5 * longest, decided
-
-
-def _joined(stacks: Sequence[PolygonStack]) -> PolygonStack:
-    """The designs of every stack, one after another (padded to the widest)."""
-    width = max(s.vertices.shape[1] for s in stacks)
-
-    def joined(name: str) -> np.ndarray:
-        arrays = [getattr(s, name) for s in stacks]
-        return np.concatenate([_widened(a, width) if a.ndim > 1 else a for a in arrays])
-
-    return PolygonStack(*(joined(f.name) for f in fields(PolygonStack)))
-
-
-def _subset(polygons: PolygonStack, rows: np.ndarray) -> PolygonStack:
-    """The polygons of the designs ``rows``, padded to their own widest."""
-    count = polygons.count[rows]
-    width = int(count.max(initial=0))
-    return PolygonStack(polygons.vertices[rows, :width], count, polygons.normal[rows, :width],
-                        polygons.offset[rows, :width], polygons.borderline[rows])
 
 
 def _at(numerators: tuple[np.ndarray, np.ndarray], vertices: np.ndarray) -> np.ndarray:

@@ -82,7 +82,8 @@ def bands(designs: Designs, reach: np.ndarray | None = None,
         V = np.maximum(lam * reach + s_T, 2 * s_T)
         eps_rate = lam * T * (lam * V + k + f)
         beta = lam * s_T + k + lam**2 * V * T
-        drift = np.minimum(s_T / lam, _drift(s_T, T, eta - eps_rate, f + eps_rate, lam))
+        bound, settled = _drift(s_T, T, eta - eps_rate, f + eps_rate, lam)
+        drift = np.minimum(s_T / lam, bound)
         chatter = dict(overshoot=drift, undershoot=drift, speed=2 * s_T,
                        e_low=2 * lam * s_T + eta, e_high=2 * lam * s_T, beta_low=-beta,
                        beta_high=beta, eps_low=-s_T / lam - 2 * s_T * tb,
@@ -91,8 +92,7 @@ def bands(designs: Designs, reach: np.ndarray | None = None,
         # and a design at a limit is its to refuse or not
         clear = 1 - 1e-12
         sound = ~sampled | ((lam * T < clear) & (2 * (lam * T) ** 2 < clear)
-                            & (eta * clear > eps_rate)
-                            & _drift_settled(s_T, T, eta - eps_rate, f + eps_rate))
+                            & (eta * clear > eps_rate) & settled)
     ideal = dict(overshoot=zero, undershoot=zero, speed=zero, e_low=zero, e_high=zero,
                  beta_low=-f, beta_high=f, eps_low=zero, eps_high=zero, rate=eta, settle=zero)
     return Bands(**{name: np.where(layer, wide[name], np.where(sampled, chatter[name],
@@ -100,19 +100,11 @@ def bands(designs: Designs, reach: np.ndarray | None = None,
                     for name in ideal}, sound=sound)
 
 
-def _drift_settled(s_T: np.ndarray, T: np.ndarray, rate: np.ndarray,
-                   swing: np.ndarray) -> np.ndarray:
-    """Where :func:`certify.bounds.band.sampled_drift`'s conditions (rate > 0, s_T > 0,
-    swing·T ≤ m̄) are not within rounding of their thresholds."""
-    with np.errstate(all="ignore"):
-        mbar = s_T / (1.0 + np.sqrt(rate / (s_T / T)))
-        return ((np.abs(rate) > _ROUNDING * np.abs(swing)) & (s_T > 0)
-                & ~(np.abs(swing * T - mbar) <= _ROUNDING * np.abs(mbar)))
-
-
 def _drift(s_T: np.ndarray, T: np.ndarray, rate: np.ndarray, swing: np.ndarray,
-           lam: np.ndarray) -> np.ndarray:
-    """:func:`certify.bounds.band.sampled_drift`, every design and axis at once."""
+           lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`certify.bounds.band.sampled_drift`, every design and axis at once, and
+    where its conditions (rate > 0, s_T > 0, swing·T ≤ m̄) are not within rounding of
+    their thresholds."""
     with np.errstate(all="ignore"):
         K = s_T / T
         mbar = s_T / (1.0 + np.sqrt(rate / K))
@@ -122,7 +114,9 @@ def _drift(s_T: np.ndarray, T: np.ndarray, rate: np.ndarray, swing: np.ndarray,
         w_low = np.minimum(np.minimum(0.0, delta - (mbar + s_T) ** 2 / (2 * K)),
                            delta - (s_T - mbar) ** 2 / (2 * rate))
         drift = mbar / lam + (w_high - w_low)
-    return np.where((rate > 0) & (s_T > 0) & ~(swing * T > mbar), drift, np.inf)
+        settled = ((np.abs(rate) > _ROUNDING * np.abs(swing)) & (s_T > 0)
+                   & ~(np.abs(swing * T - mbar) <= _ROUNDING * np.abs(mbar)))
+    return np.where((rate > 0) & (s_T > 0) & ~(swing * T > mbar), drift, np.inf), settled
 
 
 def paper_bounds(designs: Designs, axes: Axes, sigma: Orthant) -> StackedBounds:

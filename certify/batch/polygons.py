@@ -15,7 +15,8 @@ caller answers those designs by the single-problem path.
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -25,6 +26,9 @@ CUT_TOL = 1e-14
 #: A piece emptied by a row that leaves its nearest vertex closer than this
 #: (relative) is borderline: the single-problem path's tolerances decide it.
 EMPTY_TOL = 1e-9
+#: A segment whose ends are closer than this (relative) is borderline: empty or not
+#: is the single path's exact comparison to make.
+ENDS_TOL = 1e-12
 
 
 @dataclass(frozen=True)
@@ -64,6 +68,24 @@ class PolygonStack:
     def area(self) -> np.ndarray:
         """(n,): the shoelace area, about each polygon's first vertex; 0 when empty."""
         return shoelace(self.vertices, self.count)
+
+    def subset(self, rows: np.ndarray) -> PolygonStack:
+        """The polygons of the designs ``rows``, padded to their own widest."""
+        count = self.count[rows]
+        width = int(count.max(initial=0))
+        return PolygonStack(self.vertices[rows, :width], count, self.normal[rows, :width],
+                            self.offset[rows, :width], self.borderline[rows])
+
+
+def joined(stacks: Sequence[PolygonStack]) -> PolygonStack:
+    """The designs of every stack, one after another (padded to the widest)."""
+    width = max(s.vertices.shape[1] for s in stacks)
+
+    def join(name: str) -> np.ndarray:
+        arrays = [getattr(s, name) for s in stacks]
+        return np.concatenate([padded(a, width) if a.ndim > 1 else a for a in arrays])
+
+    return PolygonStack(*(join(f.name) for f in fields(PolygonStack)))
 
 
 def shoelace(vertices: np.ndarray, count: np.ndarray) -> np.ndarray:
@@ -143,11 +165,11 @@ def clip(poly: PolygonStack, A: np.ndarray, b: np.ndarray) -> PolygonStack:
         order = order[:, :width]
         # designs this row does not cut keep their polygon as it was
         same = ~cut
-        V = np.where(same[:, None, None], _pad(V, width),
+        V = np.where(same[:, None, None], padded(V, width),
                      np.take_along_axis(new_V, order[..., None], axis=1))
-        normal = np.where(same[:, None, None], _pad(normal, width),
+        normal = np.where(same[:, None, None], padded(normal, width),
                           np.take_along_axis(new_normal, order[..., None], axis=1))
-        offset = np.where(same[:, None], _pad(offset, width),
+        offset = np.where(same[:, None], padded(offset, width),
                           np.take_along_axis(new_offset, order, axis=1))
         count = new_count
     return PolygonStack(V, count, normal, offset, borderline)
@@ -182,8 +204,9 @@ def _cutting_rows(poly: PolygonStack, A: np.ndarray, b: np.ndarray,
     return A_cut, b_cut
 
 
-def _pad(a: np.ndarray, width: int) -> np.ndarray:
-    """``a`` along axis 1 cut or padded (with its first entry) to ``width``."""
+def padded(a: np.ndarray, width: int) -> np.ndarray:
+    """``a`` along axis 1 cut or padded (with its first entry) to ``width``: padding
+    repeats a vertex, which adds nothing to a polygon."""
     K = a.shape[1]
     if K >= width:
         return a[:, :width]
@@ -340,4 +363,4 @@ def cut_segments(A: np.ndarray, b: np.ndarray) -> Segments:
     hi = np.where(a > 0, ratio, np.inf).min(axis=1)
     scale = 1.0 + np.maximum(np.abs(np.where(np.isfinite(lo), lo, 0.0)),
                              np.abs(np.where(np.isfinite(hi), hi, 0.0)))
-    return Segments(lo, hi, np.abs(hi - lo) <= EMPTY_TOL * 1e-3 * scale)
+    return Segments(lo, hi, np.abs(hi - lo) <= ENDS_TOL * scale)

@@ -19,7 +19,7 @@ import numpy as np
 
 from certify.bounds import Orthant
 from certify.bounds.core import static_workspace_corners
-from certify.overrides import component
+from certify.overrides import scalar_override
 from certify.problem import Problem
 from certify.robot import cable_offsets, tension_model
 
@@ -137,17 +137,17 @@ class Designs:
         (:func:`certify.overrides.checked_columns`)."""
         n = len(next(iter(columns.values())))
         out = self._per_design(lambda a: np.repeat(a[:1], n, axis=0))
-        attribute = {"robot.mass": "mass", "controller.lambda": "surface_slope",
-                     "controller.eta": "reaching_rate", "disturbance.force": "force"}
         for path, values in columns.items():
-            field, index = component(path)
-            target = out[attribute[field]]
+            override = scalar_override(path)
+            assert override is not None, path   # checked_columns took only these
+            # the fields here are named as the problem's attributes are
+            target = out[override.attribute]
             if target.ndim == 1:
                 target[:] = values
-            elif index is None:
+            elif override.index is None:
                 target[:] = values[:, None]
-            elif index < target.shape[1]:      # rotational gains enter nothing here
-                target[:, index] = values
+            elif override.index < target.shape[1]:      # rotational gains enter nothing here
+                target[:, override.index] = values
         return Designs(**out)
 
     def subset(self, rows: np.ndarray) -> Designs:

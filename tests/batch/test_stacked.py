@@ -233,7 +233,7 @@ def test_every_piece_holds_only_certified_set_points(bound):
     for sigma in QUADRANTS:
         bounds = bound(stacked, (0, 1), sigma)
         rows = condition_rows(stacked, bounds)
-        piece = clip(box_of(stacked, bounds), rows.A[:, 2:], rows.b[:, 2:])
+        piece = clip(box_of(bounds), rows.A[:, 2:], rows.b[:, 2:])
         for i, design in enumerate(designs):
             k = piece.count[i]
             if k < 3:
