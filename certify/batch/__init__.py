@@ -25,7 +25,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from certify.batch.fast import STACKED_METRICS, evaluate_designs, evaluate_stacked, stackable
+from certify.batch.fast import (
+    STACKED_METRICS,
+    StackedValues,
+    evaluate_designs,
+    evaluate_stacked,
+    stackable,
+)
 from certify.batch.stacked import Designs
 from certify.errors import NumericalError, ProblemError
 from certify.overrides import checked_columns, problem_document, with_overrides
@@ -213,59 +219,100 @@ def design(problem: Problem, overrides: Mapping[str, Sequence[Any]], i: int,
         return exc
 
 
+@dataclass(frozen=True)
+class _Table:
+    """The metrics' columns as they are filled: per metric each design's value (NaN:
+    none; a flag as 1.0 or 0.0), status, and whether it is known yet."""
+
+    values: dict[str, np.ndarray]
+    statuses: dict[str, np.ndarray]
+    known: dict[str, np.ndarray]
+
+    @classmethod
+    def empty(cls, metrics: Sequence[str], count: int) -> _Table:
+        return cls({m: np.full(count, np.nan) for m in metrics},
+                   {m: np.full(count, "", dtype=object) for m in metrics},
+                   {m: np.zeros(count, dtype=bool) for m in metrics})
+
+    def take(self, members: np.ndarray, answer: StackedValues) -> None:
+        """Record ``answer``'s decided designs, ``members`` (their indices here)."""
+        at = members[answer.decided]
+        for m in answer.values:
+            self.values[m][at] = answer.values[m][answer.decided]
+            self.statuses[m][at] = answer.statuses[m][answer.decided]
+            self.known[m][at] = True
+
+    def put(self, i: int, metric: str, value: Value) -> None:
+        v = value.value
+        self.values[metric][i] = np.nan if v is None else float(v)
+        self.statuses[metric][i] = value.status
+        self.known[metric][i] = True
+
+    def columns(self) -> dict[str, Any]:
+        """Per metric its value column (nullable) and its status column."""
+        import pandas as pd
+
+        out: dict[str, Any] = {}
+        for m, v in self.values.items():
+            missing = np.isnan(v)
+            if m in FLAGS:
+                out[m] = pd.arrays.BooleanArray(v == 1.0, missing)
+            else:
+                out[m] = pd.arrays.FloatingArray(np.where(missing, 0.0, v), missing)
+            out[f"{m}_status"] = self.statuses[m].tolist()
+        return out
+
+
 def _stacked_values(designs: Sequence[Problem | ProblemError], metrics: Sequence[str],
-                    method: str | None) -> dict[int, dict[str, Value]]:
-    """The metrics :mod:`certify.batch.fast` computes for many designs at once, for the
-    designs it decides: design index → metric → value.  Designs are taken together
-    when they share a motion, a start and a task region; the rest are left to the
+                    method: str | None, table: _Table) -> None:
+    """Record in ``table`` the metrics :mod:`certify.batch.fast` computes for many
+    designs at once, for the designs it decides.  Designs are taken together when
+    they share a motion, a start and a task region; the rest are left to the
     single-problem path."""
     wanted = [m for m in metrics if m in STACKED_METRICS]
     if not wanted:
-        return {}
+        return
     groups: dict[tuple[Any, ...], list[int]] = {}
     for i, design in enumerate(designs):
         if not isinstance(design, ProblemError):
             key = (design.motion.kind, design.motion.start, design.requirements.region)
             groups.setdefault(key, []).append(i)
-    known: dict[int, dict[str, Value]] = {}
     for members in groups.values():
         group = [designs[i] for i in members]
         if len(group) < STACK_FROM or not stackable(group, method):  # type: ignore[arg-type]
             continue
         with np.errstate(all="ignore"):
             answer = evaluate_stacked(group, wanted, method)  # type: ignore[arg-type]
-        for k, i in enumerate(members):
-            if answer.decided[k]:
-                known[i] = {m: Value(answer.values[m][k], answer.statuses[m][k]) for m in wanted}
-    return known
+        table.take(np.array(members), answer)
 
 
 def _column_values(problem: Problem, overrides: Mapping[str, Sequence[Any]],
                    metrics: Sequence[str], method: str | None, refused: str,
-                   first_design: int) -> dict[int, dict[str, Value]] | None:
-    """The stacked metrics of designs varying only self-contained fields given as plain
-    numbers, validated column by column (:func:`certify.overrides.checked_columns`) and
-    evaluated as arrays without a problem object each; None when the designs must be
-    read one by one.  Designs the reader refuses are absent (they are read one by
-    one, and with ``refused="raise"`` the first of them raises here)."""
+                   first_design: int, table: _Table) -> bool:
+    """Record in ``table`` the stacked metrics of designs varying only self-contained
+    fields given as plain numbers, validated column by column
+    (:func:`certify.overrides.checked_columns`) and evaluated as arrays without a
+    problem object each; False when the designs must be read one by one.  Designs
+    the reader refuses are left out (they are read one by one, and with
+    ``refused="raise"`` the first of them raises here)."""
     wanted = [m for m in metrics if m in STACKED_METRICS]
     if not wanted or len(wanted) < len(metrics) or not stackable([problem], method):
-        return None
+        return False
     checked = checked_columns(overrides)
     if checked is None:
-        return None
+        return False
     values, accepted = checked
     if refused != "row" and not accepted.all():
         design(problem, overrides, int(np.flatnonzero(~accepted)[0]), refused, first_design)
     members = np.flatnonzero(accepted)
     if len(members) < STACK_FROM:
-        return None
+        return False
     arrays = Designs.of([problem]).with_columns({p: v[members] for p, v in values.items()})
     with np.errstate(all="ignore"):
         answer = evaluate_designs(arrays, problem.motion.axes, problem.requirements.region,
                                   method if method is not None else str(problem.method), wanted)
-    return {int(i): {m: Value(answer.values[m][k], answer.statuses[m][k]) for m in wanted}
-            for k, i in enumerate(members) if answer.decided[k]}
+    table.take(members, answer)
+    return True
 
 
 #: Fewer designs than this are evaluated one by one (the stacked arrays cost more to set
@@ -327,24 +374,20 @@ def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
     if refused not in ("raise", "row"):
         raise ProblemError(f"refused: expected 'raise' or 'row', got {refused!r}")
     count = design_count(overrides)
-    by_columns = _column_values(problem, overrides, metrics, method, refused, first_design)
+    table = _Table.empty(metrics, count)
+    by_columns = _column_values(problem, overrides, metrics, method, refused, first_design,
+                                table)
     designs: list[Problem | ProblemError | None]
-    if by_columns is None:
-        designs = list(design_problems(problem, overrides, refused, first_design))
-        known = _stacked_values(designs, metrics, method)  # type: ignore[arg-type]
+    if by_columns:
+        designs = [None] * count
     else:
-        designs, known = [None] * count, by_columns
-    columns: dict[str, list[Any]] = {path: list(values) for path, values in overrides.items()}
-    results: dict[str, list[Value]] = {m: [] for m in metrics}
-    reasons: list[str] = []
-    document = problem_document(problem) if by_columns is not None else None
-    for i in range(count):
-        ready = known.get(i, {})
-        if len(ready) == len(metrics):
-            reasons.append("")
-            for m in metrics:
-                results[m].append(ready[m])
-            continue
+        designs = list(design_problems(problem, overrides, refused, first_design))
+        _stacked_values(designs, metrics, method, table)  # type: ignore[arg-type]
+    columns: dict[str, Any] = {path: list(values) for path, values in overrides.items()}
+    reasons = [""] * count
+    document = problem_document(problem) if by_columns else None
+    every = np.all([table.known[m] for m in metrics], axis=0) if metrics else np.ones(count, bool)
+    for i in np.flatnonzero(~every).tolist():
         this = designs[i]
         if this is None:
             this = design(problem, overrides, i, refused, first_design, document)
@@ -356,25 +399,19 @@ def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
                     raise
                 this = exc
         if isinstance(this, ProblemError):
-            reasons.append(str(this))
+            reasons[i] = str(this)
             for m in metrics:
-                results[m].append(Value(None, REFUSED))
+                table.put(i, m, Value(None, REFUSED))
             continue
-        reasons.append("")
         for m in metrics:
-            if m in ready:
-                results[m].append(ready[m])
+            if table.known[m][i]:
                 continue
             try:
-                results[m].append(METRICS[m](region))
+                table.put(i, m, METRICS[m](region))
             except NumericalError:
                 # beyond double precision: nothing is claimed for this metric
-                results[m].append(Value(None, Status.INCONCLUSIVE.value))
-    for m in metrics:
-        values = [r.value for r in results[m]]
-        dtype = "boolean" if m in FLAGS else "Float64"
-        columns[m] = pd.array(values, dtype=dtype)
-        columns[f"{m}_status"] = [r.status for r in results[m]]
+                table.put(i, m, Value(None, Status.INCONCLUSIVE.value))
+    columns.update(table.columns())
     if refused == "row":
         columns["reason"] = reasons
     return pd.DataFrame(columns, index=pd.RangeIndex(first_design, first_design + count,

@@ -75,10 +75,19 @@ MARGIN = 1e-11
 @dataclass(frozen=True)
 class StackedValues:
     """Per metric, each design's value and status; ``decided`` False where the
-    single-problem path must answer instead."""
+    single-problem path must answer instead.
 
-    values: dict[str, list[float | bool | None]]
-    statuses: dict[str, list[str]]
+    Attributes
+    ----------
+    values : dict of str to ndarray (n,) of float
+        NaN where there is no number; a flag (``certified``, ``pass``) as 1.0 or 0.0.
+    statuses : dict of str to ndarray (n,) of object
+        :class:`~certify.vocabulary.Status` values (or ``"not_applicable"``).
+    decided : ndarray (n,) of bool
+    """
+
+    values: dict[str, np.ndarray]
+    statuses: dict[str, np.ndarray]
     decided: np.ndarray
 
 
@@ -279,18 +288,16 @@ def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, meth
         # slivers are decided by the single-problem path's tolerances
         decided &= np.all(~nonempty | (areas > 1e-10), axis=1)
     empty = ~nonempty.any(axis=1)
-    values: dict[str, list[float | bool | None]] = {}
-    statuses: dict[str, list[str]] = {}
-    certified = Status.CERTIFIED.value
-    set_status = [Status.EMPTY.value if e else certified for e in empty]
-    values["area"] = [float(a) for a in np.where(empty, 0.0, total)]
+    values: dict[str, np.ndarray] = {}
+    statuses: dict[str, np.ndarray] = {}
+    set_status = _verdicts(~empty, Status.EMPTY)
+    values["area"] = np.where(empty, 0.0, total)
     statuses["area"] = set_status
     if "chebyshev_radius" in needed:
         radius, exact = (_longest_half(shapes) if len(axes) == 1  # type: ignore[arg-type]
                          else _chebyshev(shapes, nonempty, total))  # type: ignore[arg-type]
         decided &= exact | empty
-        values["chebyshev_radius"] = [None if e else float(r) for r, e in zip(radius, empty,
-                                                                             strict=True)]
+        values["chebyshev_radius"] = np.where(empty, np.nan, radius)
         statuses["chebyshev_radius"] = set_status
     contained = np.zeros(n, dtype=bool)
     if task is not None and ({"certified", "min_tension"} & needed):
@@ -307,9 +314,8 @@ def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, meth
             excess = np.maximum(excess, np.where(rows.vacuous, np.inf, part))
         decided &= np.abs(excess) > MARGIN
         contained = excess <= 0.0
-        values["certified"] = [bool(x) for x in contained]
-        statuses["certified"] = [certified if x else Status.NOT_CERTIFIED.value
-                                 for x in contained]
+        values["certified"] = contained.astype(float)
+        statuses["certified"] = _verdicts(contained)
         if "min_tension" in needed:
             value, status, close = _margin(designs, [(bounds_of[index[q]], conditions[index[q]],
                                                       v) for q, v in parts])
@@ -318,19 +324,24 @@ def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, meth
             statuses["min_tension"] = status
     for m in ("certified", "min_tension"):
         if m not in values:
-            values[m] = [None] * n
-            statuses[m] = ["not_applicable"] * n
+            values[m] = np.full(n, np.nan)
+            statuses[m] = np.full(n, "not_applicable", dtype=object)
     if "pass" in metrics:
         passed, known = _passes(designs, axes, task, method, values, statuses, contained)
         decided &= known
-        values["pass"] = [bool(x) for x in passed]
-        statuses["pass"] = [certified if x else Status.NOT_CERTIFIED.value for x in passed]
+        values["pass"] = passed.astype(float)
+        statuses["pass"] = _verdicts(passed)
     return StackedValues({m: values[m] for m in metrics}, {m: statuses[m] for m in metrics},
                          decided)
 
 
+def _verdicts(yes: np.ndarray, otherwise: Status = Status.NOT_CERTIFIED) -> np.ndarray:
+    """(n,) of object: ``certified`` where ``yes`` holds, ``otherwise`` elsewhere."""
+    return np.where(yes, Status.CERTIFIED.value, otherwise.value).astype(object)
+
+
 def _passes(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
-            values: dict[str, list[float | bool | None]], statuses: dict[str, list[str]],
+            values: dict[str, np.ndarray], statuses: dict[str, np.ndarray],
             contained: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``certify check``'s verdict over every requirement
     (:func:`certify.requirements.requirements_status`), and where it is decided here.
@@ -356,7 +367,7 @@ def _passes(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
         fails.append(~contained)            # the containment verdict is margin-checked
         unsure.append(np.zeros(n, dtype=bool))
         need = ~np.isnan(req["min_tension"])
-        value = np.array([np.nan if v is None else v for v in values["min_tension"]], dtype=float)
+        value = values["min_tension"]
         short = value - req["min_tension"]
         fails.append(need & (np.isnan(value) | (short < 0)))
         unsure.append(need & ~np.isnan(value) & (np.abs(short) <= MARGIN * (1 + np.abs(value))))
@@ -377,8 +388,8 @@ def _passes(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
         rate = ~np.isnan(req["reaching_rate"])            # its search is the single path's
         fails.append(np.zeros(n, dtype=bool))
         unsure.append(rate)
-    area = np.array([float(v) for v in values["area"]])   # type: ignore[arg-type]
-    empty = np.array([s != Status.CERTIFIED.value for s in statuses["area"]])
+    area = values["area"]
+    empty = statuses["area"] != Status.CERTIFIED.value
     need = ~np.isnan(req["area"])
     fails.append(need & (empty | (area - req["area"] < 0)))
     unsure.append(need & ~empty & (np.abs(area - req["area"]) <= MARGIN * (1 + area)))
@@ -408,7 +419,7 @@ def _certified_at(designs: Designs, axes: Axes, rows: np.ndarray, scale: np.ndar
     direction = np.where(top > 0, force / np.where(top > 0, top, 1.0), moving)
     varied = designs.subset(rows).with_force(scale[:, None] * direction)
     answer = evaluate_designs(varied, axes, task, method, ["certified"])
-    return _Verdict(np.array(answer.values["certified"], dtype=bool), answer.decided)
+    return _Verdict(answer.values["certified"] == 1.0, answer.decided)
 
 
 def box_of(bounds: StackedBounds) -> PolygonStack:
@@ -475,7 +486,7 @@ def _at(numerators: tuple[np.ndarray, np.ndarray], vertices: np.ndarray) -> np.n
     return alpha @ vertices.T + beta[..., None]
 
 
-def _margin(designs: Designs, parts: list) -> tuple[list[float | None], list[str], np.ndarray]:
+def _margin(designs: Designs, parts: list) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`certify.queries.margin`'s lower bound on every cable's tension over the
     task's parts (quadrant bounds, task vertices), and its verdict; plus where the
     verdict is too close to call here."""
@@ -508,8 +519,4 @@ def _margin(designs: Designs, parts: list) -> tuple[list[float | None], list[str
     close |= has_max & (np.abs(top - np.where(has_max, tmax, 0.0))
                         <= MARGIN * (1.0 + np.abs(np.where(has_max, tmax, 0.0))))
     close |= ~np.isfinite(value)
-    values: list[float | None] = [None if leave else float(v) for v, leave in zip(value, leaves,
-                                                                                    strict=True)]
-    status = [Status.NOT_CERTIFIED.value if leave or not good else Status.CERTIFIED.value
-              for leave, good in zip(leaves, ok, strict=True)]
-    return values, status, close
+    return np.where(leaves, np.nan, value), _verdicts(~leaves & ok), close

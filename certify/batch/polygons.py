@@ -117,62 +117,78 @@ def rectangles(lo: np.ndarray, hi: np.ndarray) -> PolygonStack:
 def clip(poly: PolygonStack, A: np.ndarray, b: np.ndarray) -> PolygonStack:
     """Each polygon cut by its rows A p ≤ b: (n, R, 2) unit rows, (n, R).
 
-    Sutherland–Hodgman, one row of every design per step; a row that cuts no
-    design is skipped.  The edge a cut makes lies on the cutting row.
+    Sutherland–Hodgman, one row of every design per step, the designs that row
+    cuts only; a row that cuts no design is skipped.  The edge a cut makes lies on
+    the cutting row.
     """
-    V, count, normal, offset = poly.vertices, poly.count, poly.normal, poly.offset
-    borderline = poly.borderline.copy()
-    scale = 1.0 + np.abs(V).max(axis=(1, 2), initial=0.0)
+    count, borderline = poly.count.copy(), poly.borderline.copy()
+    scale = 1.0 + np.abs(poly.vertices).max(axis=(1, 2), initial=0.0)
     A, b = _cutting_rows(poly, A, b, scale)
+    V, normal, offset = poly.vertices.copy(), poly.normal.copy(), poly.offset.copy()
+    width = V.shape[1]
+    k = np.arange(width)[None, :]
     for r in range(A.shape[1]):
         a, c = A[:, r, :], b[:, r]
-        K = V.shape[1]
-        k = np.arange(K)[None, :]
-        valid = k < count[:, None]
         excess = V[..., 0] * a[:, None, 0] + V[..., 1] * a[:, None, 1] - c[:, None]
+        valid = k < count[:, None]
         outside = valid & (excess > CUT_TOL * scale[:, None])
-        cut = outside.any(axis=1)
-        if not cut.any():
+        rows = np.flatnonzero(outside.any(axis=1))
+        if not len(rows):
             continue
-        # A row every vertex breaks empties the piece; by how much says whether clearly.
-        emptied = cut & ~np.any(valid & ~outside, axis=1)
-        if emptied.any():
-            nearest = np.where(valid, excess, np.inf).min(axis=1)
-            borderline |= emptied & (nearest <= EMPTY_TOL * scale)
-        nxt = np.where(k + 1 < count[:, None], k + 1, 0)
-        inside = valid & ~outside
-        inside_next = np.take_along_axis(inside, nxt, axis=1)
-        crossing = valid & (inside != inside_next)
-        e_next = np.take_along_axis(excess, nxt, axis=1)
-        V_next = np.take_along_axis(V, nxt[..., None], axis=1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = np.where(crossing, excess / (excess - e_next), 0.0)
-        point = V + t[..., None] * (V_next - V)
-        # Slot 0: a kept vertex; slot 1: where its edge crosses the row.  The edge
-        # leaving a crossing point runs along the row when the vertex was kept
-        # (leaving the half-plane), along the old edge otherwise (entering it).
-        keep = np.stack([inside, crossing], axis=2).reshape(len(V), 2 * K)
-        new_V = np.stack([V, point], axis=2).reshape(len(V), 2 * K, 2)
-        row_normal = np.broadcast_to(a[:, None, :], normal.shape)
-        row_offset = np.broadcast_to(c[:, None], offset.shape)
-        new_normal = np.stack([normal, np.where(inside[..., None], row_normal, normal)],
-                              axis=2).reshape(len(V), 2 * K, 2)
-        new_offset = np.stack([offset, np.where(inside, row_offset, offset)],
-                              axis=2).reshape(len(V), 2 * K)
-        order = np.argsort(~keep, axis=1, kind="stable")
-        new_count = np.where(cut, keep.sum(axis=1), count)
-        width = int(new_count.max(initial=0))
-        order = order[:, :width]
-        # designs this row does not cut keep their polygon as it was
-        same = ~cut
-        V = np.where(same[:, None, None], padded(V, width),
-                     np.take_along_axis(new_V, order[..., None], axis=1))
-        normal = np.where(same[:, None, None], padded(normal, width),
-                          np.take_along_axis(new_normal, order[..., None], axis=1))
-        offset = np.where(same[:, None], padded(offset, width),
-                          np.take_along_axis(new_offset, order, axis=1))
-        count = new_count
-    return PolygonStack(V, count, normal, offset, borderline)
+        cut = _cut(V[rows], count[rows], normal[rows], offset[rows], a[rows], c[rows],
+                   excess[rows], outside[rows])
+        if cut[0].shape[1] > width:        # the polygons grow by a vertex at most
+            width = cut[0].shape[1]
+            V, normal, offset = (padded(a, width) for a in (V, normal, offset))
+            k = np.arange(width)[None, :]
+        V[rows], count[rows], normal[rows], offset[rows] = cut[:4]
+        borderline[rows] |= cut[4] & (cut[5] <= EMPTY_TOL * scale[rows])
+    used = int(count.max(initial=0))
+    return PolygonStack(V[:, :used], count, normal[:, :used], offset[:, :used], borderline)
+
+
+def _cut(V: np.ndarray, count: np.ndarray, normal: np.ndarray, offset: np.ndarray,
+         a: np.ndarray, c: np.ndarray, excess: np.ndarray,
+         outside: np.ndarray) -> tuple[np.ndarray, ...]:
+    """One Sutherland–Hodgman step for polygons the row a · p ≤ c cuts (``outside``:
+    their vertices beyond it, by ``excess``): the new vertices, count, edge lines
+    (padded to the same width), whether the row emptied each polygon, and by how
+    much its nearest vertex was beyond (a row every vertex breaks empties the
+    piece; by how much says whether clearly)."""
+    n, K = count.shape[0], V.shape[1]
+    k = np.arange(K)[None, :]
+    valid = k < count[:, None]
+    emptied = ~np.any(valid & ~outside, axis=1)
+    nearest = np.where(valid, excess, np.inf).min(axis=1)
+    nxt = np.where(k + 1 < count[:, None], k + 1, 0)
+    inside = valid & ~outside
+    inside_next = np.take_along_axis(inside, nxt, axis=1)
+    crossing = valid & (inside != inside_next)
+    e_next = np.take_along_axis(excess, nxt, axis=1)
+    V_next = np.take_along_axis(V, nxt[..., None], axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(crossing, excess / (excess - e_next), 0.0)
+    point = V + t[..., None] * (V_next - V)
+    # Each vertex k gives its kept self, then where its edge crosses the row, in
+    # that order.  The edge leaving a crossing point runs along the row when the
+    # vertex was kept (leaving the half-plane), along the old edge otherwise
+    # (entering it).
+    before = np.cumsum(inside, axis=1) + np.cumsum(crossing, axis=1)  # through vertex k
+    new_count = before[:, -1] if K else np.zeros(n, dtype=int)
+    width = max(K, int(new_count.max(initial=0)))
+    base = (np.arange(n) * width)[:, None]
+    at_kept = (base + before - crossing - 1)[inside]
+    at_cross = (base + before - 1)[crossing]
+    new_V = np.zeros((n * width, 2))
+    new_normal = np.zeros((n * width, 2))
+    new_offset = np.zeros(n * width)
+    new_V[at_kept], new_V[at_cross] = V[inside], point[crossing]
+    new_normal[at_kept] = normal[inside]
+    new_normal[at_cross] = np.where(inside[..., None], a[:, None, :], normal)[crossing]
+    new_offset[at_kept] = offset[inside]
+    new_offset[at_cross] = np.where(inside, c[:, None], offset)[crossing]
+    return (new_V.reshape(n, width, 2), new_count, new_normal.reshape(n, width, 2),
+            new_offset.reshape(n, width), emptied, nearest)
 
 
 def _cutting_rows(poly: PolygonStack, A: np.ndarray, b: np.ndarray,
@@ -182,23 +198,18 @@ def _cutting_rows(poly: PolygonStack, A: np.ndarray, b: np.ndarray,
     of the polygon after other cuts either (it only shrinks), so dropping it
     changes nothing; the deepest cuts first leave the later ones less to do."""
     V, valid = poly.vertices, poly.valid
-    excess = (V[:, None, :, 0] * A[:, :, None, 0] + V[:, None, :, 1] * A[:, :, None, 1]
-              - b[:, :, None])                                                 # (n, R, K)
-    depth = np.where(valid[:, None, :], excess, -np.inf).max(axis=2)
+    A_x, A_y = A[..., 0], A[..., 1]
+    depth = np.full(b.shape, -np.inf)
+    # vertex by vertex: a reduction over a short last axis is slow in numpy
+    for k in range(V.shape[1]):
+        excess = A_x * V[:, k, None, 0] + A_y * V[:, k, None, 1] - b               # (n, R)
+        depth = np.maximum(depth, np.where(valid[:, k, None], excess, -np.inf))
     cutting = depth > CUT_TOL * scale[:, None]
-    # a row repeated (methods list repeated corners) cuts once: after the first, the
-    # others cut nothing, so only the first of equal rows is kept
-    order = np.argsort(np.where(cutting, -depth, np.inf), axis=1, kind="stable")
-    A_sorted = np.take_along_axis(A, order[..., None], axis=1)
-    b_sorted = np.take_along_axis(b, order, axis=1)
-    repeat = np.zeros_like(cutting)
-    repeat[:, 1:] = (np.all(A_sorted[:, 1:] == A_sorted[:, :-1], axis=2)
-                     & (b_sorted[:, 1:] == b_sorted[:, :-1]))
-    np.put_along_axis(cutting, order, np.take_along_axis(cutting, order, axis=1) & ~repeat,
-                      axis=1)
-    width = int(cutting.sum(axis=1).max(initial=0))
+    count = cutting.sum(axis=1)
+    width = int(count.max(initial=0))
+    # (a row repeated cuts nothing after its first cut: clip skips it there)
     order = np.argsort(np.where(cutting, -depth, np.inf), axis=1, kind="stable")[:, :width]
-    keep = np.take_along_axis(cutting, order, axis=1)
+    keep = np.arange(width)[None, :] < count[:, None]
     A_cut = np.where(keep[..., None], np.take_along_axis(A, order[..., None], axis=1), 0.0)
     b_cut = np.where(keep, np.take_along_axis(b, order, axis=1), 1.0)
     return A_cut, b_cut
@@ -233,16 +244,19 @@ def hull_polygons(points: np.ndarray, valid: np.ndarray) -> PolygonStack:
     done = ~valid.any(axis=1)
     out = np.zeros((n, P + 1, 2))
     count = np.zeros(n, dtype=int)
+    xs, ys = points[..., 0].copy(), points[..., 1].copy()
+    # distances in units of the scale: their squares neither overflow nor underflow
+    per_scale = (1.0 / scale)[:, None]
     for _ in range(P + 1):
         out[rows, np.minimum(count, P), :] = np.where(done[:, None], out[rows, np.minimum(
             count, P), :], current)
         count = count + ~done
-        w = points - current[:, None, :]
-        dist = np.hypot(w[..., 0], w[..., 1])
-        usable = valid & (dist > 1e-12 * scale[:, None])
-        turn = np.mod(np.arctan2(direction[:, None, 0] * w[..., 1] - direction[:, None, 1]
-                                 * w[..., 0], np.einsum("nd,npd->np", direction, w)),
-                      2 * np.pi)
+        wx, wy = xs - current[:, 0, None], ys - current[:, 1, None]
+        dist = np.sqrt((wx * per_scale) ** 2 + (wy * per_scale) ** 2)
+        usable = valid & (dist > 1e-12)
+        dx, dy = direction[:, 0, None], direction[:, 1, None]
+        turn = np.arctan2(dx * wy - dy * wx, dx * wx + dy * wy)
+        turn += (turn < 0) * (2 * np.pi)           # as np.mod(turn, 2π), cheaper
         turn = np.where(usable, turn, np.inf)
         least = turn.min(axis=1, keepdims=True)
         near = usable & (turn <= least + 1e-12)
@@ -294,36 +308,29 @@ def chebyshev_radius(poly: PolygonStack) -> tuple[np.ndarray, np.ndarray]:
     valid = poly.valid & (np.abs(poly.normal).sum(axis=2) > 0)
     if K < 3 or K > MAX_TRIPLE_EDGES:
         return np.full(n, np.nan), np.zeros(n, dtype=bool)
-    a = np.where(valid[..., None], poly.normal, 0.0)
+    ax = np.where(valid, poly.normal[..., 0], 0.0)
+    ay = np.where(valid, poly.normal[..., 1], 0.0)
     b = np.where(valid, poly.offset, 0.0)
-    triples = np.array(list(itertools.combinations(range(K), 3)))            # (T, 3)
-    usable = valid[:, triples].all(axis=2)                                    # (n, T)
-    M = np.concatenate([a[:, triples], np.ones((n, len(triples), 3, 1))], axis=3)
-    T = len(triples)
-    solution, det = _solve3(M.reshape(-1, 3, 3), b[:, triples].reshape(-1, 3))
-    solution, det = solution.reshape(n, T, 3), det.reshape(n, T)
+    i, j, k = np.array(list(itertools.combinations(range(K), 3))).T          # (T,) each
+    usable = valid[:, i] & valid[:, j] & valid[:, k]                          # (n, T)
+    # rows (a_x, a_y, 1) · (c_x, c_y, r) = b of the three lines, by Cramer's rule
+    x1, x2, x3, y1, y2, y3 = ax[:, i], ax[:, j], ax[:, k], ay[:, i], ay[:, j], ay[:, k]
+    b1, b2, b3 = b[:, i], b[:, j], b[:, k]
+    dy23, dx23, db23 = y2 - y3, x2 - x3, b2 - b3
+    det = x1 * dy23 - y1 * dx23 + (x2 * y3 - x3 * y2)
     usable &= np.abs(det) > 1e-12
-    c = np.where(usable[..., None], solution[..., :2], 0.0)                   # (n, T, 2)
-    slack = b[:, None, :] - (c[..., None, 0] * a[:, None, :, 0] + c[..., None, 1]
-                             * a[:, None, :, 1])                                # (n, T, K)
-    actual = np.where(valid[:, None, :], slack, np.inf).min(axis=2)
+    safe = np.where(usable, det, 1.0)
+    cx = np.where(usable, (b1 * dy23 - y1 * db23 + (b2 * y3 - b3 * y2)) / safe, 0.0)
+    cy = np.where(usable, (x1 * db23 - b1 * dx23 + (x2 * b3 - x3 * b2)) / safe, 0.0)
+    # the radius each centre really has, edge by edge (a short last axis reduces slowly)
+    actual = np.full(cx.shape, np.inf)                                        # (n, T)
+    for e in range(K):
+        slack = b[:, e, None] - (cx * ax[:, e, None] + cy * ay[:, e, None])
+        actual = np.minimum(actual, np.where(valid[:, e, None], slack, np.inf))
     actual = np.where(usable, actual, -np.inf)
     radius = actual.max(axis=1)
     decided = usable.any(axis=1) & np.isfinite(radius)
     return np.where(decided, radius, np.nan), decided
-
-
-def _solve3(M: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """x with M x = v for a stack of 3×3 systems (Cramer's rule), and det M; x is
-    not finite where det M = 0."""
-    c0 = np.cross(M[:, 1], M[:, 2])
-    c1 = np.cross(M[:, 2], M[:, 0])
-    c2 = np.cross(M[:, 0], M[:, 1])
-    det = np.einsum("nj,nj->n", M[:, 0], c0)
-    adj = np.stack([c0, c1, c2], axis=2)          # columns: the inverse times det
-    with np.errstate(divide="ignore", invalid="ignore"):
-        x = (adj @ v[..., None])[..., 0] / det[:, None]
-    return x, det
 
 
 @dataclass(frozen=True)

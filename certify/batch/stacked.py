@@ -321,10 +321,10 @@ def length_over_depth(designs: Designs, lo: np.ndarray,
     (:func:`certify.conditions.length_over_depth`)."""
     offsets = designs.cable_offset
     near = np.clip(offsets, lo[:, None, :2], hi[:, None, :2])
-    h_min = np.linalg.norm(offsets - near, axis=2)
-    corners = np.stack([np.column_stack([x[:, 0], y[:, 1]])
-                        for x in (lo, hi) for y in (lo, hi)], axis=1)
-    h_max = np.max(np.linalg.norm(offsets[:, :, None, :] - corners[:, None], axis=3), axis=2)
+    h_min = np.hypot(*(offsets - near).transpose(2, 0, 1))
+    # the farthest corner of the box is the farther end on each axis
+    far = np.maximum(np.abs(offsets - lo[:, None, :2]), np.abs(offsets - hi[:, None, :2]))
+    h_max = np.hypot(far[..., 0], far[..., 1])
     delta = designs.depth_offset[:, None]
     with np.errstate(divide="ignore"):
         low = np.sqrt(1.0 + (h_min / (hi[:, 2:3] + delta)) ** 2)
@@ -381,13 +381,15 @@ def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
         A = np.concatenate(A_parts, axis=1)
         b = np.concatenate(b_parts, axis=1)
         finite = np.isfinite(A).all(axis=(1, 2)) & np.isfinite(b).all(axis=1)
-        norms = np.linalg.norm(np.where(np.isfinite(A), A, 0.0), axis=2)
+        finite_A = np.where(np.isfinite(A), A, 0.0)
+        norms = np.sqrt(np.einsum("nrd,nrd->nr", finite_A, finite_A))
         finite &= np.isfinite(norms).all(axis=1)
         size = np.maximum(np.maximum(norms.max(axis=1), np.abs(np.where(np.isfinite(b), b, 0.0))
                                      .max(axis=1)), 1.0)
         trivial = norms <= 1e-14 * size[:, None]
         vacuous = np.any(trivial & (b < 0), axis=1)
         safe = np.where(trivial, 1.0, norms)
-        A = np.where(trivial[..., None], 0.0, A / safe[..., None])
+        # (a zero row by a product, cheaper than np.where; a non-finite A is defective)
+        A = A / safe[..., None] * ~trivial[..., None]
         b = np.where(trivial, 1.0, b / safe)
     return StackedRows(A, b, ~finite, vacuous & finite, smallest, largest)
