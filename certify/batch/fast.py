@@ -205,17 +205,19 @@ def method_pieces(designs: Designs, axes: Axes, method: str) -> list[StackedPiec
                                                        | binds | near))
             chosen.append(_larger(own, pieces[len(every) + i], layer) if layer.any() else own)
         return chosen
-    weights = (1.0, *CAP_WEIGHTS)
-    candidates = stacked_pieces(designs, [tight_bounds(designs, axes, q, w) for q in every
-                                          for w in weights])
-    chosen = []
-    for i, q in enumerate(every):
-        best, *others = candidates[i * len(weights):(i + 1) * len(weights)]
-        binds, near = cap_binds(designs, axes, q)
-        for other in others:
-            best = _larger(best, other, binds)
-        chosen.append(replace(best, decided=best.decided & ~near))
-    return chosen
+    chosen = stacked_pieces(designs, [tight_bounds(designs, axes, q) for q in every])
+    caps = [cap_binds(designs, axes, q) for q in every]
+    # the velocity-capped alternatives only for the designs where a cap can bind
+    rows = np.flatnonzero(np.any([binds for binds, _ in caps], axis=0))
+    if len(rows):
+        some = designs.subset(rows)
+        capped = stacked_pieces(some, [tight_bounds(some, axes, q, w) for q in every
+                                       for w in CAP_WEIGHTS])
+        for i, (binds, _) in enumerate(caps):
+            for other in capped[i * len(CAP_WEIGHTS):(i + 1) * len(CAP_WEIGHTS)]:
+                chosen[i] = _larger(chosen[i], _scattered(chosen[i], other, rows), binds)
+    return [replace(best, decided=best.decided & ~near)
+            for best, (_, near) in zip(chosen, caps, strict=True)]
 
 
 def _shaped_like(bounds: StackedBounds, template: StackedBounds) -> StackedBounds:
@@ -237,6 +239,40 @@ def _larger(best: StackedPiece, other: StackedPiece, offered: np.ndarray) -> Sta
     close = offered & (np.abs(a - threshold) <= MARGIN * np.maximum(b, 1e-300))
     chosen = _either(more, other, best)
     return replace(chosen, decided=chosen.decided & ~close & (other.decided | ~offered))
+
+
+def _scattered(full: Any, part: Any, rows: np.ndarray) -> Any:
+    """``full`` with its designs ``rows`` replaced by ``part``'s (one per row), through
+    dataclasses and tuples; arrays of different widths are widened by repeating
+    their first entry along the axis (a repeated vertex, row or corner adds
+    nothing)."""
+    if is_dataclass(full):
+        return type(full)(**{item.name: _scattered(getattr(full, item.name),
+                                                   getattr(part, item.name), rows)
+                             for item in fields(full)})
+    if isinstance(full, tuple):
+        return tuple(_scattered(x, y, rows) for x, y in zip(full, part, strict=True))
+    if isinstance(full, np.ndarray) and full.ndim and part.shape[0] == len(rows):
+        shape = np.maximum(full.shape[1:], part.shape[1:])
+        out = _widened(full, shape).copy()
+        out[rows] = _widened(part, shape)
+        return out
+    return full
+
+
+def _widened(a: np.ndarray, shape: np.ndarray) -> np.ndarray:
+    """``a`` with every axis after the first as long as ``shape`` says, padded by
+    repeating its first entry along that axis (zeros along an empty one: padding
+    of polygons that have no vertices)."""
+    for axis, size in enumerate(shape, start=1):
+        short = int(size) - a.shape[axis]
+        if short > 0:
+            if a.shape[axis]:
+                filler = np.repeat(np.take(a, [0], axis=axis), short, axis=axis)
+            else:
+                filler = np.zeros((*a.shape[:axis], short, *a.shape[axis + 1:]), dtype=a.dtype)
+            a = np.concatenate([a, filler], axis=axis)
+    return a
 
 
 def _either(mask: np.ndarray, a: Any, b: Any) -> Any:

@@ -16,7 +16,7 @@ from factories import shipped
 
 from certify.batch import METRICS, evaluate
 from certify.batch.fast import STACKED_METRICS, box_of, evaluate_stacked, stackable
-from certify.batch.methods import paper_bounds, phase_bounds
+from certify.batch.methods import cap_binds, paper_bounds, phase_bounds
 from certify.batch.polygons import clip
 from certify.batch.stacked import Designs, condition_rows
 from certify.bounds import QUADRANTS
@@ -156,6 +156,20 @@ def test_tight_keeps_the_velocity_capped_piece_where_it_certifies_more():
            for q in QUADRANTS]
     assert sum(own) < region.area, "no alternative was kept: the test exercises nothing"
     assert decided.any()
+
+
+def test_tight_designs_where_a_cap_binds_among_designs_where_none_does():
+    # the capped alternatives are built for the designs where a cap can bind only,
+    # then scattered among the others: every row still equals the single path
+    rng = np.random.default_rng(23)
+    n = 40
+    lam = np.where(rng.random(n) < 0.5, uniform(rng, 0.05, 0.3, n), uniform(rng, 2.0, 6.0, n))
+    overrides = {"controller.lambda": lam, "controller.eta": uniform(rng, 0.05, 0.5, n)}
+    designs = Designs.of([F3]).with_columns({p: np.asarray(v) for p, v in overrides.items()})
+    binds = np.any([cap_binds(designs, (0, 1), q)[0] for q in QUADRANTS], axis=0)
+    assert 0 < binds.sum() < n, "the batch must mix both kinds of design"
+    decided = assert_rows_equal_single_path(F3, overrides, method="tight", least_decided=0.8)
+    assert decided[binds].any() and decided[~binds].any()
 
 
 @pytest.mark.parametrize("method", ["paper", "phase"])
