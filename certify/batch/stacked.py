@@ -282,6 +282,12 @@ def binding_numerators(designs: Designs, box: Box,
 
     def pick(interval: tuple[Affine, Affine], use_high: np.ndarray) -> Affine:
         (row_lo, c_lo), (row_hi, c_hi) = interval
+        if interval[0] is interval[1] or (np.array_equal(row_lo, row_hi)
+                                          and np.array_equal(c_lo, c_hi)):
+            # a component held at one value (phase's late positions, a held axis):
+            # either end, with no choice to make per cable
+            return (np.broadcast_to(row_lo[:, None, :], (*use_high.shape, row_lo.shape[1])),
+                    np.broadcast_to(c_lo[:, None], use_high.shape))
         return (np.where(use_high[..., None], row_hi[:, None, :], row_lo[:, None, :]),
                 np.where(use_high, c_hi[:, None], c_lo[:, None]))
 
