@@ -10,6 +10,8 @@ import re
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from certify.problem import Controller, Disturbance, Motion, Problem, Robot
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -151,3 +153,22 @@ def read_overridden(problem: Problem, values: dict[str, Any],
         return problem_from_dict(doc, where, problem.sha256), None
     except ProblemError as exc:
         return None, str(exc)
+
+
+def lp_chebyshev_radius(normals: np.ndarray, offsets: np.ndarray,
+                        centre: np.ndarray | None = None, size: float = 1.0) -> float:
+    """The oracle of a Chebyshev radius: max r s.t. a_k · c + r <= b_k by HiGHS (scipy's
+    linprog), the polygon moved by ``centre`` to the origin and scaled to unit
+    ``size`` first (the radius scales back)."""
+    from scipy.optimize import linprog
+
+    centre = np.zeros(normals.shape[1]) if centre is None else centre
+    keep = np.abs(normals).sum(axis=1) > 0
+    N, c = normals[keep], offsets[keep]
+    c = (c - N @ centre) / size
+    res = linprog([0.0, 0.0, -1.0], A_ub=np.column_stack([N, np.ones(len(c))]), b_ub=c,
+                  bounds=[(None, None)] * 3, method="highs",
+                  options={"primal_feasibility_tolerance": 1e-10,
+                           "dual_feasibility_tolerance": 1e-10})
+    assert res.status == 0, res.message
+    return -float(res.fun) * size

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import shapely
+from factories import lp_chebyshev_radius
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Polygon as ShapelyPolygon
@@ -26,13 +27,7 @@ def random_polygon(seed: int, n_rows: int) -> Polytope:
 
 
 def highs_chebyshev_radius(poly: Polytope) -> float:
-    from scipy.optimize import linprog
-
-    n = len(poly.b)
-    res = linprog([0, 0, -1], A_ub=np.column_stack([poly.A, np.ones(n)]), b_ub=poly.b,
-                  bounds=[(None, None)] * 2 + [(0, None)], method="highs")
-    assert res.status == 0
-    return float(res.x[2])
+    return lp_chebyshev_radius(poly.A, poly.b)
 
 
 @settings(derandomize=True, max_examples=80, deadline=None)

@@ -478,7 +478,8 @@ def _chebyshev(pieces: list[PolygonStack], nonempty: np.ndarray,
     defect = hull_area - total
     threshold = CONVEXITY_TOL * np.maximum(hull_area, 1e-300)
     convex = defect <= threshold
-    clear = np.abs(defect - threshold) > MARGIN * np.maximum(hull_area, 1e-300)
+    clear = ((np.abs(defect - threshold) > MARGIN * np.maximum(hull_area, 1e-300))
+             & ~hull.borderline)
     radius = np.full(len(total), -np.inf)
     exact = clear.copy()
     # each disc only where it is the answer: the hull's for a convex union, else the pieces'

@@ -221,6 +221,8 @@ def padded(a: np.ndarray, width: int) -> np.ndarray:
     K = a.shape[1]
     if K >= width:
         return a[:, :width]
+    if K == 0:      # polygons without vertices: any padding is beyond their count
+        return np.zeros((a.shape[0], width, *a.shape[2:]), dtype=a.dtype)
     filler = np.repeat(a[:, :1], width - K, axis=1)
     return np.concatenate([a, filler], axis=1)
 
@@ -231,9 +233,14 @@ def hull_polygons(points: np.ndarray, valid: np.ndarray) -> PolygonStack:
 
     Jarvis's march, every design at once: from the leftmost point, the next hull
     point is the one the boundary turns least to reach (counter-clockwise), the
-    farthest among ties; points within rounding of the current one are passed over.
+    farthest among ties (the start, when tied, which closes the hull); points
+    within rounding of the current one are passed over.  ``borderline`` marks a
+    march that did not close within P + 1 steps.
     """
     n, P, _ = points.shape
+    if P == 0:
+        return PolygonStack(np.zeros((n, 0, 2)), np.zeros(n, dtype=int), np.zeros((n, 0, 2)),
+                            np.zeros((n, 0)), np.zeros(n, dtype=bool))
     scale = 1.0 + np.abs(np.where(valid[..., None], points, 0.0)).max(axis=(1, 2), initial=0.0)
     big = np.where(valid, points[..., 0], np.inf)
     tie = np.where(valid & (big == big.min(axis=1, keepdims=True)), points[..., 1], np.inf)
@@ -260,7 +267,12 @@ def hull_polygons(points: np.ndarray, valid: np.ndarray) -> PolygonStack:
         turn = np.where(usable, turn, np.inf)
         least = turn.min(axis=1, keepdims=True)
         near = usable & (turn <= least + 1e-12)
-        pick = np.argmax(np.where(near, dist, -1.0), axis=1)
+        # the start among the tied points closes the hull: the farthest rule must not
+        # pass it when it is within a tie of the line of its neighbours
+        home = near & (np.abs(points - start[:, None, :]).max(axis=2)
+                       <= 1e-12 * scale[:, None])
+        pick = np.where(home.any(axis=1), np.argmax(home, axis=1),
+                        np.argmax(np.where(near, dist, -1.0), axis=1))
         nxt = points[rows, pick]
         stuck = ~usable.any(axis=1)
         step = ~done & ~stuck
@@ -279,7 +291,8 @@ def hull_polygons(points: np.ndarray, valid: np.ndarray) -> PolygonStack:
         normal = np.stack([edge[..., 1], -edge[..., 0]], axis=2) / length[..., None]
     normal = np.where((k < count[:, None])[..., None] & (length[..., None] > 0), normal, 0.0)
     offset = np.einsum("nkd,nkd->nk", normal, V)
-    return PolygonStack(V, count, normal, offset, np.zeros(n, dtype=bool))
+    # a march that never came back to its start is no hull to decide from
+    return PolygonStack(V, count, normal, offset, ~done)
 
 
 #: Polygons with more edges than this are left to the single-problem path (the
@@ -305,8 +318,15 @@ def chebyshev_radius(poly: PolygonStack) -> tuple[np.ndarray, np.ndarray]:
         solvable, or more than :data:`MAX_TRIPLE_EDGES` edges.
     """
     n, K = poly.offset.shape
+    if K > MAX_TRIPLE_EDGES:
+        # only the polygons with too many edges are left undecided
+        radius, decided = np.full(n, np.nan), np.zeros(n, dtype=bool)
+        few = np.flatnonzero(poly.count <= MAX_TRIPLE_EDGES)
+        if len(few):
+            radius[few], decided[few] = chebyshev_radius(poly.subset(few))
+        return radius, decided
     valid = poly.valid & (np.abs(poly.normal).sum(axis=2) > 0)
-    if K < 3 or K > MAX_TRIPLE_EDGES:
+    if K < 3:
         return np.full(n, np.nan), np.zeros(n, dtype=bool)
     ax = np.where(valid, poly.normal[..., 0], 0.0)
     ay = np.where(valid, poly.normal[..., 1], 0.0)

@@ -375,3 +375,16 @@ def test_extreme_but_valid_designs_are_answered_as_the_single_path_answers_them(
                     assert float(df.loc[i, m]) == pytest.approx(want.value, rel=1e-9, abs=1e-12)
             if df.loc[i, "area_status"] == "certified":
                 assert math.isfinite(float(df.loc[i, "area"]))
+
+
+def test_a_batch_of_designs_that_all_certify_nothing():
+    # every piece of every design empty (found by a review: the hull of no points
+    # raised); each row is the single path's answer
+    overrides = {"disturbance.force[0]": [50.0, 50.0], "disturbance.force[1]": [50.0, 50.0]}
+    df = evaluate(F3, overrides, ["area", "chebyshev_radius"])
+    for i in range(2):
+        expected = single_path(with_overrides(F3, {p: v[i] for p, v in overrides.items()}),
+                               ["area", "chebyshev_radius"])
+        assert df.loc[i, "area_status"] == expected["area"].status == "empty"
+        assert df.loc[i, "chebyshev_radius_status"] == expected["chebyshev_radius"].status
+        assert pd.isna(df.loc[i, "chebyshev_radius"])
