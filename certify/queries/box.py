@@ -7,7 +7,9 @@ the log-area concave: nine convex problems
 
 .. math::  \\max \\textstyle\\sum_j \\log(u_j − l_j)
 
-whose best optimum is the exact answer.  Each is stated for Clarabel directly
+whose best optimum is the exact answer; a pattern whose quadrants hold less area
+than a box already found is not solved (:func:`pattern_bound`), the box across
+the start, solved first, being most often the largest.  Each is stated for Clarabel directly
 (:func:`box_pattern_direct`, exponential cones t_j ≤ log(u_j − l_j));
 :func:`box_pattern` states it for cvxpy, the reference the tests compare with.
 
@@ -203,17 +205,47 @@ def box_pattern(polytopes: dict[Orthant, Polytope], start: np.ndarray,
     return raw, np.asarray(lower.value, float), np.asarray(upper.value, float)
 
 
+#: The raw status of a side pattern not solved: the quadrants it may use hold less
+#: area than a box already found.
+SKIPPED = "skipped (bound)"
+
+
+def pattern_bound(polytopes: dict[Orthant, Polytope], sides: tuple[str, ...]) -> float:
+    """An upper bound on the area of a box with the side pattern ``sides``: the
+    area of the quadrants' polytopes it can meet (it lies in their union)."""
+    signs = [(-1,) if side == "below" else (1,) if side == "above" else (-1, 1)
+             for side in sides]
+    return float(sum(polytopes[q].area for q in itertools.product(*signs)))
+
+
 def largest_planar_box(polytopes: dict[Orthant, Polytope], start: np.ndarray,
                        ) -> tuple[list[str], tuple[float, np.ndarray, np.ndarray] | None]:
-    """The nine side patterns solved; (raw statuses, (area, lower, upper) of the best)."""
-    best, raws = None, []
-    for sides in itertools.product(SIDES, repeat=2):
+    """The nine side patterns; (raw statuses, (area, lower, upper) of the best).
+
+    The pattern across both axes is solved first; a pattern whose
+    :func:`pattern_bound` is below the best area found (by a relative 1e-9, more
+    than the solver's tolerance) cannot hold a larger box and is not solved
+    (its status :data:`SKIPPED`).  Among the solved, the first of the largest in
+    the patterns' order is kept, as when every pattern is solved.
+    """
+    patterns = list(itertools.product(SIDES, repeat=2))
+    found: dict[tuple[str, ...], tuple[str, float | None, Any, Any]] = {}
+    best_area = 0.0
+    for sides in [("across", "across")] + [p for p in patterns if p != ("across", "across")]:
+        if best_area > 0 and pattern_bound(polytopes, sides) < best_area * (1 - 1e-9):
+            found[sides] = (SKIPPED, None, None, None)
+            continue
         raw, lo, hi = box_pattern_direct(polytopes, start, sides)
+        area = float(np.prod(hi - lo)) if lo is not None and hi is not None else None
+        found[sides] = (raw, area, lo, hi)
+        if area is not None and area > best_area:
+            best_area = area
+    best, raws = None, []
+    for sides in patterns:
+        raw, area, lo, hi = found[sides]
         raws.append(raw)
-        if lo is not None and hi is not None:
-            area = float(np.prod(hi - lo))
-            if area > 0 and (best is None or area > best[0]):
-                best = (area, lo, hi)
+        if area is not None and area > 0 and (best is None or area > best[0]):
+            best = (area, lo, hi)
     return raws, best
 
 
@@ -237,7 +269,7 @@ def verified(region: CertifiedSet, lower: np.ndarray,
 
 def _answer(region: CertifiedSet, how: str, raws: list[str],
             best: tuple[float, np.ndarray, np.ndarray] | None) -> BoxAnswer:
-    failed = [r for r in raws if r not in ("optimal", "infeasible")]
+    failed = [r for r in raws if r not in ("optimal", "infeasible", SKIPPED)]
     raw_text = f"{len(raws)} solves, {len(failed)} not clean" if len(raws) > 9 \
         else ", ".join(raws)
     if failed or best is None:

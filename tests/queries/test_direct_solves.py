@@ -11,8 +11,15 @@ import pytest
 from factories import shipped
 
 import certify.queries.solver as solver
+from certify.polytope import Polytope
 from certify.problem import load_problem
-from certify.queries.box import SIDES, box_pattern, box_pattern_direct
+from certify.queries.box import (
+    SIDES,
+    SKIPPED,
+    box_pattern,
+    box_pattern_direct,
+    largest_planar_box,
+)
 from certify.queries.solver import DIRECT_TOLERANCE, smallest_step
 from certify.workspace import certified_set
 
@@ -47,6 +54,47 @@ def test_direct_box_patterns_match_cvxpy(tight_cvxpy, stem, method):
         assert area == pytest.approx(ref_area, rel=1e-9), sides
         # a log-area optimum is flat: its corners agree to the square root of the gap
         np.testing.assert_allclose(lo, ref_lo, atol=1e-4)
+
+
+@pytest.mark.parametrize("stem", PLANAR)
+@pytest.mark.parametrize("eta", [0.02, 0.1, 0.5])
+def test_patterns_left_unsolved_could_not_hold_a_larger_box(tight_cvxpy, stem, eta):
+    # largest_planar_box skips a pattern whose quadrants hold less area than the best
+    # box found: its answer is the largest of all nine cvxpy optima all the same
+    problem = load_problem(shipped(stem))
+    region = certified_set(problem.with_reaching_rate(eta * problem.controller.reaching_rate[0]
+                                                       / 0.1))
+    polytopes = {p.orthant: p.polytope for p in region.pieces}
+    raws, best = largest_planar_box(polytopes, region.start)
+    areas = []
+    for sides in itertools.product(SIDES, repeat=2):
+        _, lo, hi = box_pattern(polytopes, region.start, sides)
+        if lo is not None:
+            areas.append(float(np.prod(hi - lo)))
+    if not areas:
+        assert best is None
+        return
+    assert best is not None and best[0] == pytest.approx(max(areas), rel=1e-9)
+    assert SKIPPED in raws or len(areas) < 2
+
+
+def test_a_pattern_whose_quadrant_holds_the_largest_box_is_solved(tight_cvxpy):
+    # one large quadrant, three small: the box across the start is small, the box in
+    # the large quadrant four square metres; the small quadrants' patterns are skipped
+    def square(x0: float, y0: float, x1: float, y1: float) -> Polytope:
+        A = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
+        return Polytope.from_rows(A, np.array([x1, -x0, y1, -y0]))
+
+    polytopes = {(1, 1): square(0, 0, 2, 2), (1, -1): square(0, -0.1, 0.1, 0),
+                 (-1, 1): square(-0.1, 0, 0, 0.1), (-1, -1): square(-0.1, -0.1, 0, 0)}
+    start = np.zeros(2)
+    raws, best = largest_planar_box(polytopes, start)
+    areas = [float(np.prod(hi - lo)) for _, lo, hi in
+             (box_pattern(polytopes, start, sides) for sides in itertools.product(SIDES, repeat=2))
+             if lo is not None]
+    assert best is not None and best[0] == pytest.approx(max(areas), rel=1e-9)
+    assert best[0] == pytest.approx(4.0, rel=1e-8)
+    assert raws.count(SKIPPED) >= 1
 
 
 def test_direct_box_pattern_of_a_square_is_the_square():
