@@ -127,16 +127,20 @@ def clip(poly: PolygonStack, A: np.ndarray, b: np.ndarray) -> PolygonStack:
     V, normal, offset = poly.vertices.copy(), poly.normal.copy(), poly.offset.copy()
     width = V.shape[1]
     k = np.arange(width)[None, :]
+    # the designs with an r-th cutting row (the others are padded with rows that
+    # cut nothing)
+    real = (A[..., 0] != 0) | (A[..., 1] != 0)
     for r in range(A.shape[1]):
-        a, c = A[:, r, :], b[:, r]
-        excess = V[..., 0] * a[:, None, 0] + V[..., 1] * a[:, None, 1] - c[:, None]
-        valid = k < count[:, None]
-        outside = valid & (excess > CUT_TOL * scale[:, None])
-        rows = np.flatnonzero(outside.any(axis=1))
-        if not len(rows):
+        who = np.flatnonzero(real[:, r])
+        a, c, Vw, n_w = A[who, r, :], b[who, r], V[who], count[who]
+        excess = Vw[..., 0] * a[:, None, 0] + Vw[..., 1] * a[:, None, 1] - c[:, None]
+        outside = (k < n_w[:, None]) & (excess > CUT_TOL * scale[who, None])
+        hit = np.flatnonzero(outside.any(axis=1))
+        if not len(hit):
             continue
-        cut = _cut(V[rows], count[rows], normal[rows], offset[rows], a[rows], c[rows],
-                   excess[rows], outside[rows])
+        rows = who[hit]
+        cut = _cut(Vw[hit], n_w[hit], normal[rows], offset[rows], a[hit], c[hit],
+                   excess[hit], outside[hit])
         if cut[0].shape[1] > width:        # the polygons grow by a vertex at most
             width = cut[0].shape[1]
             V, normal, offset = (padded(a, width) for a in (V, normal, offset))

@@ -270,8 +270,9 @@ def verified(region: CertifiedSet, lower: np.ndarray,
 def _answer(region: CertifiedSet, how: str, raws: list[str],
             best: tuple[float, np.ndarray, np.ndarray] | None) -> BoxAnswer:
     failed = [r for r in raws if r not in ("optimal", "infeasible", SKIPPED)]
-    raw_text = f"{len(raws)} solves, {len(failed)} not clean" if len(raws) > 9 \
-        else ", ".join(raws)
+    skipped = raws.count(SKIPPED)
+    raw_text = (f"{len(raws) - skipped} solves, {len(failed)} not clean, {skipped} patterns "
+                "not solved (bound)" if len(raws) > 9 else ", ".join(raws))
     if failed or best is None:
         return BoxAnswer(status=Status.INCONCLUSIVE if failed or not no_interior(region)
                          else Status.EMPTY, region=region, lower=None, upper=None, how=how,
@@ -305,8 +306,9 @@ def _(region: PlanarSet) -> BoxAnswer:
 
     polytopes = {p.orthant: p.polytope for p in region.pieces}
     raws, best = largest_planar_box(polytopes, region.start)
-    return _answer(region, "nine log-area maximisations, one per placement of the box about "
-                           "the start: exact", raws, best)
+    return _answer(region, "a log-area maximisation per placement of the box about the start "
+                           "(nine; one whose quadrants hold less area than a box found is "
+                           "not solved): exact", raws, best)
 
 
 @largest_box.register
