@@ -212,10 +212,13 @@ SKIPPED = "skipped (bound)"
 
 def pattern_bound(polytopes: dict[Orthant, Polytope], sides: tuple[str, ...]) -> float:
     """An upper bound on the area of a box with the side pattern ``sides``: the
-    area of the quadrants' polytopes it can meet (it lies in their union)."""
+    area of the quadrants' polytopes it can meet (it lies in their union); infinite
+    when one of them is unbounded."""
     signs = [(-1,) if side == "below" else (1,) if side == "above" else (-1, 1)
              for side in sides]
-    return float(sum(polytopes[q].area for q in itertools.product(*signs)))
+    parts = [polytopes[q] for q in itertools.product(*signs)]
+    # an unbounded part bounds nothing
+    return float(sum(p.area if p.is_bounded else np.inf for p in parts))
 
 
 def largest_planar_box(polytopes: dict[Orthant, Polytope], start: np.ndarray,

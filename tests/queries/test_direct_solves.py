@@ -19,6 +19,7 @@ from certify.queries.box import (
     box_pattern,
     box_pattern_direct,
     largest_planar_box,
+    pattern_bound,
 )
 from certify.queries.solver import DIRECT_TOLERANCE, smallest_step
 from certify.workspace import certified_set
@@ -95,6 +96,16 @@ def test_a_pattern_whose_quadrant_holds_the_largest_box_is_solved(tight_cvxpy):
     assert best is not None and best[0] == pytest.approx(max(areas), rel=1e-9)
     assert best[0] == pytest.approx(4.0, rel=1e-8)
     assert raws.count(SKIPPED) >= 1
+
+
+def test_an_unbounded_quadrant_bounds_no_pattern():
+    # found by CI: a slice of an x-y-z set can leave a quadrant's polytope unbounded
+    A = np.array([[1.0, 0.0], [0.0, 1.0]])
+    open_quadrant = Polytope.from_rows(A, np.array([1.0, 1.0]))
+    small = Polytope.from_rows(np.vstack([A, -A]), np.array([0.1, 0.1, 0.0, 0.0]))
+    polytopes = {(1, 1): small, (1, -1): small, (-1, 1): small, (-1, -1): open_quadrant}
+    assert pattern_bound(polytopes, ("below", "below")) == np.inf
+    assert pattern_bound(polytopes, ("above", "above")) == pytest.approx(0.01)
 
 
 def test_direct_box_pattern_of_a_square_is_the_square():
