@@ -280,22 +280,34 @@ def binding_numerators(designs: Designs, box: Box,
     fg, pg = designs.force_gain, designs.position_gain          # (n, 6, 2)
     sign = 1.0 if lower else -1.0
 
-    def pick(interval: tuple[Affine, Affine], use_high: np.ndarray) -> Affine:
+    # Computed with the design axis last, (d, 6, n) and (6, n), so that numpy's inner
+    # loops run over the designs, not over 2 components or 6 cables.
+    fg_t, pg_t = fg.transpose(2, 1, 0), pg.transpose(2, 1, 0)            # (2, 6, n)
+    offset_t = designs.offset.T                                           # (6, n)
+
+    def held(interval: tuple[Affine, Affine]) -> bool:
+        # a component held at one value (phase's late positions, a held axis)
         (row_lo, c_lo), (row_hi, c_hi) = interval
-        if interval[0] is interval[1] or (np.array_equal(row_lo, row_hi)
-                                          and np.array_equal(c_lo, c_hi)):
-            # a component held at one value (phase's late positions, a held axis):
-            # either end, with no choice to make per cable
-            return (np.broadcast_to(row_lo[:, None, :], (*use_high.shape, row_lo.shape[1])),
-                    np.broadcast_to(c_lo[:, None], use_high.shape))
-        return (np.where(use_high[..., None], row_hi[:, None, :], row_lo[:, None, :]),
-                np.where(use_high, c_hi[:, None], c_lo[:, None]))
+        return interval[0] is interval[1] or (np.array_equal(row_lo, row_hi)
+                                              and np.array_equal(c_lo, c_hi))
+
+    def pick(interval: tuple[Affine, Affine], use_high: np.ndarray | None) -> Affine:
+        """The end ``use_high`` (6, n) picks per cable: rows (d, 6, n), constants (6, n);
+        None: the upper end."""
+        (row_lo, c_lo), (row_hi, c_hi) = interval
+        if use_high is None or held(interval):
+            row, c = (row_hi, c_hi) if use_high is None else (row_lo, c_lo)
+            shape = (6, len(c))
+            return (np.broadcast_to(row.T[:, None, :], (row.shape[1], *shape)),
+                    np.broadcast_to(c[None, :], shape))
+        return (np.where(use_high[None], row_hi.T[:, None, :], row_lo.T[:, None, :]),
+                np.where(use_high, c_hi[None, :], c_lo[None, :]))
 
     # the depth d = z + δ > 0 is held (a constant, or a band's two ends): N falls with
     # e_k where g_ik < 0, so the upper end is then the smaller N, whatever d is
-    carried = [pick(e, sign * fg[:, :, k] < 0) for k, e in enumerate((e_x, e_y))]
-    alpha_g = fg[:, :, 0, None] * carried[0][0] + fg[:, :, 1, None] * carried[1][0]
-    beta_g = fg[:, :, 0] * carried[0][1] + fg[:, :, 1] * carried[1][1]
+    carried = [pick(e, sign * fg_t[k] < 0) for k, e in enumerate((e_x, e_y))]
+    alpha_g = fg_t[0][None] * carried[0][0] + fg_t[1][None] * carried[1][0]
+    beta_g = fg_t[0] * carried[0][1] + fg_t[1] * carried[1][1]
     depth_ends = [z[0][1], z[1][1]]
     if np.array_equal(depth_ends[0], depth_ends[1]):
         depth_ends = depth_ends[:1]
@@ -303,22 +315,23 @@ def binding_numerators(designs: Designs, box: Box,
     one_sign = bool(np.all(G_ends[0] >= 0) or np.all(G_ends[1] <= 0))
     alphas, betas = [], []
     for depth_end in depth_ends:
-        depth = (depth_end + designs.depth_offset)[:, None]
-        alpha_e, beta_e = depth[..., None] * alpha_g, depth * beta_g
+        depth = (depth_end + designs.depth_offset)[None, :]
+        alpha_e, beta_e = depth[None] * alpha_g, depth * beta_g
         for G_value in G_ends:
-            Gv = G_value[:, None]
+            Gv = G_value[None, :]
             if one_sign:
-                choices = [[pick(q, sign * Gv * pg[:, :, k] < 0)] for k, q in enumerate((x, y))]
+                choices = [[pick(q, sign * Gv * pg_t[k] < 0)] for k, q in enumerate((x, y))]
             else:
-                choices = [[pick(q, np.zeros_like(pg[:, :, k], dtype=bool)),
-                            pick(q, np.ones_like(pg[:, :, k], dtype=bool))] for k, q in
-                           enumerate((x, y))]
+                # both ends where G's sign is not known (one, for a held component)
+                choices = [[pick(q, np.zeros(pg_t[k].shape, dtype=bool))]
+                           + ([] if held(q) else [pick(q, None)])
+                           for k, q in enumerate((x, y))]
             for px, py in itertools.product(*choices):
-                alphas.append(alpha_e + Gv[..., None] * (pg[:, :, 0, None] * px[0]
-                                                         + pg[:, :, 1, None] * py[0]))
-                betas.append(beta_e + Gv * (pg[:, :, 0] * px[1] + pg[:, :, 1] * py[1]
-                                            + designs.offset))
-    return np.stack(alphas, axis=2), np.stack(betas, axis=2)
+                alphas.append(alpha_e + Gv[None] * (pg_t[0][None] * px[0] + pg_t[1][None] * py[0]))
+                betas.append(beta_e + Gv * (pg_t[0] * px[1] + pg_t[1] * py[1] + offset_t))
+    # (d, 6, n, W) and (6, n, W) back to (n, 6, W, d) and (n, 6, W)
+    return (np.stack(alphas, axis=-1).transpose(2, 1, 3, 0),
+            np.stack(betas, axis=-1).transpose(1, 0, 2))
 
 
 def length_over_depth(designs: Designs, lo: np.ndarray,
