@@ -249,40 +249,43 @@ def hull_polygons(points: np.ndarray, valid: np.ndarray) -> PolygonStack:
     big = np.where(valid, points[..., 0], np.inf)
     tie = np.where(valid & (big == big.min(axis=1, keepdims=True)), points[..., 1], np.inf)
     rows = np.arange(n)
-    current = points[rows, np.argmin(tie, axis=1)]
-    start = current.copy()
-    direction = np.tile(np.array([0.0, -1.0]), (n, 1))
+    first = np.argmin(tie, axis=1)
+    # the march works with the point axis first, (P, n): numpy's inner loops then run
+    # over the designs and its reductions over the points
+    xs, ys, usable_at = points[..., 0].T.copy(), points[..., 1].T.copy(), valid.T.copy()
+    cx, cy = xs[first, rows], ys[first, rows]
+    sx, sy = cx.copy(), cy.copy()
+    dx, dy = np.zeros(n), np.full(n, -1.0)
     done = ~valid.any(axis=1)
     out = np.zeros((n, P + 1, 2))
     count = np.zeros(n, dtype=int)
-    xs, ys = points[..., 0].copy(), points[..., 1].copy()
     # distances in units of the scale: their squares neither overflow nor underflow
-    per_scale = (1.0 / scale)[:, None]
+    per_scale = 1.0 / scale
+    apart = 1e-12 * scale
+    at_start = (np.maximum(np.abs(xs - sx), np.abs(ys - sy)) <= apart) & usable_at
     for _ in range(P + 1):
-        out[rows, np.minimum(count, P), :] = np.where(done[:, None], out[rows, np.minimum(
-            count, P), :], current)
+        slot = np.minimum(count, P)
+        out[rows, slot, 0] = np.where(done, out[rows, slot, 0], cx)
+        out[rows, slot, 1] = np.where(done, out[rows, slot, 1], cy)
         count = count + ~done
-        wx, wy = xs - current[:, 0, None], ys - current[:, 1, None]
+        wx, wy = xs - cx, ys - cy
         dist = np.sqrt((wx * per_scale) ** 2 + (wy * per_scale) ** 2)
-        usable = valid & (dist > 1e-12)
-        dx, dy = direction[:, 0, None], direction[:, 1, None]
+        usable = usable_at & (dist > 1e-12)
         turn = np.arctan2(dx * wy - dy * wx, dx * wx + dy * wy)
         turn += (turn < 0) * (2 * np.pi)           # as np.mod(turn, 2π), cheaper
         turn = np.where(usable, turn, np.inf)
-        least = turn.min(axis=1, keepdims=True)
-        near = usable & (turn <= least + 1e-12)
+        near = usable & (turn <= turn.min(axis=0) + 1e-12)
         # the start among the tied points closes the hull: the farthest rule must not
         # pass it when it is within a tie of the line of its neighbours
-        home = near & (np.abs(points - start[:, None, :]).max(axis=2)
-                       <= 1e-12 * scale[:, None])
-        pick = np.where(home.any(axis=1), np.argmax(home, axis=1),
-                        np.argmax(np.where(near, dist, -1.0), axis=1))
-        nxt = points[rows, pick]
-        stuck = ~usable.any(axis=1)
+        home = near & at_start
+        pick = np.where(home.any(axis=0), np.argmax(home, axis=0),
+                        np.argmax(np.where(near, dist, -1.0), axis=0))
+        nx, ny = xs[pick, rows], ys[pick, rows]
+        stuck = ~usable.any(axis=0)
         step = ~done & ~stuck
-        direction = np.where(step[:, None], nxt - current, direction)
-        current = np.where(step[:, None], nxt, current)
-        done |= stuck | (step & (np.abs(current - start).max(axis=1) <= 1e-12 * scale))
+        dx, dy = np.where(step, nx - cx, dx), np.where(step, ny - cy, dy)
+        cx, cy = np.where(step, nx, cx), np.where(step, ny, cy)
+        done |= stuck | (step & (np.maximum(np.abs(cx - sx), np.abs(cy - sy)) <= apart))
         if done.all():
             break
     width = int(count.max(initial=0))
