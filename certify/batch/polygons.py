@@ -335,28 +335,30 @@ def chebyshev_radius(poly: PolygonStack) -> tuple[np.ndarray, np.ndarray]:
     valid = poly.valid & (np.abs(poly.normal).sum(axis=2) > 0)
     if K < 3:
         return np.full(n, np.nan), np.zeros(n, dtype=bool)
-    ax = np.where(valid, poly.normal[..., 0], 0.0)
-    ay = np.where(valid, poly.normal[..., 1], 0.0)
-    b = np.where(valid, poly.offset, 0.0)
+    # edges and triples first, (K, n) and (T, n): numpy's inner loops over the designs
+    valid = valid.T.copy()
+    ax = np.where(valid, poly.normal[..., 0].T, 0.0)
+    ay = np.where(valid, poly.normal[..., 1].T, 0.0)
+    b = np.where(valid, poly.offset.T, 0.0)
     i, j, k = np.array(list(itertools.combinations(range(K), 3))).T          # (T,) each
-    usable = valid[:, i] & valid[:, j] & valid[:, k]                          # (n, T)
+    usable = valid[i] & valid[j] & valid[k]                                   # (T, n)
     # rows (a_x, a_y, 1) · (c_x, c_y, r) = b of the three lines, by Cramer's rule
-    x1, x2, x3, y1, y2, y3 = ax[:, i], ax[:, j], ax[:, k], ay[:, i], ay[:, j], ay[:, k]
-    b1, b2, b3 = b[:, i], b[:, j], b[:, k]
+    x1, x2, x3, y1, y2, y3 = ax[i], ax[j], ax[k], ay[i], ay[j], ay[k]
+    b1, b2, b3 = b[i], b[j], b[k]
     dy23, dx23, db23 = y2 - y3, x2 - x3, b2 - b3
     det = x1 * dy23 - y1 * dx23 + (x2 * y3 - x3 * y2)
     usable &= np.abs(det) > 1e-12
     safe = np.where(usable, det, 1.0)
     cx = np.where(usable, (b1 * dy23 - y1 * db23 + (b2 * y3 - b3 * y2)) / safe, 0.0)
     cy = np.where(usable, (x1 * db23 - b1 * dx23 + (x2 * b3 - x3 * b2)) / safe, 0.0)
-    # the radius each centre really has, edge by edge (a short last axis reduces slowly)
-    actual = np.full(cx.shape, np.inf)                                        # (n, T)
+    # the radius each centre really has, edge by edge
+    actual = np.full(cx.shape, np.inf)                                        # (T, n)
     for e in range(K):
-        slack = b[:, e, None] - (cx * ax[:, e, None] + cy * ay[:, e, None])
-        actual = np.minimum(actual, np.where(valid[:, e, None], slack, np.inf))
+        slack = b[e] - (cx * ax[e] + cy * ay[e])
+        actual = np.minimum(actual, np.where(valid[e], slack, np.inf))
     actual = np.where(usable, actual, -np.inf)
-    radius = actual.max(axis=1)
-    decided = usable.any(axis=1) & np.isfinite(radius)
+    radius = actual.max(axis=0)
+    decided = usable.any(axis=0) & np.isfinite(radius)
     return np.where(decided, radius, np.nan), decided
 
 
