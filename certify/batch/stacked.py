@@ -300,7 +300,9 @@ def binding_numerators(designs: Designs, box: Box,
             shape = (6, len(c))
             return (np.broadcast_to(row.T[:, None, :], (row.shape[1], *shape)),
                     np.broadcast_to(c[None, :], shape))
-        return (np.where(use_high[None], row_hi.T[:, None, :], row_lo.T[:, None, :]),
+        # (contiguous rows: np.where is faster over unit strides)
+        high, low = np.ascontiguousarray(row_hi.T), np.ascontiguousarray(row_lo.T)
+        return (np.where(use_high[None], high[:, None, :], low[:, None, :]),
                 np.where(use_high, c_hi[None, :], c_lo[None, :]))
 
     # the depth d = z + δ > 0 is held (a constant, or a band's two ends): N falls with
