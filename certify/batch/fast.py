@@ -38,7 +38,6 @@ from certify.batch.polygons import (
     cut_segments,
     hull_polygons,
     joined,
-    padded,
     rectangles,
 )
 from certify.batch.stacked import (
@@ -277,7 +276,8 @@ def _widened(a: np.ndarray, shape: np.ndarray) -> np.ndarray:
 
 def _either(mask: np.ndarray, a: Any, b: Any) -> Any:
     """``a``'s arrays where ``mask`` holds, ``b``'s elsewhere, along the leading design
-    axis, through dataclasses and tuples (padded polygons widened to one width)."""
+    axis, through dataclasses and tuples (arrays of different shapes widened to one,
+    :func:`_widened`)."""
     if is_dataclass(a):
         return type(a)(**{item.name: _either(mask, getattr(a, item.name), getattr(b, item.name))
                           for item in fields(a)})
@@ -285,8 +285,9 @@ def _either(mask: np.ndarray, a: Any, b: Any) -> Any:
         return tuple(_either(mask, x, y) for x, y in zip(a, b, strict=True))
     if isinstance(a, np.ndarray) and a.ndim and a.shape[0] == len(mask):
         if a.shape != b.shape:
-            width = max(a.shape[1], b.shape[1])
-            a, b = padded(a, width), padded(b, width)
+            # rows and corners may differ in number along any axis after the first
+            shape = np.maximum(a.shape[1:], b.shape[1:])
+            a, b = _widened(a, shape), _widened(b, shape)
         return np.where(mask.reshape(-1, *([1] * (a.ndim - 1))), a, b)
     return a
 

@@ -388,3 +388,26 @@ def test_a_batch_of_designs_that_all_certify_nothing():
         assert df.loc[i, "area_status"] == expected["area"].status == "empty"
         assert df.loc[i, "chebyshev_radius_status"] == expected["chebyshev_radius"].status
         assert pd.isna(df.loc[i, "chebyshev_radius"])
+
+
+@pytest.mark.parametrize("stem", ["acc2004-table1-xy-F3", "acc2004-table1-x-F3"])
+def test_phase_under_a_boundary_layer_with_g_changing_sign_is_answered(stem):
+    # found by a review: F_z = 150 N > m g (G takes both signs) on design 1, next to an
+    # ordinary design 0: phase's own piece and tight's alternative have binding-corner
+    # arrays of different widths, which merging them must widen (it raised)
+    base = load_problem(shipped(stem))
+    overrides = {"certify.switching": ["boundary_layer"] * 2,
+                 "certify.layer_width": [0.001, 0.002],
+                 "disturbance.force[2]": [0.0, 150.0]}
+    metrics = ["area", "chebyshev_radius"]
+    df = evaluate(base, overrides, metrics, method="phase")
+    for i in range(2):
+        design = with_overrides(base, {k: v[i] for k, v in overrides.items()})
+        expected = single_path(design.with_method("phase"), metrics)
+        for m in metrics:
+            assert df.loc[i, f"{m}_status"] == expected[m].status, (i, m)
+            if expected[m].value is None:
+                assert pd.isna(df.loc[i, m]), (i, m)
+            else:
+                assert float(df.loc[i, m]) == pytest.approx(expected[m].value, rel=1e-9,
+                                                            abs=1e-12)
