@@ -16,7 +16,7 @@ which path computed them beyond rounding.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields, is_dataclass, replace
 from typing import Any
 
@@ -39,6 +39,7 @@ from certify.batch.polygons import (
     hull_polygons,
     joined,
     rectangles,
+    widened,
 )
 from certify.batch.stacked import (
     Designs,
@@ -242,54 +243,51 @@ def _larger(best: StackedPiece, other: StackedPiece, offered: np.ndarray) -> Sta
 
 def _scattered(full: Any, part: Any, rows: np.ndarray) -> Any:
     """``full`` with its designs ``rows`` replaced by ``part``'s (one per row), through
-    dataclasses and tuples; arrays of different widths are widened by repeating
-    their first entry along the axis (a repeated vertex, row or corner adds
-    nothing)."""
-    if is_dataclass(full):
-        return type(full)(**{item.name: _scattered(getattr(full, item.name),
-                                                   getattr(part, item.name), rows)
-                             for item in fields(full)})
-    if isinstance(full, tuple):
-        return tuple(_scattered(x, y, rows) for x, y in zip(full, part, strict=True))
-    if isinstance(full, np.ndarray) and full.ndim and part.shape[0] == len(rows):
-        shape = np.maximum(full.shape[1:], part.shape[1:])
-        out = _widened(full, shape).copy()
-        out[rows] = _widened(part, shape)
+    dataclasses and tuples (:func:`_paired`)."""
+    def scatter(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        if y.shape[0] != len(rows):
+            return x
+        x, y = _alike(x, y)
+        out = x.copy()
+        out[rows] = y
         return out
-    return full
 
-
-def _widened(a: np.ndarray, shape: np.ndarray) -> np.ndarray:
-    """``a`` with every axis after the first as long as ``shape`` says, padded by
-    repeating its first entry along that axis (zeros along an empty one: padding
-    of polygons that have no vertices)."""
-    for axis, size in enumerate(shape, start=1):
-        short = int(size) - a.shape[axis]
-        if short > 0:
-            if a.shape[axis]:
-                filler = np.repeat(np.take(a, [0], axis=axis), short, axis=axis)
-            else:
-                filler = np.zeros((*a.shape[:axis], short, *a.shape[axis + 1:]), dtype=a.dtype)
-            a = np.concatenate([a, filler], axis=axis)
-    return a
+    return _paired(scatter, full, part)
 
 
 def _either(mask: np.ndarray, a: Any, b: Any) -> Any:
     """``a``'s arrays where ``mask`` holds, ``b``'s elsewhere, along the leading design
-    axis, through dataclasses and tuples (arrays of different shapes widened to one,
-    :func:`_widened`)."""
+    axis, through dataclasses and tuples (:func:`_paired`)."""
+    def choose(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        if x.shape[0] != len(mask):
+            return x
+        x, y = _alike(x, y)
+        return np.where(mask.reshape(-1, *([1] * (x.ndim - 1))), x, y)
+
+    return _paired(choose, a, b)
+
+
+def _paired(leaf: Callable[[np.ndarray, np.ndarray], np.ndarray], a: Any, b: Any) -> Any:
+    """``leaf`` applied to each pair of arrays (not scalars) of ``a`` and ``b``, two
+    pieces or bounds of one structure, through dataclasses and tuples; anything
+    else is ``a``'s."""
     if is_dataclass(a):
-        return type(a)(**{item.name: _either(mask, getattr(a, item.name), getattr(b, item.name))
+        return type(a)(**{item.name: _paired(leaf, getattr(a, item.name), getattr(b, item.name))
                           for item in fields(a)})
     if isinstance(a, tuple):
-        return tuple(_either(mask, x, y) for x, y in zip(a, b, strict=True))
-    if isinstance(a, np.ndarray) and a.ndim and a.shape[0] == len(mask):
-        if a.shape != b.shape:
-            # rows and corners may differ in number along any axis after the first
-            shape = np.maximum(a.shape[1:], b.shape[1:])
-            a, b = _widened(a, shape), _widened(b, shape)
-        return np.where(mask.reshape(-1, *([1] * (a.ndim - 1))), a, b)
+        return tuple(_paired(leaf, x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, np.ndarray) and a.ndim:
+        return leaf(a, b)
     return a
+
+
+def _alike(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Both widened to one shape after the design axis (rows and corners may differ
+    in number along any axis, :func:`certify.batch.polygons.widened`)."""
+    if x.shape[1:] == y.shape[1:]:
+        return x, y
+    shape = np.maximum(x.shape[1:], y.shape[1:])
+    return widened(x, shape), widened(y, shape)
 
 
 def evaluate_stacked(problems: Sequence[Problem], metrics: Sequence[str],

@@ -222,13 +222,25 @@ def _cutting_rows(poly: PolygonStack, A: np.ndarray, b: np.ndarray,
 def padded(a: np.ndarray, width: int) -> np.ndarray:
     """``a`` along axis 1 cut or padded (with its first entry) to ``width``: padding
     repeats a vertex, which adds nothing to a polygon."""
-    K = a.shape[1]
-    if K >= width:
+    if a.shape[1] >= width:
         return a[:, :width]
-    if K == 0:      # polygons without vertices: any padding is beyond their count
-        return np.zeros((a.shape[0], width, *a.shape[2:]), dtype=a.dtype)
-    filler = np.repeat(a[:, :1], width - K, axis=1)
-    return np.concatenate([a, filler], axis=1)
+    return widened(a, (width, *a.shape[2:]))
+
+
+def widened(a: np.ndarray, shape: Sequence[int] | np.ndarray) -> np.ndarray:
+    """``a`` with every axis after the first at least as long as ``shape`` says,
+    padded by repeating its first entry along that axis (a repeated vertex, row or
+    corner adds nothing), or with zeros along an empty one (polygons without
+    vertices: any padding is beyond their count)."""
+    for axis, size in enumerate(shape, start=1):
+        short = int(size) - a.shape[axis]
+        if short > 0:
+            if a.shape[axis]:
+                filler = np.repeat(np.take(a, [0], axis=axis), short, axis=axis)
+            else:
+                filler = np.zeros((*a.shape[:axis], short, *a.shape[axis + 1:]), dtype=a.dtype)
+            a = np.concatenate([a, filler], axis=axis)
+    return a
 
 
 def hull_polygons(points: np.ndarray, valid: np.ndarray) -> PolygonStack:

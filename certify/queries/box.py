@@ -100,6 +100,14 @@ class BoxAnswer(Answer):
         return f"largest {word} {sides}, {measure} {self.area:.6g} {unit}"
 
 
+def quadrants_met(sides: tuple[str, ...]) -> list[Orthant]:
+    """The quadrants a box with the side pattern ``sides`` can meet: per axis the
+    lower side (below), the upper (above), or both (across)."""
+    signs = [(-1,) if side == "below" else (1,) if side == "above" else (-1, 1)
+             for side in sides]
+    return list(itertools.product(*signs))
+
+
 def box_pattern_direct(polytopes: dict[Orthant, Polytope], start: np.ndarray,
                        sides: tuple[str, str],
                        ) -> tuple[str, np.ndarray | None, np.ndarray | None]:
@@ -121,19 +129,15 @@ def box_pattern_direct(polytopes: dict[Orthant, Polytope], start: np.ndarray,
         rows.append(row)
         rhs.append(bound)
 
-    signs: list[tuple[int, ...]] = []
     for j, side in enumerate(sides):
         if side == "below":
             leq({U[j]: 1.0}, start[j])
-            signs.append((-1,))
         elif side == "above":
             leq({L[j]: -1.0}, -start[j])
-            signs.append((1,))
         else:
             leq({L[j]: 1.0}, start[j])
             leq({U[j]: -1.0}, -start[j])
-            signs.append((-1, 1))
-    for quadrant in itertools.product(*signs):
+    for quadrant in quadrants_met(sides):
         poly = polytopes[quadrant]
         if poly.is_empty:
             return "infeasible", None, None
@@ -176,18 +180,14 @@ def box_pattern(polytopes: dict[Orthant, Polytope], start: np.ndarray,
 
     lower, upper = cp.Variable(2), cp.Variable(2)
     cons: list[Any] = []
-    signs: list[tuple[int, ...]] = []
     for j, side in enumerate(sides):
         if side == "below":
             cons.append(upper[j] <= start[j])
-            signs.append((-1,))
         elif side == "above":
             cons.append(lower[j] >= start[j])
-            signs.append((1,))
         else:
             cons += [lower[j] <= start[j], upper[j] >= start[j]]
-            signs.append((-1, 1))
-    for quadrant in itertools.product(*signs):
+    for quadrant in quadrants_met(sides):
         poly = polytopes[quadrant]
         if poly.is_empty:
             return "infeasible", None, None
@@ -214,9 +214,7 @@ def pattern_bound(polytopes: dict[Orthant, Polytope], sides: tuple[str, ...]) ->
     """An upper bound on the area of a box with the side pattern ``sides``: the
     area of the quadrants' polytopes it can meet (it lies in their union); infinite
     when one of them is unbounded."""
-    signs = [(-1,) if side == "below" else (1,) if side == "above" else (-1, 1)
-             for side in sides]
-    parts = [polytopes[q] for q in itertools.product(*signs)]
+    parts = [polytopes[q] for q in quadrants_met(sides)]
     # an unbounded part bounds nothing
     return float(sum(p.area if p.is_bounded else np.inf for p in parts))
 
