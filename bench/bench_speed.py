@@ -10,11 +10,12 @@ Prints, in one run:
    min_tension), every design at once (``paper``, ``tight``, ``phase``; a boundary
    layer) and design by design (a vertical motion), beside a loop building one cvxpy
    problem per design;
-4. how cost grows with the number of designs and of simulated set-points, with
-   the log-log slope (1 = linear).
+4. how cost grows with the number of designs, of simulated set-points and of
+   reports written, with the log-log slope (1 = linear); the wall time of
+   ``certify report`` on the nine seed problems, and of one validated report.
 
 Run: ``python bench/bench_speed.py [--repeat 5] [--designs 100 1000 10000 100000]
-[--per-design 10 100 300] [--set-points 100 1000 10000] [--quick]``.  Byte-code is
+[--per-design 10 100 300] [--set-points 100 1000 10000] [--reports 1 3 9] [--quick]``.  Byte-code is
 compiled first (an installed package has it; ``PYTHONDONTWRITEBYTECODE`` would charge every start
 for compiling).  Timings, not assertions: nothing here fails on a slow machine.
 """
@@ -28,6 +29,7 @@ import platform
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -209,6 +211,24 @@ def simulation(set_points: list[int]) -> None:
         print(f"  log-log slope {slope(set_points, seconds):.2f}")
 
 
+SEED = sorted(str(p) for p in (ROOT / "problems").glob("acc2004-*.toml"))
+
+
+def reports(counts: list[int], repeat: int) -> None:
+    """``certify report`` of the first ``n`` seed problems (default workers: the
+    core count), and one x-y report with ``--validate``."""
+    print("## Reports: certify report (fresh process, median wall time)")
+    seconds = []
+    with tempfile.TemporaryDirectory() as out:
+        for n in counts:
+            seconds.append(wall(["report", *SEED[:n], "-o", out, "-q"], repeat))
+            print(f"  {n:2d} seed problems {seconds[-1]:9.3f} s")
+        if len(counts) > 1:
+            print(f"  log-log slope {slope(counts, seconds):.2f}")
+        validated = wall(["report", str(XY), "-o", out, "--validate", "-q"], 1)
+        print(f"  {XY.name} with --validate {validated:9.3f} s")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
@@ -217,12 +237,14 @@ def main() -> None:
     parser.add_argument("--per-design", type=int, nargs="+", default=[10, 100, 300],
                         help="batch sizes of the design-by-design path (z motion)")
     parser.add_argument("--set-points", type=int, nargs="+", default=[100, 1000, 10000])
+    parser.add_argument("--reports", type=int, nargs="+", default=[1, 3, 9],
+                        help="numbers of seed problems reported at once")
     parser.add_argument("--quick", action="store_true",
                         help="fewer repeats, designs and set-points (a smoke run)")
     args = parser.parse_args()
     if args.quick:
         args.repeat, args.designs, args.set_points = 2, [100, 1000], [100, 300]
-        args.per_design = [10, 30]
+        args.per_design, args.reports = [10, 30], [1, 3]
     compileall.compile_dir(ROOT / "certify", quiet=1)
     print(f"# certify speed: {platform.processor() or platform.machine()}, "
           f"{os.cpu_count()} cores, Python {platform.python_version()}, "
@@ -231,6 +253,7 @@ def main() -> None:
     queries(args.repeat)
     batch(args.designs, args.per_design)
     simulation(args.set_points)
+    reports(args.reports, args.repeat)
 
 
 if __name__ == "__main__":

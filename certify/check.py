@@ -10,7 +10,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 from certify.baseline import Baseline, Comparison, compare
-from certify.metrics import Metric, design_metrics
+from certify.metrics import Metric, TaskAnswers, design_metrics, task_answers
 from certify.problem import Problem
 from certify.queries import contains, margin, max_disturbance, max_eta, region_summary
 from certify.requirements import reaches
@@ -120,12 +120,16 @@ def _at_least(name: str, required: float, answer_status: Status, value: float | 
     return RequirementResult(name, required, value, value - required, status, unit, detail)
 
 
-def check_problem(problem: Problem, region: CertifiedSet | None = None) -> ProblemCheck:
-    """Evaluate every requirement of ``problem`` with its own bound method."""
+def check_problem(problem: Problem, region: CertifiedSet | None = None,
+                  known: TaskAnswers | None = None) -> ProblemCheck:
+    """Evaluate every requirement of ``problem`` with its own bound method; ``known``
+    holds the task answers of ``region`` when they were computed already."""
     region = region or certified_set(problem)
     req = problem.requirements
     results: list[RequirementResult] = []
     task = req.region
+    if known is not None and task is not None:
+        known.of(region, task)
     if task is not None:
         ans = contains(region, task)
         results.append(RequirementResult(
@@ -133,17 +137,17 @@ def check_problem(problem: Problem, region: CertifiedSet | None = None) -> Probl
             ans.margin, ans.status, "m",
             task.describe()))
     if req.min_tension is not None and task is not None:
-        m = margin(region, task)
+        m = margin(region, task) if known is None else known.tension
         cable = f"cable {m.cable}" if m.cable else ""
         status = Status.CERTIFIED if m.min_tension is not None else m.status
         results.append(_at_least("min_tension", req.min_tension, status, m.min_tension, "N",
                                  cable))
     if req.disturbance_scale is not None and task is not None:
-        d = max_disturbance(region, task)
+        d = max_disturbance(region, task) if known is None else known.disturbance
         results.append(_at_least("disturbance_scale", req.disturbance_scale, d.status, d.scale,
                                  "", "force bound scale s of s*f_hat"))
     if req.reaching_rate is not None and task is not None:
-        e = max_eta(region, task)
+        e = max_eta(region, task) if known is None else known.reaching_rate
         results.append(_at_least("reaching_rate", req.reaching_rate, e.status, e.eta, "m/s^2",
                                  "largest eta on every axis"))
     if req.area is not None:
@@ -201,8 +205,11 @@ def design_check(problem: Problem, baseline: Baseline | None = None,
         requirements; a baseline needs them whatever this says).
     """
     region = certified_set(problem)
-    result = check_problem(problem, region)
-    metrics = design_metrics(region) if with_metrics or baseline is not None else ()
+    task = problem.requirements.region
+    known = (task_answers(region, task)
+             if task is not None and (with_metrics or baseline is not None) else None)
+    result = check_problem(problem, region, known)
+    metrics = design_metrics(region, known) if with_metrics or baseline is not None else ()
     if baseline is None:
         return DesignCheck(result, metrics)
     entry = baseline.find(problem)

@@ -18,8 +18,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from certify.queries import margin, max_disturbance, max_eta, region_summary
+from certify.queries import (
+    MarginAnswer,
+    MaxDisturbanceAnswer,
+    MaxEtaAnswer,
+    margin,
+    max_disturbance,
+    max_eta,
+    region_summary,
+)
 from certify.sets import CertifiedSet
+from certify.shapes import TaskRegion
 from certify.vocabulary import Status
 
 #: Metric names, in the order they are reported.
@@ -73,8 +82,42 @@ class Metric:
         return {"value": self.value, "status": self.status, "unit": self.unit}
 
 
-def design_metrics(region: CertifiedSet) -> tuple[Metric, ...]:
-    """The headline numbers of ``region``, in :data:`METRIC_NAMES` order."""
+@dataclass(frozen=True, eq=False)
+class TaskAnswers:
+    """The three answers over a requirement region that the metrics, the check and a
+    report all state: each a search or an optimisation, computed once for them all
+    (:func:`task_answers`)."""
+
+    disturbance: MaxDisturbanceAnswer
+    reaching_rate: MaxEtaAnswer
+    tension: MarginAnswer
+
+    def of(self, region: CertifiedSet, task: TaskRegion) -> TaskAnswers:
+        """These answers, checked to be about ``region`` and ``task``.
+
+        Raises
+        ------
+        ValueError
+            When they answer another set or another region.
+        """
+        for answer in (self.disturbance, self.reaching_rate, self.tension):
+            if answer.region is not region or answer.task != task:
+                raise ValueError("these task answers are about another set or requirement "
+                                 "region")
+        return self
+
+
+def task_answers(region: CertifiedSet, task: TaskRegion) -> TaskAnswers:
+    """:func:`~certify.queries.max_disturbance`, :func:`~certify.queries.max_eta` and
+    :func:`~certify.queries.margin` of ``region`` over ``task``."""
+    return TaskAnswers(max_disturbance(region, task), max_eta(region, task),
+                       margin(region, task))
+
+
+def design_metrics(region: CertifiedSet, known: TaskAnswers | None = None
+                   ) -> tuple[Metric, ...]:
+    """The headline numbers of ``region``, in :data:`METRIC_NAMES` order; ``known``
+    holds its task answers when they were computed already."""
     summary = region_summary(region)
     unit = region.measure_unit if region.dimension == 1 else None
     if summary.status is Status.UNBOUNDED:
@@ -87,9 +130,8 @@ def design_metrics(region: CertifiedSet) -> tuple[Metric, ...]:
     if task is None:
         rest = tuple(Metric(name, None, NOT_APPLICABLE) for name in METRIC_NAMES[1:])
         return (area, *rest)
-    dist = max_disturbance(region, task)
-    eta = max_eta(region, task)
-    tension = margin(region, task)
+    answers = task_answers(region, task) if known is None else known.of(region, task)
+    dist, eta, tension = answers.disturbance, answers.reaching_rate, answers.tension
     return (
         area,
         Metric("disturbance_scale", dist.scale, dist.status.value),

@@ -553,7 +553,7 @@ def test_report_of_a_layout_problem_draws_and_lists_the_robot(tmp_path) -> None:
     robot = tomllib.loads(path.read_text(encoding="utf-8"))["robot"]
     assert main(["report", str(path), "-o", str(tmp_path), "-q"]) == 0
     folder = tmp_path / name
-    assert (folder / "robot.png").read_bytes().startswith(b"\x89PNG")
+    assert b"<svg" in (folder / "robot.svg").read_bytes()
     text = (folder / "index.md").read_text(encoding="utf-8")
 
     def shown(point: list[float]) -> str:

@@ -63,6 +63,9 @@ def _report(sub: Any) -> None:
     r.add_argument("--method", choices=METHODS, help="override every file's bound method")
     r.add_argument("--workers", type=_workers,
                    help="reports built at once, one process each (default: the core count)")
+    r.add_argument("--validate", action="store_true",
+                   help="also try to break each certificate by closed-loop simulation "
+                        "(slow: 5-30 s per report)")
     r.add_argument("-q", "--quiet", action="store_true", help="no status line on stderr")
 
 

@@ -1,6 +1,6 @@
-"""``certify report PROBLEM... [-o DIR] [--method M] [--workers N] [--quiet]``:
+"""``certify report PROBLEM... [-o DIR] [--method M] [--workers N] [--validate] [--quiet]``:
 certification reports, built in ``--workers`` processes at once (default: the
-core count)."""
+core count); ``--validate`` adds validation by closed-loop simulation."""
 
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ def run(args: argparse.Namespace) -> ExitCode:
     prov = provenance()
     workers = args.workers if args.workers is not None else (os.cpu_count() or 1)
     written = write_reports(problems, Path(args.output), status=StatusLine(quiet=args.quiet),
-                            prov=prov, workers=workers)
+                            prov=prov, workers=workers, simulate=args.validate)
     for path, _ in written:
         print(path / "index.html")
     # The verdict, as certify check gives it: a report of a failing design fails.

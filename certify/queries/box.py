@@ -332,9 +332,10 @@ def _best_over_depths(region: VolumeSet, depths: np.ndarray,
     """The largest box over every pair of ``depths``: (raw statuses, (volume, lo, hi))."""
     start = region.start[:2]
     best, raws = None, []
+    faces: dict[tuple[float, int], PlanarSet] = {}   # each face is shared by many pairs
     for za, zb in itertools.combinations(depths, 2):
         pattern_raws, found = largest_planar_box(slice_intersection(region, float(za),
-                                                                    float(zb)), start)
+                                                                    float(zb), faces), start)
         raws += pattern_raws
         if found is not None:
             volume = found[0] * float(zb - za)
@@ -343,17 +344,23 @@ def _best_over_depths(region: VolumeSet, depths: np.ndarray,
     return raws, best
 
 
-def slice_intersection(region: VolumeSet, za: float, zb: float) -> dict[Orthant, Polytope]:
+def slice_intersection(region: VolumeSet, za: float, zb: float,
+                       faces: dict[tuple[float, int], PlanarSet] | None = None
+                       ) -> dict[Orthant, Polytope]:
     """Per x-y quadrant, the set-points certified at every face depth of [za, zb], each
-    by the vertical octant of the part of the box it bounds."""
+    by the vertical octant of the part of the box it bounds; ``faces`` keeps the faces
+    built (``{(depth, sigma_z): face}``) for the next call."""
     z0 = region.problem.motion.start[2]
+    built = {} if faces is None else faces
     slices = []
-    faces = _face_depths(z0, za, zb)
-    for top, bottom in itertools.pairwise(faces):
+    for top, bottom in itertools.pairwise(_face_depths(z0, za, zb)):
         # Between consecutive faces the box lies in one vertical octant, where its
         # conditions are multilinear: both faces must lie in that octant's faces.
         sigma_z = 1 if top >= z0 else -1
-        slices += [region.face(top, sigma_z), region.face(bottom, sigma_z)]
+        for depth in (top, bottom):
+            if (depth, sigma_z) not in built:
+                built[depth, sigma_z] = region.face(depth, sigma_z)
+            slices.append(built[depth, sigma_z])
     out = {}
     for q in slices[0].orthants:
         A = np.vstack([s.piece(q).polytope.A for s in slices])

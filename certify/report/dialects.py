@@ -57,12 +57,12 @@ class Html:
     Parameters
     ----------
     images : mapping
-        ``{name: {"png": bytes, "svg": bytes}}`` of the figures.
+        ``{name: SVG bytes}`` of the figures.
     """
 
     name = "html"
 
-    def __init__(self, images: Mapping[str, Mapping[str, bytes]]) -> None:
+    def __init__(self, images: Mapping[str, bytes]) -> None:
         self.images = images
 
     @staticmethod
@@ -119,20 +119,20 @@ class Html:
                       ).format(head, Markup("").join(body))
 
     def figure(self, name: str, *caption: Any) -> Markup:
-        png = base64.b64encode(self.images[name]["png"]).decode("ascii")
+        svg = base64.b64encode(self.images[name]).decode("ascii")
         return Markup(
-            '<figure>\n<img src="data:image/png;base64,{}" alt="{}">\n'
-            '<figcaption>{} (<a href="{}.svg">SVG</a>, <a href="{}.png">PNG</a>)</figcaption>\n'
-            "</figure>\n").format(Markup(png), text(caption[0]) if caption else name,
-                                  self._join(caption), name, name)
+            '<figure>\n<img src="data:image/svg+xml;base64,{}" alt="{}">\n'
+            '<figcaption>{} (<a href="{}.svg">SVG</a>)</figcaption>\n'
+            "</figure>\n").format(Markup(svg), text(caption[0]) if caption else name,
+                                  self._join(caption), name)
 
 
 class Markdown:
-    """The Markdown dialect (GitHub-flavoured tables); figures link the PNGs beside it."""
+    """The Markdown dialect (GitHub-flavoured tables); figures link the SVGs beside it."""
 
     name = "md"
 
-    def __init__(self, images: Mapping[str, Mapping[str, bytes]]) -> None:
+    def __init__(self, images: Mapping[str, bytes]) -> None:
         self.images = images
 
     @staticmethod
@@ -180,5 +180,4 @@ class Markdown:
 
     def figure(self, name: str, *caption: Any) -> MdSafe:
         alt = md_escape(text(caption[0])) if caption else name
-        return MdSafe(f"![{alt}]({name}.png)\n\n{self._join(caption)} "
-                      f"([SVG]({name}.svg))\n\n")
+        return MdSafe(f"![{alt}]({name}.svg)\n\n{self._join(caption)}\n\n")

@@ -23,7 +23,7 @@ import numpy as np
 
 from certify.check import ProblemCheck, check_problem
 from certify.errors import ProblemError
-from certify.metrics import Metric, design_metrics
+from certify.metrics import Metric, TaskAnswers, design_metrics, task_answers
 from certify.problem import METHODS, Problem
 from certify.queries import (
     Answer,
@@ -32,14 +32,11 @@ from certify.queries import (
     RegionAnswer,
     chebyshev,
     largest_box,
-    margin,
-    max_disturbance,
-    max_eta,
     region_summary,
 )
 from certify.queries.robustness import disturbance_direction
 from certify.report.axis import AxisWindow, TensionProfile, axis_window, tension_profile
-from certify.report.validation import Validation, validate
+from certify.report.validation import Validation, unavailable, validate
 from certify.sets import CertifiedSet, PlanarSet
 from certify.workspace import certified_set
 
@@ -52,6 +49,8 @@ ZERO_FORCE_LEVELS: tuple[float, ...] = (0.0, 1.0, 2.0, 3.0)
 #: and the denser grid of depths the area curves and the envelope are drawn on.
 SHOWN_DEPTHS = 7
 DEPTH_GRID = 19
+#: Why a report without ``--validate`` has no validation section.
+NOT_SIMULATED = "not run: certify report --validate simulates the certified set-points"
 #: "not defined" text of the queries an x-y-z motion has no answer for.
 NOT_IN_3D = "not defined for x-y-z motion"
 
@@ -88,7 +87,8 @@ class MethodFacts:
     """One bound method on this problem: its region, headline numbers and verdict.
 
     ``chebyshev`` is None for x-y-z motion (not defined there); ``profile`` is
-    set for one-axis motion, ``series`` for x-y-z motion.
+    set for one-axis motion, ``series`` for x-y-z motion; ``task`` holds the
+    answers over the requirement region, when there is one.
     """
 
     region: CertifiedSet
@@ -99,6 +99,7 @@ class MethodFacts:
     check: ProblemCheck
     profile: TensionProfile | None = None
     series: SliceSeries | None = None
+    task: TaskAnswers | None = None
 
     @property
     def name(self) -> str:
@@ -195,8 +196,11 @@ def method_facts(problem: Problem, method: str) -> MethodFacts:
     series = None
     if problem.motion.dimension == 3:
         series = slice_series(region, depth_grid(region)[1])
-    return MethodFacts(region, summary, cheb, largest_box(region), design_metrics(region),
-                       check_problem(problem.with_method(method), region), series=series)
+    task = problem.requirements.region
+    known = None if task is None else task_answers(region, task)
+    return MethodFacts(region, summary, cheb, largest_box(region), design_metrics(region, known),
+                       check_problem(problem.with_method(method), region, known),
+                       series=series, task=known)
 
 
 def disturbance_levels(problem: Problem) -> tuple[DisturbanceLevel, ...]:
@@ -217,8 +221,8 @@ def report_answers(region: CertifiedSet, known: MethodFacts | None = None) -> tu
     """Every query answer (task queries over the requirement region, when there is one).
 
     x-y-z motion has no Chebyshev answer (the report says it is not defined).
-    The region, Chebyshev and box answers of ``known`` (the same region's facts)
-    are reused rather than recomputed."""
+    The region, Chebyshev, box and task answers of ``known`` (the same region's
+    facts) are reused rather than recomputed."""
     reuse = known is not None and known.region is region
     out: list[Answer] = [known.summary if reuse else region_summary(region)]  # type: ignore[union-attr]
     if region.problem.motion.dimension != 3:
@@ -226,7 +230,8 @@ def report_answers(region: CertifiedSet, known: MethodFacts | None = None) -> tu
     out.append(known.box if reuse else largest_box(region))  # type: ignore[union-attr]
     task = region.problem.requirements.region
     if task is not None:
-        out += [max_eta(region, task), max_disturbance(region, task), margin(region, task)]
+        answers = known.task if reuse and known.task is not None else task_answers(region, task)  # type: ignore[union-attr]
+        out += [answers.reaching_rate, answers.disturbance, answers.tension]
     return tuple(out)
 
 
@@ -236,7 +241,8 @@ def _with(m: MethodFacts, **changes: object) -> MethodFacts:
     return replace(m, **changes)  # type: ignore[arg-type]
 
 
-def gather(problem: Problem, progress: Callable[[str], None] | None = None) -> ReportFacts:
+def gather(problem: Problem, progress: Callable[[str], None] | None = None, *,
+           simulate: bool = False) -> ReportFacts:
     """Compute every fact of ``problem``'s report.
 
     Parameters
@@ -244,6 +250,11 @@ def gather(problem: Problem, progress: Callable[[str], None] | None = None) -> R
     problem : Problem
     progress : callable, optional
         Called with the name of each stage as it starts.
+    simulate : bool
+        Validate the certified sets by closed-loop simulation
+        (:func:`certify.report.validation.validate`); most of a report's cost when
+        run, so only on request.  Otherwise the validation is
+        :data:`NOT_SIMULATED`.
     """
     step = progress or (lambda _stage: None)
     step("bound methods")
@@ -282,13 +293,17 @@ def gather(problem: Problem, progress: Callable[[str], None] | None = None) -> R
             DisturbanceLevel(lv.scale, lv.force, lv.region, lv.is_file_level,
                              series=main.series if tuple(lv.force) == own
                              else slice_series(lv.region, grid)) for lv in levels)
-    step("simulation")
     regions = [m.region for m in methods]
-    if dimension == 1:
+    if not simulate:
+        validation = unavailable(NOT_SIMULATED)
+    elif dimension == 1:
+        step("simulation")
         validation = validate(problem, regions, window=window)
     elif dimension == 3:
+        step("simulation")
         validation = validate(problem, regions, depths=depths)
     else:
+        step("simulation")
         validation = validate(problem, regions)
     return ReportFacts(problem, main, answers, tuple(methods), levels, validation,
                        tuple(inapplicable), window, depths)

@@ -31,7 +31,8 @@ from pathlib import Path
 
 from certify.errors import CertifyError
 
-#: The files a report folder holds: these names, and figures.
+#: The files a report folder holds: these names, and figures (SVG; earlier reports
+#: also had each figure as PNG, and their folders are still ones certify wrote).
 REPORT_FILES = frozenset({"index.md", "index.html", "certificate.json"})
 REPORT_SUFFIXES = (".png", ".svg")
 

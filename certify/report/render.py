@@ -48,10 +48,10 @@ def tidy(out: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def render(context: Mapping[str, Any], images: Mapping[str, Mapping[str, bytes]],
+def render(context: Mapping[str, Any], images: Mapping[str, bytes],
            fmt: str) -> str:
     """The report as ``fmt`` (``"md"`` or ``"html"``) text, from the template's
-    ``context`` and the figures' ``images`` (``{name: {"png": bytes, "svg": bytes}}``)."""
+    ``context`` and the figures' ``images`` (``{name: SVG bytes}``)."""
     dialect = Html(images) if fmt == "html" else Markdown(images)
     template = environment(fmt).from_string(REPORT_TEMPLATE)
     return tidy(template.render(d=dialect, **context))

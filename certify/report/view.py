@@ -59,7 +59,7 @@ class FigureSpec:
     Attributes
     ----------
     name : str
-        The file stem (``<name>.png``, ``<name>.svg``).
+        The file stem (``<name>.svg``).
     section : str
         The section it is shown in (one of :data:`FIGURE_SECTIONS`).
     caption : str

@@ -2,7 +2,7 @@
 the folders atomically.
 
 A folder ``<output>/<problem file stem>/`` holds ``index.md``, ``index.html``,
-``certificate.json`` and each figure as ``<name>.png`` and ``<name>.svg``.
+``certificate.json`` and each figure as ``<name>.svg``.
 Every report is built in memory before anything is written, so a failure
 (or bad input) leaves every previous report untouched.
 """
@@ -50,15 +50,16 @@ def folder_name(problem: Problem) -> str:
 
 
 def build_report(problem: Problem, prov: Provenance, status: StatusLine | None = None,
-                 label: str = "") -> tuple[dict[str, bytes], Status]:
+                 label: str = "", *, simulate: bool = False) -> tuple[dict[str, bytes], Status]:
     """Every file of ``problem``'s report, ``{file name: bytes}``, and its verdict
-    (the status of its requirements, as ``certify check`` gives it)."""
+    (the status of its requirements, as ``certify check`` gives it); ``simulate``
+    adds the validation by simulation."""
     line = status or StatusLine(quiet=True)
 
     def stage(name: str) -> None:
         line.update(f"certify report {label}{problem.path}: {name}")
 
-    facts = gather(problem, progress=stage)
+    facts = gather(problem, progress=stage, simulate=simulate)
     view = report_view(facts)
     stage("plots")
     images = draw_figures({spec.name: spec.draw for spec in view.all_figures()})
@@ -69,23 +70,25 @@ def build_report(problem: Problem, prov: Provenance, status: StatusLine | None =
         "index.html": render(context, images, "html").encode(),
         "certificate.json": dumps(certificate(facts, prov)),
     }
-    for name, formats in images.items():
-        for fmt, data in formats.items():
-            files[f"{name}.{fmt}"] = data
+    for name, data in images.items():
+        files[f"{name}.svg"] = data
     return files, facts.main.check.status
 
 
-def _build_quietly(problem: Problem, prov: Provenance) -> tuple[dict[str, bytes], Status]:
+def _build_quietly(problem: Problem, prov: Provenance, simulate: bool
+                   ) -> tuple[dict[str, bytes], Status]:
     """:func:`build_report` in a worker process (no status line there)."""
-    return build_report(problem, prov)
+    return build_report(problem, prov, simulate=simulate)
 
 
 def write_reports(problems: Sequence[Problem], output: Path, *,
                   status: StatusLine | None = None,
                   prov: Provenance | None = None,
-                  workers: int = 1) -> list[tuple[Path, Status]]:
+                  workers: int = 1, simulate: bool = False) -> list[tuple[Path, Status]]:
     """Write one report folder per problem under ``output``; return each folder
     with its problem's verdict.
+
+    ``simulate`` adds each report's validation by closed-loop simulation.
 
     ``workers`` > 1 builds the reports in that many processes at once (each report
     is independent and deterministic, so the files are the same); the folders are
@@ -123,7 +126,8 @@ def write_reports(problems: Sequence[Problem], output: Path, *,
             with ProcessPoolExecutor(max_workers=min(workers, len(problems)),
                                      mp_context=multiprocessing.get_context("forkserver")
                                      ) as pool:
-                results = pool.map(_build_quietly, problems, [run] * len(problems))
+                results = pool.map(_build_quietly, problems, [run] * len(problems),
+                                   [simulate] * len(problems))
                 for i, (problem, result) in enumerate(zip(problems, results, strict=True), 1):
                     line.update(f"certify report [{i}/{len(problems)}] {problem.path}: built")
                     built.append((output / folder_name(problem), result))
@@ -131,7 +135,7 @@ def write_reports(problems: Sequence[Problem], output: Path, *,
             for i, problem in enumerate(problems, 1):
                 label = f"[{i}/{len(problems)}] " if len(problems) > 1 else ""
                 built.append((output / folder_name(problem),
-                              build_report(problem, run, line, label)))
+                              build_report(problem, run, line, label, simulate=simulate)))
     finally:
         line.clear()
     for folder, (files, _) in built:

@@ -117,7 +117,7 @@ def test_report_renders_in_chromium(page: Path, tmp_path: Path) -> None:
     result = probe(html, tmp_path)
     assert result["title"].startswith("Certification report: ")
     # Every figure of the report folder, and nothing else (3 to 5 by motion kind).
-    assert result["images"] == len(list(page.parent.glob("*.png"))) >= 3
+    assert result["images"] == len(list(page.parent.glob("*.svg"))) >= 3
     assert result["broken"] == []
     assert all(w > 0 and h > 0 for w, h in result["sizes"])
     assert result["errors"] == []

@@ -19,12 +19,13 @@ import pytest
 from factories import out_of_range
 
 from certify.baseline import NOISE, compare_metric, load_baseline, parse_baseline
-from certify.check import DesignCheck, ProblemCheck, RequirementResult
+from certify.check import DesignCheck, ProblemCheck, RequirementResult, check_problem
 from certify.cli import main
-from certify.metrics import Metric
+from certify.metrics import Metric, design_metrics, task_answers
 from certify.problem import load_problem
 from certify.queries import margin, max_disturbance, max_eta
 from certify.report.junit import junit_xml
+from certify.shapes import Box
 from certify.vocabulary import Status
 from certify.workspace import certified_set as certified_region
 
@@ -54,6 +55,21 @@ def failing_problem(write_toml: Any) -> Path:
 
 
 # --------------------------------------------------------------------------- --json
+
+
+def test_task_answers_of_another_set_are_refused() -> None:
+    """The metrics and the check reuse task answers only for the set they answer."""
+    p = load_problem(F3)
+    region, other = certified_region(p), certified_region(p, "tight")
+    known = task_answers(region, p.requirements.region)
+    with pytest.raises(ValueError, match="about another set or requirement region"):
+        design_metrics(other, known)
+    with pytest.raises(ValueError, match="about another set or requirement region"):
+        check_problem(p.with_method("tight"), other, known)
+    elsewhere = Box(((0.0, 0.01), (0.0, 0.01)))
+    with pytest.raises(ValueError, match="about another set or requirement region"):
+        known.of(region, elsewhere)
+
 
 
 def test_json_holds_recomputed_values(tmp_path: Path, capsys: pytest.CaptureFixture[str]

@@ -121,13 +121,14 @@ def test_sigkill_during_report_leaves_a_complete_old_or_new_report(tmp_path):
 
 
 def test_unwritable_output_fails_before_computing(tmp_path, capsys, monkeypatch):
-    import certify.check as check_module
+    # the command's own name for it, imported first: patching certify.check before the
+    # command's first import would leave the patch bound there for later tests
+    import certify.cli.check as check_command
 
     def never(*args, **kwargs):  # type: ignore[no-untyped-def]
         raise AssertionError("computed before checking the outputs")
 
-    monkeypatch.setattr(check_module, "design_check", never)
-    monkeypatch.setattr("certify.cli.check.design_check", never)
+    monkeypatch.setattr(check_command, "design_check", never)
     fifo = tmp_path / "fifo"
     os.mkfifo(fifo)
     for option in ("--json", "--junit", "--summary"):

@@ -28,12 +28,12 @@ from html.parser import HTMLParser
 from pathlib import Path
 from types import SimpleNamespace
 from typing import Any
+from xml.etree import ElementTree
 
 import numpy as np
 import pytest
 import shapely
 from factories import out_of_range
-from PIL import Image
 
 from certify.check import check_problem
 from certify.cli import main
@@ -42,6 +42,7 @@ from certify.problem import METHODS, load_problem
 from certify.queries import chebyshev, contains, largest_box, margin, max_disturbance, max_eta
 from certify.report import facts as facts_module
 from certify.report.axis import axis_window
+from certify.report.facts import NOT_SIMULATED
 from certify.report.progress import StatusLine
 from certify.report.provenance import provenance, report_date, versions
 from certify.report.validation import (
@@ -78,16 +79,19 @@ NORMALS = np.array([[3 ** 0.5, -1.0], [0.0, -2.0], [0.0, 2.0], [3 ** 0.5, 1.0],
                     [-(3 ** 0.5), -1.0], [-(3 ** 0.5), 1.0]])
 
 
-def figures_of(problem: str) -> tuple[str, ...]:
-    return FIGURES_OF[load_problem(ROOT / problem).motion.dimension]
+def figures_of(problem: str, validated: bool = True) -> tuple[str, ...]:
+    """The figures of ``problem``'s report, written with ``--validate`` or not."""
+    names = FIGURES_OF[load_problem(ROOT / problem).motion.dimension]
+    return names if validated else tuple(n for n in names if n != "validation")
 
 
-def files_of(problem: str) -> set[str]:
+def files_of(problem: str, validated: bool = True) -> set[str]:
     return {"index.md", "index.html", "certificate.json",
-            *(f"{n}.{ext}" for n in figures_of(problem) for ext in ("png", "svg"))}
+            *(f"{n}.svg" for n in figures_of(problem, validated))}
 
 
-FILES = files_of(XY_F0)
+#: The files of a report written without ``--validate``.
+FILES = files_of(XY_F0, validated=False)
 
 
 def shoelace(v: np.ndarray) -> float:
@@ -107,20 +111,20 @@ FRESH = (XY_F3, "problems/acc2004-table1-z-F3.toml")
 
 
 def regenerate(out: Path, problems: tuple[str, ...]) -> Path:
-    """``problems`` reported into ``out`` as documented (from the repository root, a
-    fixed date), half of them by a second process at the same time (the output is
+    """``problems`` reported into ``out`` as documented (from the repository root, with
+    ``--validate``, a fixed date), half of them by a second process at the same time (the output is
     per problem, so the two cannot collide)."""
     others, mine = problems[len(problems) // 2:], problems[:len(problems) // 2]
     env = {**os.environ, "SOURCE_DATE_EPOCH": EPOCH}
     side = subprocess.Popen([sys.executable, "-m", "certify", "report", *others, "-o",
-                             str(out), "--quiet"], cwd=ROOT, env=env,
+                             str(out), "--validate", "--quiet"], cwd=ROOT, env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     try:
         with pytest.MonkeyPatch.context() as mp:
             mp.chdir(ROOT)
             mp.setenv("SOURCE_DATE_EPOCH", EPOCH)
             if mine:
-                assert main(["report", *mine, "-o", str(out), "--quiet"]) == 0
+                assert main(["report", *mine, "-o", str(out), "--validate", "--quiet"]) == 0
     finally:
         _, err = side.communicate(timeout=900)
     assert side.returncode == 0, err
@@ -369,7 +373,7 @@ def test_markdown_tables_hold_the_recomputed_values(committed: Path, problem: st
         assert float(row[1]) == pytest.approx(certified_region(p, name).area, rel=1e-5)
     # Every figure is linked, and exists beside the file.
     for name in FIGURES:
-        assert f"]({name}.png)" in text and f"]({name}.svg)" in text
+        assert f"]({name}.svg)" in text
 
 
 @pytest.mark.parametrize("problem", SHIPPED)
@@ -380,13 +384,13 @@ def test_images_are_embedded_and_valid(committed: Path, problem: str) -> None:
     assert len(page.images) == len(names)
     for img, name in zip(page.images, names, strict=True):
         src = img["src"] or ""
-        assert src.startswith("data:image/png;base64,")
+        assert src.startswith("data:image/svg+xml;base64,")
         data = base64.b64decode(src.split(",", 1)[1])
-        assert data == (base / f"{name}.png").read_bytes()
-        with Image.open(io.BytesIO(data)) as im:
-            assert im.size == (640, 560)
-        svg = (base / f"{name}.svg").read_text()
-        assert "<svg" in svg and "<dc:date>" not in svg
+        assert data == (base / f"{name}.svg").read_bytes()
+        svg = ElementTree.fromstring(data)
+        assert svg.tag == "{http://www.w3.org/2000/svg}svg"
+        assert (svg.get("width"), svg.get("height")) == ("460.8pt", "403.2pt")  # 6.4 x 5.6 in
+        assert b"<dc:date>" not in data
     # Self-contained: nothing fetched from a network.
     html = (base / "index.html").read_text()
     assert not re.search(r"""(src|href)=["']https?:""", html)
@@ -671,7 +675,7 @@ def test_xyz_validation_holds_against_simulation(committed: Path, problem: str) 
 
 
 @pytest.mark.slow
-def test_prism_requirement_is_reported(write_toml: Any, tmp_path: Path, quick: None,
+def test_prism_requirement_is_reported(write_toml: Any, tmp_path: Path,
                                        capsys: pytest.CaptureFixture[str],
                                        monkeypatch: pytest.MonkeyPatch) -> None:
     """A prism requirement of an x-y-z motion: in the tables, the figures and the
@@ -691,8 +695,7 @@ def test_prism_requirement_is_reported(write_toml: Any, tmp_path: Path, quick: N
     monkeypatch.setattr(facts_module, "largest_box", no_box)
     assert run(["report", str(path), "-o", str(tmp_path)], capsys)[0] == 0
     out = tmp_path / "prism"
-    assert {f.name for f in out.iterdir()} == files_of(VOLUME[0]) - {"validation.png",
-                                                                    "validation.svg"}
+    assert {f.name for f in out.iterdir()} == files_of(VOLUME[0], validated=False)
     p = load_problem(path)
     doc = json.loads((out / "certificate.json").read_text())
     assert doc["parameters"]["requirements"]["region"] == {
@@ -708,7 +711,7 @@ def test_prism_requirement_is_reported(write_toml: Any, tmp_path: Path, quick: N
 
 
 @pytest.mark.slow
-def test_empty_line_region_still_gives_a_report(write_toml: Any, tmp_path: Path, quick: None,
+def test_empty_line_region_still_gives_a_report(write_toml: Any, tmp_path: Path,
                                                 capsys: pytest.CaptureFixture[str]) -> None:
     text = (ROOT / HORIZONTAL[1]).read_text().replace("force = [3.0, 0.0, 0.0]",
                                                       "force = [300.0, 0.0, 0.0]")
@@ -738,11 +741,11 @@ def test_identical_inputs_differ_only_in_the_date_line(fresh: Path, tmp_path: Pa
     monkeypatch.chdir(ROOT)
     monkeypatch.setenv("SOURCE_DATE_EPOCH", "1800000000")
     problem = VERTICAL[-1]                # quick to report; the others by the next test
-    assert main(["report", problem, "-o", str(tmp_path), "-q"]) == 0
+    assert main(["report", problem, "-o", str(tmp_path), "--validate", "-q"]) == 0
     a, b = folder(fresh, problem), folder(tmp_path, problem)
     for name in sorted(files_of(problem)):
         old, new = (a / name).read_bytes(), (b / name).read_bytes()
-        if name.endswith((".png", ".svg")):
+        if name.endswith(".svg"):
             assert old == new, name
             continue
         diff = differing_lines(old, new)
@@ -755,15 +758,17 @@ def _recorded_versions(base: Path) -> dict[str, str]:
     return doc["versions"]
 
 
+#: The command the committed reports were written with.
+REGENERATE = "certify report problems/*.toml --validate -o reports"
+
+
 def assert_up_to_date(fresh: Path, problems: tuple[str, ...]) -> None:
     """Regenerating the committed reports of ``problems`` changes nothing but the
-    date line.  Regenerate with ``certify report problems/*.toml -o reports`` from
-    the repository root."""
+    date line.  Regenerate with :data:`REGENERATE` from the repository root."""
     committed = ROOT / "reports"
     for problem in SHIPPED:
         assert (folder(committed, problem) / "certificate.json").exists(), \
-            f"reports/{Path(problem).stem} is missing; run: certify report problems/*.toml " \
-            "-o reports"
+            f"reports/{Path(problem).stem} is missing; run: {REGENERATE}"
     stale = {p.name for p in committed.iterdir()} - {Path(p).stem for p in SHIPPED}
     assert not stale, f"reports/ holds reports of no shipped problem: {sorted(stale)}"
     for problem in problems:
@@ -787,11 +792,11 @@ def assert_up_to_date(fresh: Path, problems: tuple[str, ...]) -> None:
             old, new = (a / name).read_bytes(), (b / name).read_bytes()
             if old == new:
                 continue
-            assert not name.endswith((".png", ".svg")), \
-                f"reports/{a.name}/{name} is stale: run certify report problems/*.toml -o reports"
+            assert not name.endswith(".svg"), \
+                f"reports/{a.name}/{name} is stale: run {REGENERATE}"
             diff = differing_lines(old, new)
             assert len(diff) == 1 and EPOCH_DATE in diff[0][1], \
-                f"reports/{a.name}/{name} is stale: run certify report problems/*.toml -o reports"
+                f"reports/{a.name}/{name} is stale: run {REGENERATE}"
 
 
 @FRESH_GROUP
@@ -812,11 +817,36 @@ HOSTILE_NAME = '<script>alert("x")</script> & <b>bold</b> | *star* _u_'
 HOSTILE_SOURCE = "<img src=x onerror=alert(1)> [link](http://example.invalid) `tick`"
 
 
-@pytest.fixture
-def quick(monkeypatch: pytest.MonkeyPatch) -> None:
-    """Skip the (slow) simulation: it is tested on the shipped reports."""
-    monkeypatch.setattr(facts_module, "validate",
-                        lambda problem, regions, **kw: unavailable("skipped by the test"))
+def test_a_report_simulates_only_when_asked(write_toml: Any, tmp_path: Path,
+                                            monkeypatch: pytest.MonkeyPatch,
+                                            capsys: pytest.CaptureFixture[str]) -> None:
+    """Without ``--validate`` nothing is simulated and the report says how to get the
+    validation; with it, the validation is what the simulation returned."""
+    path = write_toml((ROOT / XY_F3).read_text(), "one.toml")
+
+    def never(*args: Any, **kwargs: Any) -> Any:
+        raise AssertionError("simulated without --validate")
+
+    monkeypatch.setattr(facts_module, "validate", never)
+    assert run(["report", str(path), "-o", str(tmp_path / "plain"), "-q"], capsys)[0] == 0
+    plain = tmp_path / "plain" / "one"
+    assert {p.name for p in plain.iterdir()} == FILES
+    doc = json.loads((plain / "certificate.json").read_text())
+    assert doc["validation"] == {"available": False, "reason": NOT_SIMULATED}
+    assert "--validate" in NOT_SIMULATED
+
+    calls: list[str] = []
+
+    def simulated(problem: Any, regions: Any, **kwargs: Any) -> Any:
+        calls.append(str(problem.path))
+        return unavailable("what the test's simulation said")
+
+    monkeypatch.setattr(facts_module, "validate", simulated)
+    argv = ["report", str(path), "-o", str(tmp_path / "checked"), "--validate", "-q"]
+    assert run(argv, capsys)[0] == 0
+    assert calls == [str(path)]
+    doc = json.loads((tmp_path / "checked" / "one" / "certificate.json").read_text())
+    assert doc["validation"] == {"available": False, "reason": "what the test's simulation said"}
 
 
 def hostile_problem(write_toml: Any) -> Path:
@@ -826,7 +856,7 @@ def hostile_problem(write_toml: Any) -> Path:
     return write_toml(text, "hostile.toml")
 
 
-def test_problem_text_is_escaped_in_html(write_toml: Any, tmp_path: Path, quick: None,
+def test_problem_text_is_escaped_in_html(write_toml: Any, tmp_path: Path,
                                          capsys: pytest.CaptureFixture[str]) -> None:
     path = hostile_problem(write_toml)
     code, _, _ = run(["report", str(path), "-o", str(tmp_path / "out")], capsys)
@@ -838,11 +868,11 @@ def test_problem_text_is_escaped_in_html(write_toml: Any, tmp_path: Path, quick:
     assert page.headings[0] == f"Certification report: {HOSTILE_NAME}"
     params = dict((r[0], r[1]) for r in page.table_with("parameter")[1:])
     assert params["name"] == HOSTILE_NAME and params["source"] == HOSTILE_SOURCE
-    assert "validation: not available (skipped by the test)" in "".join(page.text)
+    assert f"validation: not available ({NOT_SIMULATED})" in "".join(page.text)
 
 
 @pytest.mark.slow
-def test_problem_text_is_escaped_in_markdown(write_toml: Any, tmp_path: Path, quick: None,
+def test_problem_text_is_escaped_in_markdown(write_toml: Any, tmp_path: Path,
                                              capsys: pytest.CaptureFixture[str]) -> None:
     path = hostile_problem(write_toml)
     assert run(["report", str(path), "-o", str(tmp_path / "out")], capsys)[0] == 0
@@ -856,8 +886,8 @@ def test_problem_text_is_escaped_in_markdown(write_toml: Any, tmp_path: Path, qu
     assert values["name"] == HOSTILE_NAME and values["source"] == HOSTILE_SOURCE
     doc = json.loads((tmp_path / "out" / "hostile" / "certificate.json").read_text())
     assert doc["problem"]["name"] == HOSTILE_NAME
-    assert doc["validation"] == {"available": False, "reason": "skipped by the test"}
-    assert not (tmp_path / "out" / "hostile" / "validation.png").exists()
+    assert doc["validation"] == {"available": False, "reason": NOT_SIMULATED}
+    assert not (tmp_path / "out" / "hostile" / "validation.svg").exists()
 
 
 # --------------------------------------------------------------------------- atomicity
@@ -865,7 +895,6 @@ def test_problem_text_is_escaped_in_markdown(write_toml: Any, tmp_path: Path, qu
 
 @pytest.mark.slow
 def test_failed_build_leaves_previous_reports_intact(write_toml: Any, tmp_path: Path,
-                                                     quick: None,
                                                      monkeypatch: pytest.MonkeyPatch) -> None:
     first = write_toml((ROOT / XY_F3).read_text(), "one.toml")
     second = write_toml((ROOT / XY_F0).read_text(), "two.toml")
@@ -876,15 +905,16 @@ def test_failed_build_leaves_previous_reports_intact(write_toml: Any, tmp_path: 
     calls = []
     real = facts_module.gather
 
-    def failing(problem: Any, progress: Any = None) -> Any:
+    def failing(problem: Any, progress: Any = None, **kw: Any) -> Any:
         calls.append(problem.path)
         if len(calls) == 2:
             raise KeyboardInterrupt
-        return real(problem, progress)
+        return real(problem, progress, **kw)
 
     monkeypatch.setattr("certify.report.writer.gather", failing)
-    with pytest.raises(KeyboardInterrupt):
-        main(["report", str(first), str(second), "-o", str(out)])
+    # one worker: in this process, where the patch is; Ctrl-C is exit 130, one line
+    assert main(["report", str(first), str(second), "-o", str(out), "--workers", "1"]) == 130
+    assert calls == [str(first), str(second)]
     assert [p.name for p in out.iterdir()] == ["one"]
     assert sorted(p.name for p in (out / "one").iterdir()) == ["certificate.json", "index.md"]
     assert (out / "one" / "index.md").read_text() == "previous report\n"
@@ -892,7 +922,6 @@ def test_failed_build_leaves_previous_reports_intact(write_toml: Any, tmp_path: 
 
 @pytest.mark.slow
 def test_interrupted_write_leaves_previous_folder_intact(write_toml: Any, tmp_path: Path,
-                                                         quick: None,
                                                          capsys: pytest.CaptureFixture[str],
                                                          monkeypatch: pytest.MonkeyPatch
                                                          ) -> None:
@@ -921,7 +950,6 @@ def test_interrupted_write_leaves_previous_folder_intact(write_toml: Any, tmp_pa
 
 @pytest.mark.slow
 def test_replaced_folder_holds_only_the_new_files(write_toml: Any, tmp_path: Path,
-                                                  quick: None,
                                                   capsys: pytest.CaptureFixture[str]) -> None:
     path = write_toml((ROOT / XY_F3).read_text(), "one.toml")
     out = tmp_path / "out"
@@ -931,8 +959,7 @@ def test_replaced_folder_holds_only_the_new_files(write_toml: Any, tmp_path: Pat
     code, stdout, _ = run(["report", str(path), "-o", str(out)], capsys)
     assert code == 0
     assert stdout.splitlines() == [str(out / "one" / "index.html")]
-    assert {p.name for p in (out / "one").iterdir()} == FILES - {"validation.png",
-                                                                 "validation.svg"}
+    assert {p.name for p in (out / "one").iterdir()} == FILES
     assert [p.name for p in out.iterdir()] == ["one"]
 
 
@@ -1030,7 +1057,7 @@ def test_status_line_only_on_a_terminal_and_not_quiet() -> None:
 
 
 @pytest.mark.slow
-def test_report_is_silent_on_stderr_when_not_a_terminal(tmp_path: Path, quick: None,
+def test_report_is_silent_on_stderr_when_not_a_terminal(tmp_path: Path,
                                                         capsys: pytest.CaptureFixture[str]
                                                         ) -> None:
     code, out, err = run(["report", str(ROOT / XY_F3), "-o", str(tmp_path)], capsys)
@@ -1165,7 +1192,7 @@ def test_report_modules_import_no_cycle_and_no_private_name() -> None:
             "certify.report.view_volume", "certify.report.plots.style"} <= set(graph)
 
 
-def test_failing_requirement_is_reported_as_fail(write_toml: Any, tmp_path: Path, quick: None,
+def test_failing_requirement_is_reported_as_fail(write_toml: Any, tmp_path: Path,
                                                  capsys: pytest.CaptureFixture[str]) -> None:
     text = (ROOT / XY_F3).read_text().replace("min_tension = 0.0", "min_tension = 100.0")
     path = write_toml(text, "strict.toml")
@@ -1184,7 +1211,7 @@ def test_failing_requirement_is_reported_as_fail(write_toml: Any, tmp_path: Path
     assert "Verdict: FAIL" in " ".join("".join(page.text).split())
 
 
-def test_empty_region_still_gives_a_report(write_toml: Any, tmp_path: Path, quick: None,
+def test_empty_region_still_gives_a_report(write_toml: Any, tmp_path: Path,
                                            capsys: pytest.CaptureFixture[str]) -> None:
     text = (ROOT / XY_F3).read_text().replace("force = [3.0, 3.0, 0.0]",
                                                    "force = [60.0, 60.0, 0.0]")
@@ -1238,7 +1265,7 @@ def test_validation_uses_the_problem_semantics_and_tension_limits(
 
 
 @pytest.mark.slow
-def test_inapplicable_method_is_listed_not_fatal(write_toml: Any, tmp_path: Path, quick: None,
+def test_inapplicable_method_is_listed_not_fatal(write_toml: Any, tmp_path: Path,
                                                  capsys: pytest.CaptureFixture[str]) -> None:
     text = (ROOT / XY_F3).read_text().replace(
         '[certify]\nmethod = "paper"',
@@ -1269,8 +1296,45 @@ def test_a_fresh_report_records_the_installed_versions(fresh: Path) -> None:
         assert _recorded_versions(folder(fresh, problem)) == dict(versions())
 
 
+def test_validate_reaches_the_worker_processes(tmp_path: Path,
+                                              monkeypatch: pytest.MonkeyPatch) -> None:
+    """With workers, ``--validate`` is passed to every report's build (a pool that
+    runs its tasks here, so that the simulation can be replaced)."""
+    import concurrent.futures
+
+    class HerePool:
+        def __init__(self, **kwargs: Any) -> None:
+            pass
+
+        def __enter__(self) -> HerePool:
+            return self
+
+        def __exit__(self, *exc: Any) -> None:
+            pass
+
+        def map(self, fn: Any, *columns: Any) -> Any:
+            return [fn(*args) for args in zip(*columns, strict=True)]
+
+    validated: list[str] = []
+
+    def simulated(problem: Any, regions: Any, **kwargs: Any) -> Any:
+        validated.append(Path(problem.path).name)
+        return unavailable("what the test's simulation said")
+
+    monkeypatch.setattr(concurrent.futures, "ProcessPoolExecutor", HerePool)
+    monkeypatch.setattr(facts_module, "validate", simulated)
+    problems = [load_problem(ROOT / p) for p in ("problems/acc2004-table1-x-F0.toml",
+                                                 "problems/acc2004-table1-y-F0.toml")]
+    written = write_reports(problems, tmp_path, workers=2, simulate=True)
+    assert validated == ["acc2004-table1-x-F0.toml", "acc2004-table1-y-F0.toml"]
+    for folder_path, _ in written:
+        doc = json.loads((folder_path / "certificate.json").read_text())
+        assert doc["validation"]["reason"] == "what the test's simulation said"
+
+
 def test_reports_built_in_parallel_are_the_same_files(tmp_path: Path) -> None:
-    # the workers start afresh (forkserver): the full reports, one-axis ones (the cheapest)
+    # the workers start afresh (forkserver): whole reports (no simulation), one-axis
+    # ones (the cheapest)
     problems = [load_problem(ROOT / p) for p in ("problems/acc2004-table1-x-F0.toml",
                                                  "problems/acc2004-table1-y-F0.toml")]
     prov = provenance()

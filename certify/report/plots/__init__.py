@@ -1,7 +1,7 @@
-"""The report's figures: styles and drawing only (matplotlib, Agg, no display).
+"""The report's figures: styles and drawing only (matplotlib, SVG, no display).
 
 - :mod:`~certify.report.plots.style`: sizes, rcParams, colours, a new figure;
-- :mod:`~certify.report.plots.output`: figures to PNG and SVG bytes, reproducibly;
+- :mod:`~certify.report.plots.output`: figures to SVG bytes, reproducibly;
 - :mod:`~certify.report.plots.planar`: x-y regions (x-y motion and slices of x-y-z sets);
 - :mod:`~certify.report.plots.axis`: one-axis motion, bars along the axis and the
   tension bound beneath;

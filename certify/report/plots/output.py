@@ -1,4 +1,8 @@
-"""Figures to PNG and SVG bytes, reproducibly (Agg canvas, no dates or versions)."""
+"""Figures to SVG bytes, reproducibly (no dates or versions).
+
+One vector format: it scales in a browser and in print, and each format costs
+a full draw of the figure (PNG and SVG both took half of a report's time).
+"""
 
 from __future__ import annotations
 
@@ -24,24 +28,20 @@ def figure_of(drawn: Any) -> Figure:
     return drawn.figure
 
 
-def figure_bytes(fig: Figure) -> dict[str, bytes]:
-    """``{"png": ..., "svg": ...}`` of ``fig``, reproducibly."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
+def figure_bytes(fig: Figure) -> bytes:
+    """The SVG of ``fig``, reproducibly."""
+    from matplotlib.backends.backend_svg import FigureCanvasSVG
 
-    FigureCanvasAgg(fig)
-    out = {}
-    for fmt, meta in (("png", {"Software": "certify"}),
-                      ("svg", {"Date": None, "Creator": "certify"})):
-        buf = io.BytesIO()
-        fig.savefig(buf, format=fmt, metadata=meta, dpi=DPI)
-        out[fmt] = buf.getvalue()
-    return out
+    FigureCanvasSVG(fig)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": "certify"}, dpi=DPI)
+    return buf.getvalue()
 
 
-def draw_figures(makers: Mapping[str, Callable[[], Any]]) -> dict[str, dict[str, bytes]]:
-    """Draw each figure under the report's rcParams: ``{name: {"png": bytes, "svg": bytes}}``,
-    in the order of ``makers`` (each a callable drawing one figure and returning what
-    it drew on)."""
+def draw_figures(makers: Mapping[str, Callable[[], Any]]) -> dict[str, bytes]:
+    """Draw each figure under the report's rcParams: ``{name: SVG bytes}``, in the
+    order of ``makers`` (each a callable drawing one figure and returning what it
+    drew on)."""
     import matplotlib
 
     with matplotlib.rc_context(RC):

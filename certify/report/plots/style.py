@@ -13,7 +13,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.colors import Colormap
     from matplotlib.figure import Figure
 
-#: Figure size (inches) and PNG resolution.
+#: Figure size (inches) and resolution (of anything rasterised).
 FIGSIZE = (6.4, 5.6)
 DPI = 100
 #: rcParams that make the output reproducible and readable.
