@@ -332,10 +332,9 @@ def _best_over_depths(region: VolumeSet, depths: np.ndarray,
     """The largest box over every pair of ``depths``: (raw statuses, (volume, lo, hi))."""
     start = region.start[:2]
     best, raws = None, []
-    faces: dict[tuple[float, int], PlanarSet] = {}   # each face is shared by many pairs
     for za, zb in itertools.combinations(depths, 2):
         pattern_raws, found = largest_planar_box(slice_intersection(region, float(za),
-                                                                    float(zb), faces), start)
+                                                                    float(zb)), start)
         raws += pattern_raws
         if found is not None:
             volume = found[0] * float(zb - za)
@@ -344,23 +343,16 @@ def _best_over_depths(region: VolumeSet, depths: np.ndarray,
     return raws, best
 
 
-def slice_intersection(region: VolumeSet, za: float, zb: float,
-                       faces: dict[tuple[float, int], PlanarSet] | None = None
-                       ) -> dict[Orthant, Polytope]:
+def slice_intersection(region: VolumeSet, za: float, zb: float) -> dict[Orthant, Polytope]:
     """Per x-y quadrant, the set-points certified at every face depth of [za, zb], each
-    by the vertical octant of the part of the box it bounds; ``faces`` keeps the faces
-    built (``{(depth, sigma_z): face}``) for the next call."""
+    by the vertical octant of the part of the box it bounds."""
     z0 = region.problem.motion.start[2]
-    built = {} if faces is None else faces
     slices = []
     for top, bottom in itertools.pairwise(_face_depths(z0, za, zb)):
         # Between consecutive faces the box lies in one vertical octant, where its
         # conditions are multilinear: both faces must lie in that octant's faces.
         sigma_z = 1 if top >= z0 else -1
-        for depth in (top, bottom):
-            if (depth, sigma_z) not in built:
-                built[depth, sigma_z] = region.face(depth, sigma_z)
-            slices.append(built[depth, sigma_z])
+        slices += [region.face(top, sigma_z), region.face(bottom, sigma_z)]
     out = {}
     for q in slices[0].orthants:
         A = np.vstack([s.piece(q).polytope.A for s in slices])

@@ -104,13 +104,26 @@ class VolumeSet(CertifiedSet):
         depth the z axis starts on its sliding surface and is held there: the slice is
         the x-y motion's set, which holds what either vertical octant certifies there
         under ideal sliding."""
-        return PlanarSet(self.problem, self.method, depth=float(depth))
+        return self._plane(float(depth), 0)
 
     def face(self, depth: float, sigma_z: int) -> PlanarSet:
         """The (x_d, y_d) that the octants of vertical direction ``sigma_z`` (+1 down,
         −1 up) certify at z_d = ``depth``: what the face at ``depth`` of a 3-D box on
         that side must lie in (its conditions are multilinear within the octant)."""
-        return PlanarSet(self.problem, self.method, depth=float(depth), octant_z=int(sigma_z))
+        return self._plane(float(depth), int(sigma_z))
+
+    def _plane(self, depth: float, octant_z: int) -> PlanarSet:
+        # one set per depth and side: the summary, the largest box, the area curves
+        # and the report ask for the same depths, and a set computes its pieces once
+        key = (depth, octant_z)
+        if key not in self._planes:
+            self._planes[key] = PlanarSet(self.problem, self.method, depth=depth,
+                                          octant_z=octant_z)
+        return self._planes[key]
+
+    @cached_property
+    def _planes(self) -> dict[tuple[float, int], PlanarSet]:
+        return {}
 
     def contains_points(self, points: np.ndarray, tol: float = CERTIFY_TOL) -> np.ndarray:
         """As for every set, except at exactly the start depth, where the answer is the
