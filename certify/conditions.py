@@ -104,17 +104,23 @@ def length_over_depth(robot: Robot, lo: np.ndarray,
     the base's and h_i the horizontal distance from A_i − B_i to (x, y); L_i/d =
     sqrt(1 + (h_i/d)²) grows with h_i and falls with d: its extremes pair the
     nearest (farthest) point of the x-y box with the deepest (shallowest) z.
-    An unbounded depth gives a smallest ratio of 1.
+    An unbounded depth gives a smallest ratio of 1.  ``lo`` and ``hi`` may be
+    stacks of boxes (..., 3); the ratios are then (..., 6).
     """
     delta = tension_model(robot).depth_offset
     offsets = cable_offsets(robot)[:, :2]
-    near = np.clip(offsets, lo[:2], hi[:2])
-    h_min = np.linalg.norm(offsets - near, axis=1)
-    corners = np.array(list(itertools.product(*zip(lo[:2], hi[:2], strict=True))))
-    h_max = np.max(np.linalg.norm(offsets[:, None, :] - corners[None], axis=2), axis=1)
+    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    near = np.clip(offsets, lo[..., None, :2], hi[..., None, :2])
+    h_min = np.linalg.norm(offsets - near, axis=-1)
+    # the four corners of each x-y box, (..., 4, 2)
+    corners = np.stack([np.stack([lo[..., 0] if i == 0 else hi[..., 0],
+                                  lo[..., 1] if j == 0 else hi[..., 1]], axis=-1)
+                        for i, j in itertools.product((0, 1), (0, 1))], axis=-2)
+    h_max = np.max(np.linalg.norm(offsets[:, None, :] - corners[..., None, :, :], axis=-1),
+                   axis=-1)
     with np.errstate(divide="ignore"):
-        low = np.sqrt(1.0 + (h_min / (hi[2] + delta)) ** 2)
-        high = np.sqrt(1.0 + (h_max / (lo[2] + delta)) ** 2)
+        low = np.sqrt(1.0 + (h_min / (hi[..., 2:3] + delta)) ** 2)
+        high = np.sqrt(1.0 + (h_max / (lo[..., 2:3] + delta)) ** 2)
     return low, high
 
 

@@ -167,3 +167,46 @@ def margin(region: CertifiedSet | Problem, task: TaskRegion) -> MarginAnswer:
         how=how, task=task, min_tension=value, cable=cable + 1,
         per_cable=tuple(float(t) for t in lower), max_tension=max_value, max_cable=max_cable,
         limits=(limits.minimum, limits.maximum))
+
+
+def interval_margins(region: CertifiedSet, lower: np.ndarray,
+                     upper: np.ndarray) -> tuple[np.ndarray, tuple[int | None, ...]]:
+    """:func:`margin` over each interval [lower_k, upper_k] of a one-axis motion, all
+    at once: its certified minimum tension (N; NaN where :func:`margin` gives no
+    number) and the tightest cable (None there).
+
+    The same formulation, cell by cell: each interval's parts on either side of the
+    start, the method's state vertices at their ends, N_i and L_i/d bounded over
+    the states' positions; only the loop over intervals is vectorised.
+    """
+    problem = region.problem
+    robot = problem.robot
+    per_newton = robot.mass / tension_model(robot).scale
+    c0 = np.asarray(lower, dtype=float).reshape(-1)
+    c1 = np.asarray(upper, dtype=float).reshape(-1)
+    m = len(c0)
+    x0 = float(region.start[0])
+    lowest = np.full((m, 6), np.inf)
+    outside = np.zeros(m, dtype=bool)
+    for orthant in region.orthants:
+        # the part in the closed orthant, where it has length (split_by_orthant)
+        lo = np.maximum(c0, x0) if orthant[0] > 0 else c0
+        hi = c1 if orthant[0] > 0 else np.minimum(c1, x0)
+        rows = np.flatnonzero(hi > lo)
+        if not len(rows):
+            continue
+        bounds = region.piece(orthant).bounds
+        ends = np.column_stack([lo[rows], hi[rows]])                      # (k, 2)
+        beyond = (ends[..., None] @ bounds.A_extra.T > bounds.b_extra + CERTIFY_TOL)
+        outside[rows] |= np.any(beyond, axis=(1, 2))
+        for phase in bounds.phases:
+            states = phase.vertices_at(ends.reshape(-1, 1)).reshape(len(rows), -1, 6)
+            n_min = numerator_at(problem, states).min(axis=1)              # (k, 6)
+            ratio_lo, ratio_hi = length_over_depth(robot, states[..., :3].min(axis=1),
+                                                   states[..., :3].max(axis=1))
+            low = np.where(n_min >= 0, ratio_lo, ratio_hi) * n_min
+            lowest[rows] = np.minimum(lowest[rows], per_newton * low)
+    cables = np.argmin(lowest, axis=1)
+    value = np.where(outside, np.nan, lowest[np.arange(m), cables])
+    return value, tuple(None if out else int(c) + 1 for out, c in zip(outside, cables,
+                                                                      strict=True))

@@ -18,8 +18,7 @@ from typing import Any
 import numpy as np
 
 from certify.problem import Problem
-from certify.queries import margin
-from certify.shapes import Box
+from certify.queries.tension import interval_margins
 
 #: Cells of the tension lower bound along the axis, over the whole window.
 PROFILE_CELLS = 120
@@ -114,9 +113,11 @@ class TensionProfile:
 def tension_profile(region: Any, window: AxisWindow,
                     cells: int = PROFILE_CELLS) -> TensionProfile:
     """:func:`certify.queries.margin` over cells tiling each certified interval of
-    ``region`` within ``window`` (about ``cells`` cells over the window's length)."""
+    ``region`` within ``window`` (about ``cells`` cells over the window's length),
+    every cell at once (:func:`certify.queries.tension.interval_margins`)."""
     width = (window.upper - window.lower) / cells
-    lower, upper, bound, cable = [], [], [], []
+    lower: list[float] = []
+    upper: list[float] = []
     for lo, hi in region.intervals:
         a, b = window.clip(lo, hi)
         if not b > a:
@@ -124,10 +125,8 @@ def tension_profile(region: Any, window: AxisWindow,
         n = max(int(np.ceil((b - a) / width)), 4)
         edges = np.linspace(a, b, n + 1)
         for c0, c1 in itertools.pairwise(edges):
-            answer = margin(region, Box(((float(c0), float(c1)),)))
             lower.append(float(c0))
             upper.append(float(c1))
-            bound.append(np.nan if answer.min_tension is None else answer.min_tension)
-            cable.append(answer.cable)
-    return TensionProfile(np.array(lower), np.array(upper), np.array(bound), tuple(cable))
+    bound, cable = interval_margins(region, np.array(lower), np.array(upper))
+    return TensionProfile(np.array(lower), np.array(upper), bound, cable)
 

@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 import shapely
 import shapely.ops
-from factories import BASE_HALF_EDGE, ETA, GRAVITY, MASS, START_DEPTH, slow_after
+from factories import BASE_HALF_EDGE, ETA, GRAVITY, MASS, START_DEPTH, shipped, slow_after
 from paper_equations import printed_rows
 from scipy.optimize import linprog, minimize
 from shapely.geometry import Polygon as ShapelyPolygon
@@ -38,6 +38,7 @@ from certify.queries import (
     project,
     region_summary,
 )
+from certify.queries.tension import interval_margins
 from certify.robot import tensions_closed_form
 from certify.shapes import Box, Polygon
 from certify.vocabulary import Status
@@ -995,3 +996,25 @@ def test_a_vertical_disturbance_above_the_weight_certifies_nothing():
                              pr.robot.gravity - fz / pr.robot.mass)
     assert np.all(t < 0)
     assert not contains(pr, Box(((0.0, 0.01), (0.0, 0.01)))).certified
+
+
+@pytest.mark.parametrize("method", ["paper", "tight", "phase"])
+@pytest.mark.parametrize("stem", ["acc2004-table1-x-F3", "acc2004-table1-y-F0",
+                                  "acc2004-table1-z-F3"])
+def test_interval_margins_are_margin_cell_by_cell(stem: str, method: str) -> None:
+    """The report's tension profile asks for every cell at once: each answer is
+    margin's over that cell, bitwise, for cells on either side of the start, across
+    it, and beyond the reach (no number there)."""
+    region = certified_region(load_problem(shipped(stem)).with_method(method))
+    x0 = float(region.start[0])
+    rng = np.random.default_rng(11)
+    lower = np.concatenate([rng.uniform(x0 - 1.0, x0 + 1.0, 40), [x0 - 0.1, x0, x0 - 9.0]])
+    upper = lower + np.concatenate([rng.uniform(1e-4, 0.5, 40), [0.2, 0.1, 0.01]])
+    values, cables = interval_margins(region, lower, upper)
+    answers = [margin(region, Box(((float(a), float(b)),))) for a, b in zip(lower, upper,
+                                                                             strict=True)]
+    assert [a.cable for a in answers] == list(cables)
+    expected = [np.nan if a.min_tension is None else a.min_tension for a in answers]
+    np.testing.assert_array_equal(values, expected)
+    assert np.isnan(values[-1]) and cables[-1] is None     # 9 m from the start: beyond
+    assert np.isfinite(values[-3])                         # across the start
