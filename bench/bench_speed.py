@@ -8,8 +8,9 @@ Prints, in one run:
    same optimisation that the query replaced (the tests' reference), and the ratio;
 3. batch throughput (``certify.batch.evaluate``: area, chebyshev_radius, certified,
    min_tension), every design at once (``paper``, ``tight``, ``phase``; a boundary
-   layer) and design by design (a vertical motion), beside a loop building one cvxpy
-   problem per design;
+   layer; a vertical motion) and design by design (``tight`` on a vertical motion,
+   whose velocity caps tie with its own piece: the single path's to choose), beside a
+   loop building one cvxpy problem per design;
 4. how cost grows with the number of designs, of simulated set-points and of
    reports written, with the log-log slope (1 = linear); the wall time of
    ``certify report`` on the nine seed problems, and of one validated report.
@@ -159,9 +160,10 @@ def batch(designs: list[int], per_design: list[int]) -> None:
     cases = [(m, designs, "every design at once") for m in ("paper", "tight", "phase")]
     layered = problem.with_switching(Switching("boundary_layer", layer_width=0.01))
     cases.append(("phase, boundary layer", designs[:-1], "every design at once"))
-    # vertical motion: no stacked form, each design's set built by the single path
     vertical = load_problem(ROOT / "problems" / "acc2004-table1-z-F3.toml")
-    cases.append(("paper, z motion", per_design, "design by design"))
+    cases.append(("paper, z motion", designs[:-1], "every design at once"))
+    # tight's downward caps tie with its own piece here: the single path decides
+    cases.append(("tight, z motion", per_design, "design by design"))
     for method, sizes, how in cases:
         print(f"  method {method} ({how})")
         base = layered if "boundary" in method else vertical if "z motion" in method else problem
@@ -235,7 +237,7 @@ def main() -> None:
     parser.add_argument("--designs", type=int, nargs="+", default=[100, 1000, 10000, 100000],
                         help="batch sizes of the stacked path (paper, tight, phase)")
     parser.add_argument("--per-design", type=int, nargs="+", default=[10, 100, 300],
-                        help="batch sizes of the design-by-design path (z motion)")
+                        help="batch sizes of the design-by-design path (tight on a z motion)")
     parser.add_argument("--set-points", type=int, nargs="+", default=[100, 1000, 10000])
     parser.add_argument("--reports", type=int, nargs="+", default=[1, 3, 9],
                         help="numbers of seed problems reported at once")

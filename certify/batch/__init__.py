@@ -11,7 +11,7 @@ its status column says which.
 
 The metrics are those of the single-problem path (:mod:`certify.queries`,
 :mod:`certify.check`), so a row equals what ``certify query`` / ``certify check``
-answer for that design.  The cheap ones of x, y and x-y designs (``area``,
+answer for that design.  The cheap ones of x, y, z and x-y designs (``area``,
 ``chebyshev_radius``, ``certified``, ``min_tension``, ``pass``) are computed for
 every design at once, by any method and switching (:mod:`certify.batch.fast`);
 the rest, and any design whose answer is borderline there, design by design.

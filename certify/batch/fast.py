@@ -1,5 +1,5 @@
-"""The cheap metrics of many designs at once: x, y and x-y motions, by ``paper``,
-``tight`` or ``phase``, under any switching semantics.
+"""The cheap metrics of many designs at once: x, y, z and x-y motions, by
+``paper``, ``tight`` or ``phase``, under any switching semantics.
 
 For designs that share a motion, a start and a task region, :func:`evaluate_stacked`
 computes ``area``, ``chebyshev_radius``, ``certified``, ``min_tension`` and
@@ -65,8 +65,8 @@ STACKED_METHODS = frozenset({MethodName.PAPER.value, MethodName.TIGHT.value,
                              MethodName.PHASE.value})
 #: The switching semantics computed here.
 STACKED_SWITCHING = frozenset(SwitchingKind)
-#: The motions computed here: those of the horizontal axes.
-STACKED_MOTIONS = frozenset({MotionKind.X, MotionKind.Y, MotionKind.XY})
+#: The motions computed here: every one but x-y-z (its slices need 3-D clipping).
+STACKED_MOTIONS = frozenset({MotionKind.X, MotionKind.Y, MotionKind.Z, MotionKind.XY})
 #: A verdict or a convexity test this close (relative) to its threshold is left to
 #: the single-problem path.
 MARGIN = 1e-11
@@ -186,6 +186,12 @@ def method_pieces(designs: Designs, axes: Axes, method: str) -> list[StackedPiec
     certifies more, a velocity-capped alternative
     (:meth:`certify.sets.CertifiedSet.method_bounds`)."""
     every = orthants(len(axes))
+    if method == MethodName.PHASE.value and all(j == 2 for j in axes):
+        # phase bounds a vertical motion as tight does (certify.bounds.phase_bounds);
+        # under ideal sliding its reaching windows are also tried: the single path's
+        pieces = method_pieces(designs, axes, MethodName.TIGHT.value)
+        return [replace(piece, decided=piece.decided & ~windows_apply(designs, axes, q))
+                for piece, q in zip(pieces, every, strict=True)]
     if method == MethodName.PAPER.value:
         return stacked_pieces(designs, [paper_bounds(designs, axes, q) for q in every])
     if method == MethodName.PHASE.value:
@@ -236,7 +242,8 @@ def _larger(best: StackedPiece, other: StackedPiece, offered: np.ndarray) -> Sta
     a, b = other.area, best.area
     threshold = b * (1 + 1e-12) + 1e-15
     more = offered & (a > threshold)
-    close = offered & (np.abs(a - threshold) <= MARGIN * np.maximum(b, 1e-300))
+    with np.errstate(invalid="ignore"):     # two unbounded lengths: neither is more
+        close = offered & (np.abs(a - threshold) <= MARGIN * np.maximum(b, 1e-300))
     chosen = _either(more, other, best)
     return replace(chosen, decided=chosen.decided & ~close & (other.decided | ~offered))
 
@@ -323,16 +330,19 @@ def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, meth
         # slivers are decided by the single-problem path's tolerances
         decided &= np.all(~nonempty | (areas > 1e-10), axis=1)
     empty = ~nonempty.any(axis=1)
+    # a downward z motion may be certified to every depth: no number then
+    unbounded = ~empty & ~np.isfinite(total)
     values: dict[str, np.ndarray] = {}
     statuses: dict[str, np.ndarray] = {}
-    set_status = _verdicts(~empty, Status.EMPTY)
-    values["area"] = np.where(empty, 0.0, total)
+    set_status = np.where(unbounded, Status.UNBOUNDED.value,
+                          _verdicts(~empty, Status.EMPTY)).astype(object)
+    values["area"] = np.where(empty, 0.0, np.where(unbounded, np.nan, total))
     statuses["area"] = set_status
     if "chebyshev_radius" in needed:
         radius, exact = (_longest_half(shapes) if len(axes) == 1  # type: ignore[arg-type]
                          else _chebyshev(shapes, nonempty, total))  # type: ignore[arg-type]
-        decided &= exact | empty
-        values["chebyshev_radius"] = np.where(empty, np.nan, radius)
+        decided &= exact | empty | unbounded
+        values["chebyshev_radius"] = np.where(empty | unbounded, np.nan, radius)
         statuses["chebyshev_radius"] = set_status
     contained = np.zeros(n, dtype=bool)
     if task is not None and ({"certified", "min_tension"} & needed):
@@ -424,7 +434,8 @@ def _passes(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
         fails.append(np.zeros(n, dtype=bool))
         unsure.append(rate)
     area = values["area"]
-    empty = statuses["area"] != Status.CERTIFIED.value
+    # no number for an unbounded set: it passes any finite requirement
+    empty = statuses["area"] == Status.EMPTY.value
     need = ~np.isnan(req["area"])
     fails.append(need & (empty | (area - req["area"] < 0)))
     unsure.append(need & ~empty & (np.abs(area - req["area"]) <= MARGIN * (1 + area)))
@@ -507,7 +518,8 @@ def _longest_half(segments: Sequence[Segments]) -> tuple[np.ndarray, np.ndarray]
     length_minus = np.where(minus.empty, 0.0, minus.hi - minus.lo)
     length_plus = np.where(plus.empty, 0.0, plus.hi - plus.lo)
     reach = GEOMETRY_TOL * np.maximum(1.0, np.abs(plus.lo))
-    gap = plus.lo - (minus.hi + reach)
+    with np.errstate(invalid="ignore"):     # an empty segment's ends are ±inf
+        gap = plus.lo - (minus.hi + reach)
     both = ~minus.empty & ~plus.empty
     merged = both & (gap <= 0)
     longest = np.where(merged, np.maximum(plus.hi, minus.hi) - minus.lo,

@@ -1,13 +1,15 @@
-"""The bound methods for many designs at once, for motions of the horizontal axes
-(x, y or x-y), under every switching semantics.
+"""The bound methods for many designs at once, for x, y, z and x-y motions, under
+every switching semantics.
 
 :func:`certify.bounds.paper_bounds`, :func:`~certify.bounds.tight_bounds` (and its
 velocity-capped alternatives) and :func:`~certify.bounds.phase_bounds` with a
 leading design axis: the same states, term for term, as
 :class:`~certify.batch.stacked.StackedBounds`, widened by each axis's
 :class:`~certify.bounds.Band` (:func:`bands`).  ``axes`` are the moving axes
-(0 for x, 1 for y), one set-point coordinate and one sign of the orthant σ each;
-the other horizontal axis and z are held.  Which designs a method's other
+(0 for x, 1 for y, 2 for z), one set-point coordinate and one sign of the orthant
+σ each; the other axes are held.  A moving z enters as its depth and as
+G = g − e_z, both affine in the set-point (``phase`` bounds it as ``tight`` does:
+:func:`certify.bounds.phase_bounds`).  Which designs a method's other
 alternatives could change is said by :func:`cap_binds` and :func:`windows_apply`;
 the caller leaves those to the single-problem path.
 """
@@ -240,13 +242,16 @@ def _box_bounds(designs: Designs, axes: Axes, sigma: Orthant, band: Bands, *,
         high = (zero_row, upper[:, j])
         forces.append((low, high) if sj > 0 else ((-high[0], -high[1]), (-low[0], -low[1])))
     g = designs.gravity
-    (_, e_z_high), (_, e_z_low) = forces[2][1], forces[2][0]
-    G = ((zero_row, g - e_z_high), (zero_row, g - e_z_low))
+    # G = g − e_z (:func:`certify.bounds.core.state_box`), affine in a moving z
+    (row_low, e_z_low), (row_high, e_z_high) = forces[2]
+    G = ((zero_row - row_high, g - e_z_high), (zero_row - row_low, g - e_z_low))
     intervals = (positions[0], positions[1], positions[2], forces[0], forces[1], G)
     reach = designs.reach(sigma, axes)
-    A_extra = np.broadcast_to(np.diag(s), (n, d, d)).copy()
+    # no row where the reach is infinite (downward z): a zero row cuts nothing
+    bounded = np.isfinite(reach)
+    A_extra = np.broadcast_to(np.diag(s), (n, d, d)) * bounded[:, :, None]
     x0 = start[:, axes]
-    b_extra = reach + s * x0
+    b_extra = np.where(bounded, reach + s * x0, 1.0)
     near = x0 - s * under[:, axes]
     far = x0 + s * (reach + over[:, axes])
     limits_lo[:, axes], limits_hi[:, axes] = np.minimum(near, far), np.maximum(near, far)
@@ -256,8 +261,10 @@ def _box_bounds(designs: Designs, axes: Axes, sigma: Orthant, band: Bands, *,
 
 def windows_apply(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
     """(n,): where ``phase``'s reaching-window alternatives are tried (ideal sliding),
-    λT̄ ≥ :data:`certify.bounds.methods.WINDOWS_FROM` on some moving axis
-    (:func:`certify.bounds.methods.reaching_windows_bounds`)."""
+    λT̄ ≥ :data:`certify.bounds.methods.WINDOWS_FROM` on some moving axis, and
+    always when z moves (:func:`certify.bounds.methods.reaching_windows_bounds`)."""
+    if 2 in axes:
+        return designs.ideal.copy()
     lam = designs.surface_slope[:, axes]
     # within rounding of the threshold counts as tried: the caller leaves both alike
     return designs.ideal & (np.max(lam, axis=1) * reaching_time(designs, axes, sigma)

@@ -20,7 +20,7 @@ import numpy as np
 from certify.bounds import Orthant
 from certify.bounds.core import static_workspace_corners
 from certify.overrides import scalar_override
-from certify.problem import Problem
+from certify.problem import MIN_DEPTH, Problem
 from certify.robot import cable_offsets, tension_model
 
 #: The requirements :class:`Designs` carries.
@@ -37,6 +37,8 @@ class Designs:
     surface_slope, reaching_rate, force : ndarray (n, 3)
         λ, η and F of the x, y, z axes.
     start : ndarray (n, 3)
+    depth_range : ndarray (n, 2)
+        The motion's ``depth_range`` (z_min, z_max; z_max may be infinite).
     min_tension, max_tension : ndarray (n,)
         The tension limits (max NaN where none is set).
     layer_width, sample_time : ndarray (n,)
@@ -62,6 +64,7 @@ class Designs:
     reaching_rate: np.ndarray
     force: np.ndarray
     start: np.ndarray
+    depth_range: np.ndarray
     min_tension: np.ndarray
     max_tension: np.ndarray
     layer_width: np.ndarray
@@ -108,6 +111,7 @@ class Designs:
             reaching_rate=np.array([p.controller.reaching_rate[:3] for p in problems]),
             force=np.array([p.disturbance.force[:3] for p in problems]),
             start=np.array([p.motion.start for p in problems], dtype=float).reshape(-1, 3),
+            depth_range=np.array([p.motion.depth_range for p in problems], dtype=float),
             min_tension=np.array([p.tension_limits.minimum for p in problems]),
             max_tension=np.array([np.nan if p.tension_limits.maximum is None
                                   else p.tension_limits.maximum for p in problems]),
@@ -172,16 +176,28 @@ class Designs:
 
     def reach(self, sigma: Orthant, axes: tuple[int, ...] = (0, 1)) -> np.ndarray:
         """(n, len(axes)): how far each design's set-points may lie from the start
-        along each moving axis toward σ and stay in its static workspace
-        (:func:`certify.bounds.static_axis_reach`)."""
+        along each moving axis toward σ (:func:`certify.bounds.axis_reach`): within
+        its static workspace for x and y (:func:`certify.bounds.static_axis_reach`),
+        within ``depth_range`` and never above the shallowest depth the layout hangs
+        at for z (infinite downward when the range is)."""
         s = np.asarray(sigma, dtype=float)
         out = np.zeros((len(self), len(axes)))
+        flat = [col for col, j in enumerate(axes) if j < 2]
         for layout, corner in enumerate(self.corners):
             mine = self.layout == layout
-            if len(corner) and mine.any():
+            if flat and len(corner) and mine.any():
                 # max_k σ_j (corner_kj − start_j), as the single path rounds it
-                gap = s * (corner[None, :, axes] - self.start[mine][:, None, axes])
-                out[mine] = np.maximum(gap.max(axis=1), 0.0)
+                horizontal = [axes[col] for col in flat]
+                gap = s[flat] * (corner[None, :, horizontal]
+                                 - self.start[mine][:, None, horizontal])
+                out[np.ix_(mine, flat)] = np.maximum(gap.max(axis=1), 0.0)
+        if 2 in axes:
+            col = axes.index(2)
+            z0 = self.start[:, 2]
+            z_min = np.maximum(self.depth_range[:, 0],
+                               np.maximum(MIN_DEPTH, MIN_DEPTH - self.depth_offset))
+            out[:, col] = (self.depth_range[:, 1] - z0 if s[col] > 0
+                           else np.maximum(z0 - z_min, 0.0))
         return out
 
 
@@ -273,8 +289,14 @@ def binding_numerators(designs: Designs, box: Box,
     ends and d's (and x, y's when G changes sign) are branched on.  Every other
     corner's row is implied by one of these over the orthant, so the rows
     describe the same set as :func:`certify.conditions.tension_rows`' over all
-    corners, with 2 to 16 rows per cable instead of 2^6.  The caller makes sure
-    d > 0.
+    corners, with 2 to 16 rows per cable instead of 2^6.  When z moves (alone: x, y
+    and e held), d and G are affine in the set-point and N is linear in each: their
+    ends are the corners, four rows per cable.  The caller makes sure d > 0.
+
+    Raises
+    ------
+    ValueError
+        When z moves with x, y or e (N would be quadratic in the set-point).
     """
     x, y, z, e_x, e_y, G = box
     fg, pg = designs.force_gain, designs.position_gain          # (n, 6, 2)
@@ -310,16 +332,24 @@ def binding_numerators(designs: Designs, box: Box,
     carried = [pick(e, sign * fg_t[k] < 0) for k, e in enumerate((e_x, e_y))]
     alpha_g = fg_t[0][None] * carried[0][0] + fg_t[1][None] * carried[1][0]
     beta_g = fg_t[0] * carried[0][1] + fg_t[1] * carried[1][1]
-    depth_ends = [z[0][1], z[1][1]]
-    if np.array_equal(depth_ends[0], depth_ends[1]):
+    depth_ends = [z[0], z[1]]
+    if held(z):
         depth_ends = depth_ends[:1]
-    G_ends = (G[0][1], G[1][1])
-    one_sign = bool(np.all(G_ends[0] >= 0) or np.all(G_ends[1] <= 0))
+    G_ends = (G[0], G[1])
+    # a moving z (the depth's and G's rows): N stays affine only while e and x, y
+    # are held, as they are when z moves alone
+    depth_moves = any(np.any(row) for row, _ in depth_ends)
+    G_moves = any(np.any(row) for row, _ in G_ends)
+    if (depth_moves and np.any(alpha_g)) or (G_moves and not (held(x) and held(y))):
+        raise ValueError("N is not affine in the set-point: z moves with x, y or e")
+    one_sign = bool(np.all(G_ends[0][1] >= 0) or np.all(G_ends[1][1] <= 0))
     alphas, betas = [], []
-    for depth_end in depth_ends:
+    for depth_row, depth_end in depth_ends:
         depth = (depth_end + designs.depth_offset)[None, :]
         alpha_e, beta_e = depth[None] * alpha_g, depth * beta_g
-        for G_value in G_ends:
+        if depth_moves:
+            alpha_e = alpha_e + depth_row.T[:, None, :] * beta_g[None]
+        for G_row, G_value in G_ends:
             Gv = G_value[None, :]
             if one_sign:
                 choices = [[pick(q, sign * Gv * pg_t[k] < 0)] for k, q in enumerate((x, y))]
@@ -329,8 +359,12 @@ def binding_numerators(designs: Designs, box: Box,
                            + ([] if held(q) else [pick(q, None)])
                            for k, q in enumerate((x, y))]
             for px, py in itertools.product(*choices):
-                alphas.append(alpha_e + Gv[None] * (pg_t[0][None] * px[0] + pg_t[1][None] * py[0]))
-                betas.append(beta_e + Gv * (pg_t[0] * px[1] + pg_t[1] * py[1] + offset_t))
+                lever = pg_t[0] * px[1] + pg_t[1] * py[1] + offset_t        # ν·(x, y) + a
+                alpha = alpha_e + Gv[None] * (pg_t[0][None] * px[0] + pg_t[1][None] * py[0])
+                if G_moves:
+                    alpha = alpha + G_row.T[:, None, :] * lever[None]
+                alphas.append(alpha)
+                betas.append(beta_e + Gv * lever)
     # (d, 6, n, W) and (6, n, W) back to (n, 6, W, d) and (n, 6, W)
     return (np.stack(alphas, axis=-1).transpose(2, 1, 3, 0),
             np.stack(betas, axis=-1).transpose(1, 0, 2))

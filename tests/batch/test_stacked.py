@@ -8,6 +8,7 @@ shortcut of ``certify.overrides`` says exactly what the file reader says."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -20,6 +21,7 @@ from certify.batch.methods import cap_binds, paper_bounds, phase_bounds
 from certify.batch.polygons import clip
 from certify.batch.stacked import Designs, condition_rows
 from certify.bounds import QUADRANTS
+from certify.check import check_problem
 from certify.errors import NumericalError, ProblemError
 from certify.overrides import with_overrides
 from certify.problem import Switching, load_problem
@@ -99,11 +101,86 @@ def test_boundary_layer_designs_equal_the_single_problem_path(stem, method):
         "disturbance.force[0]": uniform(rng, 0.0, 6.0, n)}, method=method, least_decided=0.8)
 
 
+def vertical(stem, depth_range=None):
+    """A shipped vertical motion without its reaching-rate requirement (whose search
+    is the single path's, so ``pass`` would be answered there); ``depth_range`` to
+    bound it below."""
+    problem = load_problem(shipped(stem))
+    problem = replace(problem, requirements=replace(problem.requirements, reaching_rate=None))
+    if depth_range is not None:
+        problem = replace(problem, motion=replace(problem.motion, depth_range=depth_range))
+    return problem
+
+
+def vertical_designs(seed, n):
+    """η and F_z across Eq. 33's threshold η ≤ g − 3F_z/m (downward set unbounded below
+    it) and F_z beyond the weight (G changes sign), mass and λ."""
+    rng = np.random.default_rng(seed)
+    return {"controller.eta": uniform(rng, 0.02, 12.0, n),
+            "robot.mass": uniform(rng, 6.0, 20.0, n),
+            "disturbance.force[2]": uniform(rng, 0.0, 30.0, n),
+            "controller.lambda": uniform(rng, 0.05, 3.0, n)}
+
+
+@pytest.mark.parametrize(("method", "least"), [("paper", 0.9), ("tight", 0.6), ("phase", 0.0)])
+@pytest.mark.parametrize("stem", ["acc2004-table1-z-F3", "acc2004-table1-z-F0"])
+def test_vertical_designs_equal_the_single_problem_path(stem, method, least):
+    # a downward z is certified to every depth below the threshold (unbounded: no
+    # number), bounded or empty above it; phase's reaching windows, always tried for
+    # a moving z under ideal sliding, are the single path's
+    decided = assert_rows_equal_single_path(vertical(stem), vertical_designs(53, 40),
+                                            method=method, least_decided=least)
+    if method == "phase":
+        assert not decided.any()
+
+
+@pytest.mark.parametrize("method", ["paper", "tight"])
+def test_vertical_designs_of_a_bounded_depth_range_equal_the_single_problem_path(method):
+    # the downward reach is a row, 2.5 m down: the set is bounded
+    decided = assert_rows_equal_single_path(vertical("acc2004-table1-z-F3", (0.2, 3.5)),
+                                            vertical_designs(67, 30), method=method,
+                                            least_decided=0.6)
+    df = evaluate(vertical("acc2004-table1-z-F3", (0.2, 3.5)), {"controller.eta": [0.1]},
+                  ["area"], method=method)
+    assert df.loc[0, "area_status"] == "certified" and float(df.loc[0, "area"]) <= 3.3
+    assert decided.any()
+
+
 @pytest.mark.parametrize("method", ["tight", "phase"])
-@pytest.mark.parametrize("stem", ["acc2004-table1-xy-F3", "acc2004-table1-y-F3"])
+def test_vertical_designs_under_a_boundary_layer_equal_the_single_problem_path(method):
+    # phase bounds a vertical motion as tight does (no horizontal axis to slide on)
+    rng = np.random.default_rng(59)
+    n = 30
+    overrides = {**vertical_designs(61, n), "certify.switching": ["boundary_layer"] * n,
+                 "certify.layer_width": list(10 ** rng.uniform(-4, -1, n))}
+    assert_rows_equal_single_path(vertical("acc2004-table1-z-F3"), overrides, method=method,
+                                  least_decided=0.25)
+
+
+def test_an_unbounded_vertical_set_has_no_number_and_passes_an_area_requirement():
+    base = replace(vertical("acc2004-table1-z-F3"),
+                   requirements=replace(vertical("acc2004-table1-z-F3").requirements,
+                                        area=2.0))
+    df = evaluate(base, {"controller.eta": [0.1, 11.0]}, [*CHEAP, "pass"], method="paper")
+    for i in range(2):
+        expected = single_path(with_overrides(base, {"controller.eta": [0.1, 11.0][i]}),
+                               ["area", "chebyshev_radius"])
+        assert df.loc[i, "area_status"] == expected["area"].status
+        assert df.loc[i, "chebyshev_radius_status"] == expected["chebyshev_radius"].status
+    assert df.loc[0, "area_status"] == "unbounded" and pd.isna(df.loc[0, "area"])
+    assert pd.isna(df.loc[0, "chebyshev_radius"])
+    assert bool(df.loc[0, "pass"]) is True          # unbounded passes any finite area
+    assert check_problem(with_overrides(base, {"controller.eta": 0.1})).status.value == \
+        df.loc[0, "pass_status"]
+
+
+@pytest.mark.parametrize("method", ["tight", "phase"])
+@pytest.mark.parametrize("stem", ["acc2004-table1-xy-F3", "acc2004-table1-y-F3",
+                                  "acc2004-table1-z-F3"])
 def test_sampled_designs_equal_the_single_problem_path_refusals_included(stem, method):
     # sample times up to where λT and the sampling error make the single path refuse
-    base = load_problem(shipped(stem))
+    # (a vertical motion bounded below: with no bound every sampled design is refused)
+    base = (vertical(stem, (0.2, 3.5)) if "-z-" in stem else load_problem(shipped(stem)))
     rng = np.random.default_rng(43)
     n = 30
     overrides = {"certify.switching": ["sampled"] * n,
@@ -287,8 +364,8 @@ def test_only_x_y_designs_under_ideal_sliding_are_stacked():
     assert not stackable([F3, F3.with_method("phase")], None)
     assert not stackable([F3, load_problem(shipped("acc2004-table1-x-F3"))], None)
     assert stackable([load_problem(shipped("acc2004-table1-y-F3"))] * 2, None)
-    for stem in ("acc2004-table1-z-F3", "acc2004-table1-xyz-F0"):
-        assert not stackable([load_problem(shipped(stem))] * 2, None)
+    assert stackable([load_problem(shipped("acc2004-table1-z-F3"))] * 2, None)
+    assert not stackable([load_problem(shipped("acc2004-table1-xyz-F0"))] * 2, None)
     assert not stackable([], None)
 
 
@@ -346,7 +423,8 @@ def test_pass_weighs_every_requirement_as_check_does():
     assert passing.any() and not decided[passing].any()
 
 
-@pytest.mark.parametrize("stem", ["acc2004-table1-xy-F3", "acc2004-table1-x-F3"])
+@pytest.mark.parametrize("stem", ["acc2004-table1-xy-F3", "acc2004-table1-x-F3",
+                                  "acc2004-table1-z-F3"])
 def test_extreme_but_valid_designs_are_answered_as_the_single_path_answers_them(stem):
     # the ends of the supported ranges (docs/numerics.md): huge gains and forces,
     # the smallest mass; nothing may be certified from a coefficient that overflowed
