@@ -23,6 +23,9 @@ from certify.overrides import scalar_override
 from certify.problem import MIN_DEPTH, Problem
 from certify.robot import cable_offsets, tension_model
 
+#: How close (relative to a design's largest coefficient) to 0 the constant of a row
+#: without a set-point term may be before the design is left to the single path.
+TRIVIAL_MARGIN = 1e-11
 #: The requirements :class:`Designs` carries.
 REQUIRED = ("min_tension", "disturbance_scale", "reaching_rate", "area")
 
@@ -337,12 +340,15 @@ def binding_numerators(designs: Designs, box: Box,
         depth_ends = depth_ends[:1]
     G_ends = (G[0], G[1])
     # a moving z (the depth's and G's rows): N stays affine only while e and x, y
-    # are held, as they are when z moves alone
+    # do not move (held, or wobbling between constant ends), as when z moves alone
     depth_moves = any(np.any(row) for row, _ in depth_ends)
     G_moves = any(np.any(row) for row, _ in G_ends)
-    if (depth_moves and np.any(alpha_g)) or (G_moves and not (held(x) and held(y))):
+    xy_moves = any(np.any(row) for q in (x, y) for row, _ in q)
+    if (depth_moves and np.any(alpha_g)) or (G_moves and xy_moves):
         raise ValueError("N is not affine in the set-point: z moves with x, y or e")
-    one_sign = bool(np.all(G_ends[0][1] >= 0) or np.all(G_ends[1][1] <= 0))
+    # G's sign over the orthant is known only from constant ends; a moving G takes
+    # both ends of x and y (constants then)
+    one_sign = not G_moves and bool(np.all(G_ends[0][1] >= 0) or np.all(G_ends[1][1] <= 0))
     alphas, betas = [], []
     for depth_row, depth_end in depth_ends:
         depth = (depth_end + designs.depth_offset)[None, :]
@@ -397,7 +403,8 @@ class StackedRows:
     A, b : ndarray (n, R, d), (n, R)
         Rows with vanishing coefficients are zero rows with b = 1.
     defective : ndarray (n,) of bool
-        A coefficient not finite: not decided here (nothing is certified from it).
+        A coefficient not finite, or a row without a set-point term whose constant is
+        within rounding of 0: not decided here (nothing is certified from it).
     vacuous : ndarray (n,) of bool
         A row reads 0 ≤ b < 0: nothing of the quadrant is certified.
     smallest, largest : tuple of (α, β), one per phase
@@ -443,6 +450,10 @@ def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
                                      .max(axis=1)), 1.0)
         trivial = norms <= 1e-14 * size[:, None]
         vacuous = np.any(trivial & (b < 0), axis=1)
+        # a row without a set-point term decides the whole piece by the sign of its
+        # constant: within rounding of 0 (formulas summed in another order than the
+        # single path's) it is the single path's to decide
+        finite &= ~np.any(trivial & (np.abs(b) <= TRIVIAL_MARGIN * size[:, None]), axis=1)
         safe = np.where(trivial, 1.0, norms)
         # (a zero row by a product, cheaper than np.where; a non-finite A is defective)
         A = A / safe[..., None] * ~trivial[..., None]

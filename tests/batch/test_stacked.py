@@ -157,6 +157,60 @@ def test_vertical_designs_under_a_boundary_layer_equal_the_single_problem_path(m
                                   least_decided=0.25)
 
 
+def assert_table_equals_single_path(base, overrides, metrics, method):
+    """Every row of ``evaluate`` equals the single path's, design by design."""
+    df = evaluate(base, overrides, metrics, method=method)
+    for i in range(len(df)):
+        design = with_overrides(base, {p: v[i] for p, v in overrides.items()}).with_method(
+            method)
+        expected = single_path(design, metrics)
+        for m in metrics:
+            want = expected[m]
+            assert df.loc[i, f"{m}_status"] == want.status, (i, m)
+            if want.value is None:
+                assert pd.isna(df.loc[i, m]), (i, m)
+            elif isinstance(want.value, bool):
+                assert bool(df.loc[i, m]) == want.value, (i, m)
+            else:
+                assert float(df.loc[i, m]) == pytest.approx(want.value, rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("method", ["paper", "tight"])
+def test_vertical_designs_at_eq_33s_threshold_equal_the_single_problem_path(method):
+    # η = g − 3F_z/m exactly: downward, a cable's row has no set-point term and its
+    # constant is 0 up to the order the two paths sum it in; the piece is then empty
+    # or unbounded by that rounding, which the single path decides (a review found
+    # the stacked path certifying the requirement where the single path does not)
+    g = 9.81
+    masses = [5.0, 8.0, 11.68, 15.0, 20.0]
+    forces = [0.3, 1.11, 2.4, 4.7, 7.9]
+    overrides = {"robot.mass": [m for m in masses for _ in forces],
+                 "disturbance.force[2]": [f for _ in masses for f in forces],
+                 "controller.eta": [g - 3 * f / m for m in masses for f in forces],
+                 "controller.lambda": [5.0] * 25}
+    for base in (vertical("acc2004-table1-z-F3"),
+                 replace(vertical("acc2004-table1-z-F3", (0.5, 3.5)),
+                         tension_limits=replace(F3.tension_limits, maximum=60.0))):
+        assert_table_equals_single_path(base, overrides, ["area", "certified",
+                                                          "chebyshev_radius"], method)
+
+
+@pytest.mark.parametrize("switching", ["boundary_layer", "sampled"])
+@pytest.mark.parametrize("method", ["tight", "phase"])
+def test_a_vertical_motion_with_disturbed_held_axes_is_answered(method, switching):
+    # the held x and y wobble within their bands while z moves: N stays affine at
+    # each corner (a review found evaluate raising here)
+    n = 6
+    overrides = {"certify.switching": [switching] * n,
+                 "disturbance.force[0]": [0.0, 1.0, 3.0, 0.5, 2.0, 6.0],
+                 "disturbance.force[1]": [1.0, 0.0, 3.0, 2.0, 0.5, 6.0]}
+    overrides["certify.layer_width" if switching == "boundary_layer"
+              else "certify.sample_time"] = [0.01 if switching == "boundary_layer"
+                                             else 1e-4] * n
+    assert_table_equals_single_path(vertical("acc2004-table1-z-F3", (0.2, 3.5)), overrides,
+                                    CHEAP, method)
+
+
 def test_an_unbounded_vertical_set_has_no_number_and_passes_an_area_requirement():
     base = replace(vertical("acc2004-table1-z-F3"),
                    requirements=replace(vertical("acc2004-table1-z-F3").requirements,
