@@ -31,6 +31,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from certify.bounds import Phase, QuadrantBounds
 from certify.conditions import length_over_depth, numerator_at
 from certify.problem import Problem
 from certify.queries.answer import Answer, as_set
@@ -118,6 +119,32 @@ class MarginAnswer(Answer):
         return f"{text}; {self.status.value}"
 
 
+def _beyond_reach(bounds: QuadrantBounds, vertices: np.ndarray) -> np.ndarray:
+    """Whether the set-points ``vertices`` (..., T, d) leave the reach rows the
+    method's bounds need, per stack of T (...)."""
+    return np.any(vertices @ bounds.A_extra.T > bounds.b_extra + CERTIFY_TOL, axis=(-2, -1))
+
+
+def _phase_tensions(problem: Problem, phase: Phase,
+                    vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The lower and upper bounds (N) on every cable's tension over ``phase``'s states
+    at each stack of set-points ``vertices`` (k, T, d): (k, 6) each.
+
+    t = m (L/d) N/s: N_i bounded over the state vertices, L_i/d over the box of
+    their positions (:func:`certify.conditions.length_over_depth`), the extremes
+    pairing L/d with N's sign."""
+    robot = problem.robot
+    k, _, d = vertices.shape
+    states = phase.vertices_at(vertices.reshape(-1, d)).reshape(k, -1, 6)
+    n = numerator_at(problem, states)
+    n_min, n_max = n.min(axis=1), n.max(axis=1)
+    ratio_lo, ratio_hi = length_over_depth(robot, states[..., :3].min(axis=1),
+                                           states[..., :3].max(axis=1))
+    per_newton = robot.mass / tension_model(robot).scale
+    return (per_newton * (np.where(n_min >= 0, ratio_lo, ratio_hi) * n_min),
+            per_newton * (np.where(n_max >= 0, ratio_hi, ratio_lo) * n_max))
+
+
 def margin(region: CertifiedSet | Problem, task: TaskRegion) -> MarginAnswer:
     """Certified bounds (N) on every cable's tension over set-points of ``task``, all
     admissible disturbances and the whole motion.
@@ -129,8 +156,6 @@ def margin(region: CertifiedSet | Problem, task: TaskRegion) -> MarginAnswer:
     """
     region = as_set(region)
     problem = region.problem
-    robot = problem.robot
-    per_newton = robot.mass / tension_model(robot).scale
     limits = problem.tension_limits
     lower = np.full(6, np.inf)
     upper = np.full(6, -np.inf)
@@ -139,21 +164,14 @@ def margin(region: CertifiedSet | Problem, task: TaskRegion) -> MarginAnswer:
            "visited positions")
     for orthant, vertices in region.split(task):
         bounds = region.piece(orthant).bounds
-        if np.any(vertices @ bounds.A_extra.T > bounds.b_extra + CERTIFY_TOL):
+        if _beyond_reach(bounds, vertices):
             return MarginAnswer(status=Status.NOT_CERTIFIED, region=region, how=how, task=task,
                                 min_tension=None, cable=None, per_cable=None,
                                 limits=(limits.minimum, limits.maximum))
         for phase in bounds.phases:
-            states = phase.vertices_at(vertices).reshape(-1, 6)
-            n = numerator_at(problem, states)
-            n_min, n_max = n.min(axis=0), n.max(axis=0)
-            ratio_lo, ratio_hi = length_over_depth(robot, states[:, :3].min(axis=0),
-                                                   states[:, :3].max(axis=0))
-            # t = m (L/d) N/s: the extremes pair L/d with N's sign.
-            low = np.where(n_min >= 0, ratio_lo, ratio_hi) * n_min
-            high = np.where(n_max >= 0, ratio_hi, ratio_lo) * n_max
-            lower = np.minimum(lower, per_newton * low)
-            upper = np.maximum(upper, per_newton * high)
+            low, high = _phase_tensions(problem, phase, vertices[None])
+            lower = np.minimum(lower, low[0])
+            upper = np.maximum(upper, high[0])
     cable = int(np.argmin(lower))
     value = float(lower[cable])
     ok = value >= limits.minimum
@@ -179,9 +197,6 @@ def interval_margins(region: CertifiedSet, lower: np.ndarray,
     start, the method's state vertices at their ends, N_i and L_i/d bounded over
     the states' positions; only the loop over intervals is vectorised.
     """
-    problem = region.problem
-    robot = problem.robot
-    per_newton = robot.mass / tension_model(robot).scale
     c0 = np.asarray(lower, dtype=float).reshape(-1)
     c1 = np.asarray(upper, dtype=float).reshape(-1)
     m = len(c0)
@@ -196,16 +211,11 @@ def interval_margins(region: CertifiedSet, lower: np.ndarray,
         if not len(rows):
             continue
         bounds = region.piece(orthant).bounds
-        ends = np.column_stack([lo[rows], hi[rows]])                      # (k, 2)
-        beyond = (ends[..., None] @ bounds.A_extra.T > bounds.b_extra + CERTIFY_TOL)
-        outside[rows] |= np.any(beyond, axis=(1, 2))
+        ends = np.column_stack([lo[rows], hi[rows]])[..., None]            # (k, 2, 1)
+        outside[rows] |= _beyond_reach(bounds, ends)
         for phase in bounds.phases:
-            states = phase.vertices_at(ends.reshape(-1, 1)).reshape(len(rows), -1, 6)
-            n_min = numerator_at(problem, states).min(axis=1)              # (k, 6)
-            ratio_lo, ratio_hi = length_over_depth(robot, states[..., :3].min(axis=1),
-                                                   states[..., :3].max(axis=1))
-            low = np.where(n_min >= 0, ratio_lo, ratio_hi) * n_min
-            lowest[rows] = np.minimum(lowest[rows], per_newton * low)
+            low, _ = _phase_tensions(region.problem, phase, ends)
+            lowest[rows] = np.minimum(lowest[rows], low)
     cables = np.argmin(lowest, axis=1)
     value = np.where(outside, np.nan, lowest[np.arange(m), cables])
     return value, tuple(None if out else int(c) + 1 for out, c in zip(outside, cables,
