@@ -20,7 +20,7 @@ import numpy as np
 from certify.bounds import Orthant
 from certify.bounds.core import static_workspace_corners
 from certify.overrides import scalar_override
-from certify.problem import MIN_DEPTH, Problem
+from certify.problem import Problem, shallowest_depth
 from certify.robot import cable_offsets, tension_model
 
 #: How close (relative to a design's largest coefficient) to 0 the constant of a row
@@ -40,8 +40,10 @@ class Designs:
     surface_slope, reaching_rate, force : ndarray (n, 3)
         λ, η and F of the x, y, z axes.
     start : ndarray (n, 3)
-    depth_range : ndarray (n, 2)
-        The motion's ``depth_range`` (z_min, z_max; z_max may be infinite).
+    depths : ndarray (n, 2)
+        The set-point depths a vertical motion may reach (z_min, z_max; z_max may be
+        infinite): its ``depth_range``, never above the shallowest depth the layout
+        hangs at (:func:`certify.bounds.axis_reach`).
     min_tension, max_tension : ndarray (n,)
         The tension limits (max NaN where none is set).
     layer_width, sample_time : ndarray (n,)
@@ -67,7 +69,7 @@ class Designs:
     reaching_rate: np.ndarray
     force: np.ndarray
     start: np.ndarray
-    depth_range: np.ndarray
+    depths: np.ndarray
     min_tension: np.ndarray
     max_tension: np.ndarray
     layer_width: np.ndarray
@@ -95,7 +97,7 @@ class Designs:
         """The arrays of ``problems`` (layouts read once each)."""
         # the layout, not the mass, fixes the tension model and the workspace
         layouts: dict[object, int] = {}
-        read: list[tuple[object, np.ndarray, np.ndarray]] = []
+        read: list[tuple[object, np.ndarray, np.ndarray, float]] = []
         which = np.zeros(len(problems), dtype=int)
         for i, p in enumerate(problems):
             r = p.robot
@@ -103,7 +105,7 @@ class Designs:
             if key not in layouts:
                 layouts[key] = len(read)
                 read.append((tension_model(r), cable_offsets(r)[:, :2],
-                             static_workspace_corners(p)))
+                             static_workspace_corners(p), shallowest_depth(r)))
             which[i] = layouts[key]
         models = [read[k][0] for k in which]
         offsets = [read[k][1] for k in which]
@@ -114,7 +116,8 @@ class Designs:
             reaching_rate=np.array([p.controller.reaching_rate[:3] for p in problems]),
             force=np.array([p.disturbance.force[:3] for p in problems]),
             start=np.array([p.motion.start for p in problems], dtype=float).reshape(-1, 3),
-            depth_range=np.array([p.motion.depth_range for p in problems], dtype=float),
+            depths=np.array([(max(p.motion.depth_range[0], read[k][3]), p.motion.depth_range[1])
+                             for p, k in zip(problems, which, strict=True)], dtype=float),
             min_tension=np.array([p.tension_limits.minimum for p in problems]),
             max_tension=np.array([np.nan if p.tension_limits.maximum is None
                                   else p.tension_limits.maximum for p in problems]),
@@ -181,8 +184,7 @@ class Designs:
         """(n, len(axes)): how far each design's set-points may lie from the start
         along each moving axis toward σ (:func:`certify.bounds.axis_reach`): within
         its static workspace for x and y (:func:`certify.bounds.static_axis_reach`),
-        within ``depth_range`` and never above the shallowest depth the layout hangs
-        at for z (infinite downward when the range is)."""
+        within :attr:`depths` for z (infinite downward when they are)."""
         s = np.asarray(sigma, dtype=float)
         out = np.zeros((len(self), len(axes)))
         flat = [col for col, j in enumerate(axes) if j < 2]
@@ -197,10 +199,8 @@ class Designs:
         if 2 in axes:
             col = axes.index(2)
             z0 = self.start[:, 2]
-            z_min = np.maximum(self.depth_range[:, 0],
-                               np.maximum(MIN_DEPTH, MIN_DEPTH - self.depth_offset))
-            out[:, col] = (self.depth_range[:, 1] - z0 if s[col] > 0
-                           else np.maximum(z0 - z_min, 0.0))
+            out[:, col] = (self.depths[:, 1] - z0 if s[col] > 0
+                           else np.maximum(z0 - self.depths[:, 0], 0.0))
         return out
 
 
