@@ -206,10 +206,10 @@ def design_check(problem: Problem, baseline: Baseline | None = None,
     """
     region = certified_set(problem)
     task = problem.requirements.region
-    known = (task_answers(region, task)
-             if task is not None and (with_metrics or baseline is not None) else None)
+    measured = with_metrics or baseline is not None
+    known = task_answers(region, task) if task is not None and measured else None
     result = check_problem(problem, region, known)
-    metrics = design_metrics(region, known) if with_metrics or baseline is not None else ()
+    metrics = design_metrics(region, known) if measured else ()
     if baseline is None:
         return DesignCheck(result, metrics)
     entry = baseline.find(problem)

@@ -296,14 +296,10 @@ def gather(problem: Problem, progress: Callable[[str], None] | None = None, *,
     regions = [m.region for m in methods]
     if not simulate:
         validation = unavailable(NOT_SIMULATED)
-    elif dimension == 1:
-        step("simulation")
-        validation = validate(problem, regions, window=window)
-    elif dimension == 3:
-        step("simulation")
-        validation = validate(problem, regions, depths=depths)
     else:
         step("simulation")
-        validation = validate(problem, regions)
+        validation = (validate(problem, regions, window=window) if dimension == 1
+                      else validate(problem, regions, depths=depths) if dimension == 3
+                      else validate(problem, regions))
     return ReportFacts(problem, main, answers, tuple(methods), levels, validation,
                        tuple(inapplicable), window, depths)
