@@ -139,7 +139,8 @@ def query_costs(path: Path, repeat: int) -> None:
 
 
 def batch(designs: list[int], per_design: list[int]) -> None:
-    from certify.batch import evaluate
+    from certify.batch import available_cores, evaluate
+    from certify.batch.fast import THREAD_FROM
     from certify.problem import Switching, load_problem
     from certify.queries import contains, margin
     from certify.queries.chebyshev import chebyshev_lp
@@ -164,6 +165,9 @@ def batch(designs: list[int], per_design: list[int]) -> None:
     cases.append(("paper, z motion", designs[:-1], "every design at once"))
     # tight's downward caps tie with its own piece here: the single path decides
     cases.append(("tight, z motion", per_design, "design by design"))
+    cores = available_cores()
+    print(f"  (default: {cores} threads on this machine's {cores} cores, in parts of at least "
+          f"{THREAD_FROM} designs; 'one thread' is workers=1)")
     for method, sizes, how in cases:
         print(f"  method {method} ({how})")
         base = layered if "boundary" in method else vertical if "z motion" in method else problem
@@ -171,9 +175,13 @@ def batch(designs: list[int], per_design: list[int]) -> None:
         for n in sizes:
             overrides = sample(n)
             t = time.perf_counter()
+            evaluate(base, overrides, metrics, method=method.split(",")[0], workers=1)
+            alone = time.perf_counter() - t
+            t = time.perf_counter()
             evaluate(base, overrides, metrics, method=method.split(",")[0])
             seconds.append(time.perf_counter() - t)
-            print(f"  {n:7d} designs  {seconds[-1]:9.3f} s   {n / seconds[-1]:9.1f} designs/s")
+            print(f"  {n:7d} designs  {seconds[-1]:9.3f} s   {n / seconds[-1]:9.1f} designs/s"
+                  f"   (one thread {alone:.3f} s)")
         if len(sizes) > 1:
             print(f"  log-log slope {slope(sizes, seconds):.2f}")
         rates[method] = sizes[-1] / seconds[-1]

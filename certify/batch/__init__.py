@@ -28,8 +28,7 @@ import numpy as np
 from certify.batch.fast import (
     STACKED_METRICS,
     StackedValues,
-    evaluate_designs,
-    evaluate_stacked,
+    evaluate_in_parts,
     stackable,
 )
 from certify.batch.stacked import Designs
@@ -264,7 +263,7 @@ class _Table:
 
 
 def _stacked_values(designs: Sequence[Problem | ProblemError], metrics: Sequence[str],
-                    method: str | None, table: _Table) -> None:
+                    method: str | None, table: _Table, workers: int) -> None:
     """Record in ``table`` the metrics :mod:`certify.batch.fast` computes for many
     designs at once, for the designs it decides.  Designs are taken together when
     they share a motion, a start and a task region; the rest are left to the
@@ -272,23 +271,26 @@ def _stacked_values(designs: Sequence[Problem | ProblemError], metrics: Sequence
     wanted = [m for m in metrics if m in STACKED_METRICS]
     if not wanted:
         return
-    groups: dict[tuple[Any, ...], list[int]] = {}
+    groups: dict[tuple[Any, ...], list[tuple[int, Problem]]] = {}
     for i, design in enumerate(designs):
         if not isinstance(design, ProblemError):
             key = (design.motion.kind, design.motion.start, design.requirements.region)
-            groups.setdefault(key, []).append(i)
-    for members in groups.values():
-        group = [designs[i] for i in members]
-        if len(group) < STACK_FROM or not stackable(group, method):  # type: ignore[arg-type]
+            groups.setdefault(key, []).append((i, design))
+    for pairs in groups.values():
+        members = np.array([i for i, _ in pairs])
+        group = [p for _, p in pairs]
+        if len(group) < STACK_FROM or not stackable(group, method):
             continue
-        with np.errstate(all="ignore"):
-            answer = evaluate_stacked(group, wanted, method)  # type: ignore[arg-type]
-        table.take(np.array(members), answer)
+        first = group[0]
+        for rows, answer in evaluate_in_parts(
+                Designs.of(group), first.motion.axes, first.requirements.region,
+                method if method is not None else str(first.method), wanted, workers):
+            table.take(members[rows], answer)
 
 
 def _column_values(problem: Problem, overrides: Mapping[str, Sequence[Any]],
                    metrics: Sequence[str], method: str | None, refused: str,
-                   first_design: int, table: _Table) -> bool:
+                   first_design: int, table: _Table, workers: int) -> bool:
     """Record in ``table`` the stacked metrics of designs varying only self-contained
     fields given as plain numbers, validated column by column
     (:func:`certify.overrides.checked_columns`) and evaluated as arrays without a
@@ -308,10 +310,10 @@ def _column_values(problem: Problem, overrides: Mapping[str, Sequence[Any]],
     if len(members) < STACK_FROM:
         return False
     arrays = Designs.of([problem]).with_columns({p: v[members] for p, v in values.items()})
-    with np.errstate(all="ignore"):
-        answer = evaluate_designs(arrays, problem.motion.axes, problem.requirements.region,
-                                  method if method is not None else str(problem.method), wanted)
-    table.take(members, answer)
+    for rows, answer in evaluate_in_parts(
+            arrays, problem.motion.axes, problem.requirements.region,
+            method if method is not None else str(problem.method), wanted, workers):
+        table.take(members[rows], answer)
     return True
 
 
@@ -320,9 +322,19 @@ def _column_values(problem: Problem, overrides: Mapping[str, Sequence[Any]],
 STACK_FROM = 2
 
 
+def available_cores() -> int:
+    """How many cores this process may run on (its affinity where the system says)."""
+    import os
+
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return max(1, os.cpu_count() or 1)
+
+
 def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
              metrics: Sequence[str] = ("area",), method: str | None = None,
-             refused: str = "raise", first_design: int = 0) -> pd.DataFrame:
+             refused: str = "raise", first_design: int = 0,
+             workers: int | None = None) -> pd.DataFrame:
     """Evaluate ``metrics`` for every design of ``problem`` varied by ``overrides``.
 
     Parameters
@@ -345,6 +357,10 @@ def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
     first_design : int
         The number of the first design (the table's index and the messages count
         from it): a chunk of a larger sweep keeps the sweep's numbering.
+    workers : int, optional
+        How many threads evaluate the designs computed together, in parts of at
+        least :data:`~certify.batch.fast.THREAD_FROM` designs; default: one per
+        core this process may use.  A sweep's process workers take one each.
 
     Returns
     -------
@@ -373,16 +389,20 @@ def evaluate(problem: Problem, overrides: Mapping[str, Sequence[Any]],
         raise ProblemError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
     if refused not in ("raise", "row"):
         raise ProblemError(f"refused: expected 'raise' or 'row', got {refused!r}")
+    if workers is None:
+        workers = available_cores()
+    elif isinstance(workers, bool) or not isinstance(workers, int | np.integer) or workers < 1:
+        raise ProblemError(f"workers: expected a whole number ≥ 1, got {workers!r}")
     count = design_count(overrides)
     table = _Table.empty(metrics, count)
     by_columns = _column_values(problem, overrides, metrics, method, refused, first_design,
-                                table)
+                                table, int(workers))
     designs: list[Problem | ProblemError | None]
     if by_columns:
         designs = [None] * count
     else:
         designs = list(design_problems(problem, overrides, refused, first_design))
-        _stacked_values(designs, metrics, method, table)  # type: ignore[arg-type]
+        _stacked_values(designs, metrics, method, table, int(workers))  # type: ignore[arg-type]
     columns: dict[str, Any] = {path: list(values) for path, values in overrides.items()}
     reasons = [""] * count
     document = problem_document(problem) if by_columns else None

@@ -380,6 +380,40 @@ def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, meth
                          decided)
 
 
+#: Fewer designs than this per thread are evaluated in the calling thread: a part's
+#: fixed cost (a few milliseconds of Python) is then not repaid.
+THREAD_FROM = 1000
+
+
+def evaluate_in_parts(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
+                      metrics: Sequence[str], workers: int = 1
+                      ) -> list[tuple[np.ndarray, StackedValues]]:
+    """:func:`evaluate_designs` over consecutive parts of ``designs``, up to ``workers``
+    of them at once in threads (each of at least :data:`THREAD_FROM` designs):
+    (the part's design indices, its answer) per part, in order.
+
+    numpy releases the GIL in its loops over the design axis, so the parts run
+    side by side on as many cores.  A design's arithmetic does not depend on the
+    others it is stacked with beyond which rows are formed (a sign known over the
+    whole part, say), and the rows describe the same set: the answers agree to
+    rounding, as they do with the single path's.
+    """
+    n = len(designs)
+    count = max(1, min(workers, n // THREAD_FROM))
+    if count == 1:
+        with np.errstate(all="ignore"):
+            return [(np.arange(n), evaluate_designs(designs, axes, task, method, metrics))]
+    from concurrent.futures import ThreadPoolExecutor
+
+    def part(rows: np.ndarray) -> tuple[np.ndarray, StackedValues]:
+        # numpy's error state is per thread (a context variable, not inherited)
+        with np.errstate(all="ignore"):
+            return rows, evaluate_designs(designs.subset(rows), axes, task, method, metrics)
+
+    with ThreadPoolExecutor(max_workers=count) as pool:
+        return list(pool.map(part, np.array_split(np.arange(n), count)))
+
+
 def _verdicts(yes: np.ndarray, otherwise: Status = Status.NOT_CERTIFIED) -> np.ndarray:
     """(n,) of object: ``certified`` where ``yes`` holds, ``otherwise`` elsewhere."""
     return np.where(yes, Status.CERTIFIED.value, otherwise.value).astype(object)

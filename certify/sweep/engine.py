@@ -63,8 +63,9 @@ def evaluate_chunk(problem: Problem, chunk: Chunk, metrics: Sequence[str],
     columns when the sweep validates."""
     from certify.batch import evaluate
 
+    # one thread: the engine's workers are the sweep's parallelism
     table = evaluate(problem, chunk.overrides, metrics, method, refused="row",
-                     first_design=chunk.start)
+                     first_design=chunk.start, workers=1)
     if chunk.validate is not None:
         table = _with_validation(problem, chunk, method, table)
     return chunk.index, table

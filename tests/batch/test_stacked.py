@@ -8,6 +8,7 @@ shortcut of ``certify.overrides`` says exactly what the file reader says."""
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import replace
 
 import numpy as np
@@ -15,7 +16,7 @@ import pandas as pd
 import pytest
 from factories import shipped
 
-from certify.batch import METRICS, evaluate
+from certify.batch import METRICS, evaluate, fast
 from certify.batch.fast import STACKED_METRICS, box_of, evaluate_stacked, stackable
 from certify.batch.methods import cap_binds, paper_bounds, phase_bounds
 from certify.batch.polygons import clip
@@ -37,8 +38,9 @@ def single_path(problem, metrics):
     return {m: METRICS[m](region) for m in metrics}
 
 
-def assert_rows_equal_single_path(base, overrides, method="paper", least_decided=0.9):
-    df = evaluate(base, overrides, CHEAP, method=method)
+def assert_rows_equal_single_path(base, overrides, method="paper", least_decided=0.9,
+                                  workers=None):
+    df = evaluate(base, overrides, CHEAP, method=method, workers=workers)
     n = len(df)
     designs = [with_overrides(base, {p: v[i] for p, v in overrides.items()})
                .with_method(method) for i in range(n)]
@@ -457,6 +459,37 @@ def test_designs_checked_by_column_equal_designs_read_one_by_one():
     for m in CHEAP:
         assert by_column[m].tolist() == one_by_one[m].tolist()
         assert by_column[f"{m}_status"].tolist() == one_by_one[f"{m}_status"].tolist()
+
+
+@pytest.mark.parametrize("by_column", [True, False])
+@pytest.mark.parametrize("method", ["paper", "tight", "phase"])
+def test_designs_evaluated_in_threads_equal_the_single_problem_path(monkeypatch, method,
+                                                                    by_column):
+    # parts of 20 designs, three threads: every row is still the single path's, by
+    # the column reader and by the designs read one by one (a vector override)
+    monkeypatch.setattr(fast, "THREAD_FROM", 20)
+    parts = []
+    whole = fast.evaluate_designs
+
+    def recorded(designs, *args):
+        parts.append(len(designs))
+        return whole(designs, *args)
+
+    monkeypatch.setattr(fast, "evaluate_designs", recorded)
+    overrides = random_designs(7, 60)
+    if not by_column:
+        overrides["disturbance.force"] = [
+            [fx, fy, 0.0] for fx, fy in zip(overrides.pop("disturbance.force[0]"),
+                                             overrides.pop("disturbance.force[1]"), strict=True)]
+    assert_rows_equal_single_path(F3, overrides, method=method, workers=3)
+    assert parts.count(20) >= 3 and 60 not in parts[:3]
+
+
+@pytest.mark.parametrize("workers", [0, -2, 1.5, True, "2"])
+def test_a_thread_count_that_is_not_a_whole_number_from_one_is_refused(workers):
+    with pytest.raises(ProblemError, match=rf"workers: expected a whole number ≥ 1, got "
+                                           rf"{re.escape(repr(workers))}"):
+        evaluate(F3, {"controller.eta": [0.2, 0.3]}, CHEAP, workers=workers)
 
 
 def test_pass_weighs_every_requirement_as_check_does():
