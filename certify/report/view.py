@@ -21,7 +21,7 @@ the view by the kind of the report's certified set
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Hashable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import partial
 from typing import Any, ClassVar
@@ -65,12 +65,17 @@ class FigureSpec:
     caption : str
     draw : callable
         Draws the figure (no arguments); returns what it drew on.
+    shared : hashable, optional
+        What the drawing depends on, when that is all it depends on: the reports
+        one process writes draw a figure once per key
+        (:func:`certify.report.plots.output.draw_figures`).
     """
 
     name: str
     section: str
     caption: str
     draw: Callable[[], Any]
+    shared: Hashable | None = None
 
 
 def table(header: Sequence[str], rows: Sequence[Row], title: str = "",
@@ -300,7 +305,8 @@ class ReportView(ABC):
                            "platform points with the platform at the start, the numbered "
                            "cables, the centre of mass and the static workspace (where the "
                            "platform can rest with every cable in tension).",
-                           partial(layout.layout_plot, self.problem))
+                           partial(layout.layout_plot, self.problem),
+                           shared=layout.layout_key(self.problem))
         at = next((k + 1 for k, s in enumerate(specs) if s.name == "region"), 0)
         return [*specs[:at], robot, *specs[at:]]
 

@@ -62,7 +62,9 @@ def build_report(problem: Problem, prov: Provenance, status: StatusLine | None =
     facts = gather(problem, progress=stage, simulate=simulate)
     view = report_view(facts)
     stage("plots")
-    images = draw_figures({spec.name: spec.draw for spec in view.all_figures()})
+    specs = view.all_figures()
+    images = draw_figures({spec.name: spec.draw for spec in specs},
+                          {spec.name: spec.shared for spec in specs if spec.shared is not None})
     stage("writing")
     context = view.context(prov)
     files = {

@@ -38,6 +38,7 @@ from factories import out_of_range
 from certify.check import check_problem
 from certify.cli import main
 from certify.errors import ProblemError
+from certify.overrides import with_overrides
 from certify.problem import METHODS, load_problem
 from certify.queries import chebyshev, contains, largest_box, margin, max_disturbance, max_eta
 from certify.report import facts as facts_module
@@ -1346,3 +1347,49 @@ def test_reports_built_in_parallel_are_the_same_files(tmp_path: Path) -> None:
         assert names == sorted(p.name for p in b.iterdir()) and "index.html" in names
         for name in names:
             assert (a / name).read_bytes() == (b / name).read_bytes(), name
+
+
+def test_a_figure_drawn_from_a_key_is_drawn_once_per_key_in_a_process(monkeypatch):
+    from matplotlib.figure import Figure
+
+    from certify.report.plots import output
+
+    monkeypatch.setattr(output, "_shared_drawings", {})
+    drawn = []
+
+    def draw(label):
+        def make():
+            drawn.append(label)
+            fig = Figure()
+            fig.add_subplot().plot([0, 1], [0, len(label)])
+            return fig
+        return make
+
+    first = output.draw_figures({"robot": draw("a")}, {"robot": ("layout", 1)})
+    again = output.draw_figures({"robot": draw("b"), "region": draw("c")},
+                                {"robot": ("layout", 1)})
+    assert drawn == ["a", "c"] and again["robot"] == first["robot"]
+    other = output.draw_figures({"robot": draw("dd")}, {"robot": ("layout", 2)})
+    assert drawn == ["a", "c", "dd"] and other["robot"] != first["robot"]
+    assert len(output._shared_drawings) == 2
+
+
+def test_the_layout_key_holds_everything_the_layout_figure_draws(monkeypatch):
+    # drawn afresh (nothing shared): equal keys give equal files, another start or
+    # robot another key and another file, so sharing by key is never a stale figure
+    from certify.report.plots import layout, output
+
+    monkeypatch.setattr(output, "_shared_drawings", {})
+
+    def fresh(problem):
+        output._shared_drawings.clear()
+        return output.draw_figures({"robot": lambda: layout.layout_plot(problem)})["robot"]
+
+    x = load_problem(ROOT / "problems" / "acc2004-table1-x-F0.toml")
+    z = load_problem(ROOT / "problems" / "acc2004-table1-z-F3.toml")
+    assert layout.layout_key(x) == layout.layout_key(z) and fresh(x) == fresh(z)
+    moved = with_overrides(x, {"motion.start": [0.05, 0.0, x.motion.start[2]]})
+    other = load_problem(ROOT / "problems" / "illustrative-robocrane-3-3-xy-F3.toml")
+    for problem in (moved, other):
+        assert layout.layout_key(problem) != layout.layout_key(x)
+        assert fresh(problem) != fresh(x)

@@ -8,6 +8,7 @@ in tension, :func:`certify.bounds.core.static_workspace_corners`).
 
 from __future__ import annotations
 
+from collections.abc import Hashable
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -23,6 +24,12 @@ if TYPE_CHECKING:  # pragma: no cover
 
 BASE_COLOR = "#1f3b73"
 PLATFORM_COLOR = "#2ca02c"
+
+
+def layout_key(problem: Problem) -> Hashable:
+    """Everything :func:`layout_plot` draws from: problems with equal keys have equal
+    drawings (the static workspace is the robot's)."""
+    return ("layout", problem.robot, tuple(problem.motion.start))
 
 
 def layout_plot(problem: Problem, ax: Axes | None = None) -> Axes:
