@@ -354,8 +354,14 @@ def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, meth
         excess = np.full(n, -np.inf)
         for q, vertices in parts:
             rows = conditions[index[q]]
-            part = np.max(np.einsum("td,nrd->ntr", vertices, rows.A) - rows.b[:, None, :],
-                          axis=(1, 2))
+            part = np.full(n, -np.inf)
+            # vertex by vertex: (n, R) at a time, not (n, vertices, R)
+            for vertex in np.atleast_2d(vertices):
+                value = rows.A[..., 0] * vertex[0]
+                for j in range(1, len(vertex)):
+                    value += rows.A[..., j] * vertex[j]
+                value -= rows.b
+                part = np.maximum(part, value.max(axis=1, initial=-np.inf))
             excess = np.maximum(excess, np.where(rows.vacuous, np.inf, part))
         decided &= np.abs(excess) > MARGIN
         contained = excess <= 0.0

@@ -70,36 +70,50 @@ def bands(designs: Designs, reach: np.ndarray | None = None,
     T = designs.sample_time[:, None]
     layer = np.broadcast_to(~np.isnan(phi), f.shape)
     sampled = np.broadcast_to(~np.isnan(T), f.shape)
-    with np.errstate(all="ignore"):
-        s_bar = phi * f / k
-        swing = (lam + k / phi) * (phi - s_bar) * LAYER_DECAY
-        wide = dict(overshoot=s_bar / lam, undershoot=s_bar / lam, speed=2 * s_bar,
-                    e_low=2 * lam * s_bar, e_high=lam * (phi + s_bar),
-                    beta_low=-lam * s_bar - f, beta_high=lam * s_bar + f + swing,
-                    eps_low=-s_bar / lam, eps_high=s_bar / lam + phi**2 / k, rate=eta,
-                    settle=(phi / k) * np.log(1.0 / LAYER_DECAY) + zero)
-        base = (k + f) * T * (1 + lam * T)
-        s_T = np.maximum((base + lam**3 * T**2 * reach) / (1 - lam**2 * T**2),
-                         base / (1 - 2 * (lam * T) ** 2))
-        V = np.maximum(lam * reach + s_T, 2 * s_T)
-        eps_rate = lam * T * (lam * V + k + f)
-        beta = lam * s_T + k + lam**2 * V * T
-        bound, settled = _drift(s_T, T, eta - eps_rate, f + eps_rate, lam)
-        drift = np.minimum(s_T / lam, bound)
-        chatter = dict(overshoot=drift, undershoot=drift, speed=2 * s_T,
-                       e_low=2 * lam * s_T + eta, e_high=2 * lam * s_T, beta_low=-beta,
-                       beta_high=beta, eps_low=-s_T / lam - 2 * s_T * tb,
-                       eps_high=2 * s_T / lam, rate=eta - eps_rate, settle=zero)
-        # the single path's limits, with a margin: its rounding may differ by an ulp,
-        # and a design at a limit is its to refuse or not
-        clear = 1 - 1e-12
-        sound = ~sampled | ((lam * T < clear) & (2 * (lam * T) ** 2 < clear)
-                            & (eta * clear > eps_rate) & settled)
     ideal = dict(overshoot=zero, undershoot=zero, speed=zero, e_low=zero, e_high=zero,
                  beta_low=-f, beta_high=f, eps_low=zero, eps_high=zero, rate=eta, settle=zero)
-    return Bands(**{name: np.where(layer, wide[name], np.where(sampled, chatter[name],
-                                                               ideal[name]))
-                    for name in ideal}, sound=sound)
+    chosen = ideal
+    sound = ~sampled
+    # each semantics' formulas only where some design has it (most batches have one)
+    with np.errstate(all="ignore"):
+        if sampled.any():
+            base = (k + f) * T * (1 + lam * T)
+            s_T = np.maximum((base + lam**3 * T**2 * reach) / (1 - lam**2 * T**2),
+                             base / (1 - 2 * (lam * T) ** 2))
+            V = np.maximum(lam * reach + s_T, 2 * s_T)
+            eps_rate = lam * T * (lam * V + k + f)
+            beta = lam * s_T + k + lam**2 * V * T
+            bound, settled = _drift(s_T, T, eta - eps_rate, f + eps_rate, lam)
+            drift = np.minimum(s_T / lam, bound)
+            chatter = dict(overshoot=drift, undershoot=drift, speed=2 * s_T,
+                           e_low=2 * lam * s_T + eta, e_high=2 * lam * s_T, beta_low=-beta,
+                           beta_high=beta, eps_low=-s_T / lam - 2 * s_T * tb,
+                           eps_high=2 * s_T / lam, rate=eta - eps_rate, settle=zero)
+            chosen = _where(sampled, chatter, chosen)
+            # the single path's limits, with a margin: its rounding may differ by an
+            # ulp, and a design at a limit is its to refuse or not
+            clear = 1 - 1e-12
+            sound = ~sampled | ((lam * T < clear) & (2 * (lam * T) ** 2 < clear)
+                                & (eta * clear > eps_rate) & settled)
+        if layer.any():
+            s_bar = phi * f / k
+            swing = (lam + k / phi) * (phi - s_bar) * LAYER_DECAY
+            wide = dict(overshoot=s_bar / lam, undershoot=s_bar / lam, speed=2 * s_bar,
+                        e_low=2 * lam * s_bar, e_high=lam * (phi + s_bar),
+                        beta_low=-lam * s_bar - f, beta_high=lam * s_bar + f + swing,
+                        eps_low=-s_bar / lam, eps_high=s_bar / lam + phi**2 / k, rate=eta,
+                        settle=(phi / k) * np.log(1.0 / LAYER_DECAY) + zero)
+            chosen = _where(layer, wide, chosen)
+    # (fresh arrays: no field is another's, or the designs')
+    return Bands(**{name: np.array(chosen[name], copy=True) for name in ideal}, sound=sound)
+
+
+def _where(mask: np.ndarray, these: dict[str, np.ndarray],
+           others: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Per field, ``these`` where ``mask`` holds, ``others`` elsewhere."""
+    if mask.all():
+        return these
+    return {name: np.where(mask, these[name], others[name]) for name in others}
 
 
 def _drift(s_T: np.ndarray, T: np.ndarray, rate: np.ndarray, swing: np.ndarray,

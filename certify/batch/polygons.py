@@ -204,10 +204,18 @@ def _cutting_rows(poly: PolygonStack, A: np.ndarray, b: np.ndarray,
     V, valid = poly.vertices, poly.valid
     A_x, A_y = A[..., 0], A[..., 1]
     depth = np.full(b.shape, -np.inf)
-    # vertex by vertex: a reduction over a short last axis is slow in numpy
+    every = bool(valid.all())
+    # vertex by vertex (a reduction over a short last axis is slow in numpy), in
+    # buffers (n, R) reused for every vertex
+    excess, term = np.empty(b.shape), np.empty(b.shape)
     for k in range(V.shape[1]):
-        excess = A_x * V[:, k, None, 0] + A_y * V[:, k, None, 1] - b               # (n, R)
-        depth = np.maximum(depth, np.where(valid[:, k, None], excess, -np.inf))
+        np.multiply(A_x, V[:, k, None, 0], out=excess)
+        np.multiply(A_y, V[:, k, None, 1], out=term)
+        excess += term
+        excess -= b
+        if not every:
+            excess[~valid[:, k]] = -np.inf
+        np.maximum(depth, excess, out=depth)
     cutting = depth > CUT_TOL * scale[:, None]
     count = cutting.sum(axis=1)
     width = int(count.max(initial=0))

@@ -189,13 +189,15 @@ class Designs:
         out = np.zeros((len(self), len(axes)))
         flat = [col for col, j in enumerate(axes) if j < 2]
         for layout, corner in enumerate(self.corners):
-            mine = self.layout == layout
-            if flat and len(corner) and mine.any():
-                # max_k σ_j (corner_kj − start_j), as the single path rounds it
-                horizontal = [axes[col] for col in flat]
-                gap = s[flat] * (corner[None, :, horizontal]
-                                 - self.start[mine][:, None, horizontal])
-                out[np.ix_(mine, flat)] = np.maximum(gap.max(axis=1), 0.0)
+            mine = slice(None) if len(self.corners) == 1 else self.layout == layout
+            if not (flat and len(corner)):
+                continue
+            for col in flat:
+                # max_k σ_j (corner_kj − start_j), as the single path rounds it: the
+                # rounded difference grows with the corner, so the farthest corner's
+                j = axes[col]
+                far = corner[:, j].max() if s[col] > 0 else corner[:, j].min()
+                out[mine, col] = np.maximum(s[col] * (far - self.start[mine, j]), 0.0)
         if 2 in axes:
             col = axes.index(2)
             z0 = self.start[:, 2]
@@ -307,8 +309,10 @@ def binding_numerators(designs: Designs, box: Box,
 
     # Computed with the design axis last, (d, 6, n) and (6, n), so that numpy's inner
     # loops run over the designs, not over 2 components or 6 cables.
-    fg_t, pg_t = fg.transpose(2, 1, 0), pg.transpose(2, 1, 0)            # (2, 6, n)
-    offset_t = designs.offset.T                                           # (6, n)
+    # (contiguous: strided views make every product below several times slower)
+    fg_t = np.ascontiguousarray(fg.transpose(2, 1, 0))                    # (2, 6, n)
+    pg_t = np.ascontiguousarray(pg.transpose(2, 1, 0))
+    offset_t = np.ascontiguousarray(designs.offset.T)                     # (6, n)
 
     def held(interval: tuple[Affine, Affine]) -> bool:
         # a component held at one value (phase's late positions, a held axis)
@@ -323,7 +327,8 @@ def binding_numerators(designs: Designs, box: Box,
         if use_high is None or held(interval):
             row, c = (row_hi, c_hi) if use_high is None else (row_lo, c_lo)
             shape = (6, len(c))
-            return (np.broadcast_to(row.T[:, None, :], (row.shape[1], *shape)),
+            return (np.broadcast_to(np.ascontiguousarray(row.T)[:, None, :],
+                                    (row.shape[1], *shape)),
                     np.broadcast_to(c[None, :], shape))
         # (contiguous rows: np.where is faster over unit strides)
         high, low = np.ascontiguousarray(row_hi.T), np.ascontiguousarray(row_lo.T)
@@ -429,25 +434,35 @@ def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
         per_newton = (designs.scale / designs.mass)[:, None]
         tau_lo = per_newton * designs.min_tension[:, None] / ratio_lo
         n, d = len(designs), bounds.A_extra.shape[2]
-        A_parts = [bounds.A_extra] + [-alpha.reshape(n, -1, d) for alpha, _ in smallest]
-        b_parts = [bounds.b_extra] + [(beta - tau_lo[:, :, None]).reshape(n, -1)
-                                      for _, beta in smallest]
+        blocks = [(alpha, beta, True) for alpha, beta in smallest]
         has_max = ~np.isnan(designs.max_tension)
         if has_max.any():
             largest = tuple(phase.numerators(designs, lower=False) for phase in bounds.phases)
             tau_hi = per_newton * np.where(has_max, designs.max_tension, np.inf)[:, None] / ratio_hi
-            for alpha, beta in largest:
-                A_parts.append(np.where(has_max[:, None, None], alpha.reshape(n, -1, d), 0.0))
-                b_parts.append(np.where(has_max[:, None],
-                                        (tau_hi[:, :, None] - beta).reshape(n, -1), 1.0))
-        A = np.concatenate(A_parts, axis=1)
-        b = np.concatenate(b_parts, axis=1)
-        finite = np.isfinite(A).all(axis=(1, 2)) & np.isfinite(b).all(axis=1)
-        finite_A = np.where(np.isfinite(A), A, 0.0)
-        norms = np.sqrt(np.einsum("nrd,nrd->nr", finite_A, finite_A))
-        finite &= np.isfinite(norms).all(axis=1)
-        size = np.maximum(np.maximum(norms.max(axis=1), np.abs(np.where(np.isfinite(b), b, 0.0))
-                                     .max(axis=1)), 1.0)
+            blocks += [(alpha, beta, False) for alpha, beta in largest]
+        # every row written once into its place (no parts to concatenate)
+        extra = bounds.A_extra.shape[1]
+        widths = [int(np.prod(beta.shape[1:])) for _, beta, _ in blocks]
+        A = np.empty((n, extra + sum(widths), d))
+        b = np.empty(A.shape[:2])
+        A[:, :extra], b[:, :extra] = bounds.A_extra, bounds.b_extra
+        at = extra
+        for (alpha, beta, lower), width in zip(blocks, widths, strict=True):
+            rows_A = A[:, at:at + width].reshape(alpha.shape)     # views: a split axis
+            rows_b = b[:, at:at + width].reshape(beta.shape)
+            assert np.may_share_memory(rows_A, A) and np.may_share_memory(rows_b, b)
+            if lower:       # N_i ≥ τ_lo:  −α · p ≤ β − τ_lo
+                np.negative(alpha, out=rows_A)
+                np.subtract(beta, tau_lo[:, :, None], out=rows_b)
+            else:           # N_i ≤ τ_hi:  α · p ≤ τ_hi − β, where a maximum is set
+                rows_A[...] = np.where(has_max[:, None, None, None], alpha, 0.0)
+                rows_b[...] = np.where(has_max[:, None, None], tau_hi[:, :, None] - beta, 1.0)
+            at += width
+        # a non-finite coefficient, or one whose square overflows, makes its row's norm
+        # non-finite: the design is defective, whatever its size below
+        norms = np.sqrt(np.einsum("nrd,nrd->nr", A, A))
+        finite = np.isfinite(norms).all(axis=1) & np.isfinite(b).all(axis=1)
+        size = np.maximum(np.maximum(norms.max(axis=1), np.abs(b).max(axis=1)), 1.0)
         trivial = norms <= 1e-14 * size[:, None]
         vacuous = np.any(trivial & (b < 0), axis=1)
         # a row without a set-point term decides the whole piece by the sign of its
@@ -455,7 +470,8 @@ def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
         # single path's) it is the single path's to decide
         finite &= ~np.any(trivial & (np.abs(b) <= TRIVIAL_MARGIN * size[:, None]), axis=1)
         safe = np.where(trivial, 1.0, norms)
-        # (a zero row by a product, cheaper than np.where; a non-finite A is defective)
-        A = A / safe[..., None] * ~trivial[..., None]
+        # in place: A is this function's own (concatenated above)
+        A /= safe[..., None]
+        A[trivial] = 0.0
         b = np.where(trivial, 1.0, b / safe)
     return StackedRows(A, b, ~finite, vacuous & finite, smallest, largest)
