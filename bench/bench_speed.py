@@ -8,8 +8,9 @@ Prints, in one run:
    same optimisation that the query replaced (the tests' reference), and the ratio;
 3. batch throughput (``certify.batch.evaluate``: area, chebyshev_radius, certified,
    min_tension), every design at once (``paper``, ``tight``, ``phase``; a boundary
-   layer; a vertical motion) and design by design (``tight`` on a vertical motion,
-   whose velocity caps tie with its own piece: the single path's to choose), beside a
+   layer; a vertical motion by ``paper`` and ``tight``) and design by design
+   (``phase`` on a vertical motion under ideal sliding, whose reaching windows are
+   the single path's to try), with as many threads as cores and with one, beside a
    loop building one cvxpy problem per design;
 4. how cost grows with the number of designs, of simulated set-points and of
    reports written, with the log-log slope (1 = linear); the wall time of
@@ -163,8 +164,9 @@ def batch(designs: list[int], per_design: list[int]) -> None:
     cases.append(("phase, boundary layer", designs[:-1], "every design at once"))
     vertical = load_problem(ROOT / "problems" / "acc2004-table1-z-F3.toml")
     cases.append(("paper, z motion", designs[:-1], "every design at once"))
-    # tight's downward caps tie with its own piece here: the single path decides
-    cases.append(("tight, z motion", per_design, "design by design"))
+    cases.append(("tight, z motion", designs[:-1], "every design at once"))
+    # phase's reaching windows, always tried for a moving z under ideal sliding
+    cases.append(("phase, z motion", per_design, "design by design"))
     cores = available_cores()
     print(f"  (default: {cores} threads on this machine's {cores} cores, in parts of at least "
           f"{THREAD_FROM} designs; 'one thread' is workers=1)")
@@ -245,7 +247,7 @@ def main() -> None:
     parser.add_argument("--designs", type=int, nargs="+", default=[100, 1000, 10000, 100000],
                         help="batch sizes of the stacked path (paper, tight, phase)")
     parser.add_argument("--per-design", type=int, nargs="+", default=[10, 100, 300],
-                        help="batch sizes of the design-by-design path (tight on a z motion)")
+                        help="batch sizes of the design-by-design path (phase on a z motion)")
     parser.add_argument("--set-points", type=int, nargs="+", default=[100, 1000, 10000])
     parser.add_argument("--reports", type=int, nargs="+", default=[1, 3, 9],
                         help="numbers of seed problems reported at once")

@@ -238,12 +238,18 @@ def _larger(best: StackedPiece, other: StackedPiece, offered: np.ndarray) -> Sta
     """``other`` where it is offered (an alternative with something to offer) and
     certifies more (a larger measure beyond rounding,
     :func:`certify.sets.base._certifies_more`), ``best`` elsewhere; a comparison
-    within rounding of its threshold is left to the single path."""
+    within rounding of its threshold is left to the single path, but for two
+    segments with the same ends: each end is the bound of a row both pieces have
+    (their states agree where it binds), which the single path computes alike for
+    both, so it finds neither longer and keeps ``best`` (``tight``'s velocity cap on
+    a downward z motion binds without moving the ends)."""
     a, b = other.area, best.area
     threshold = b * (1 + 1e-12) + 1e-15
     more = offered & (a > threshold)
     with np.errstate(invalid="ignore"):     # two unbounded lengths: neither is more
         close = offered & (np.abs(a - threshold) <= MARGIN * np.maximum(b, 1e-300))
+    if isinstance(best.shape, Segments) and isinstance(other.shape, Segments):
+        close &= ~((other.shape.lo == best.shape.lo) & (other.shape.hi == best.shape.hi))
     chosen = _either(more, other, best)
     return replace(chosen, decided=chosen.decided & ~close & (other.decided | ~offered))
 

@@ -124,7 +124,7 @@ def vertical_designs(seed, n):
             "controller.lambda": uniform(rng, 0.05, 3.0, n)}
 
 
-@pytest.mark.parametrize(("method", "least"), [("paper", 0.9), ("tight", 0.6), ("phase", 0.0)])
+@pytest.mark.parametrize(("method", "least"), [("paper", 0.9), ("tight", 0.9), ("phase", 0.0)])
 @pytest.mark.parametrize("stem", ["acc2004-table1-z-F3", "acc2004-table1-z-F0"])
 def test_vertical_designs_equal_the_single_problem_path(stem, method, least):
     # a downward z is certified to every depth below the threshold (unbounded: no
