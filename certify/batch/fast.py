@@ -49,6 +49,7 @@ from certify.batch.stacked import (
     condition_rows,
     length_over_depth,
 )
+from certify.batch.windows import window_bounds
 from certify.bounds import CAP_WEIGHTS, orthants
 from certify.problem import Problem
 from certify.sets.planar import CONVEXITY_TOL
@@ -188,10 +189,22 @@ def method_pieces(designs: Designs, axes: Axes, method: str) -> list[StackedPiec
     every = orthants(len(axes))
     if method == MethodName.PHASE.value and all(j == 2 for j in axes):
         # phase bounds a vertical motion as tight does (certify.bounds.phase_bounds);
-        # under ideal sliding its reaching windows are also tried: the single path's
-        pieces = method_pieces(designs, axes, MethodName.TIGHT.value)
-        return [replace(piece, decided=piece.decided & ~windows_apply(designs, axes, q))
-                for piece, q in zip(pieces, every, strict=True)]
+        # under ideal sliding its alternatives are, in the single path's order, the
+        # reaching windows without and with the travel cap, then the velocity caps
+        # (phase's, which are tight's)
+        ideal = designs.ideal
+        if not ideal.any():
+            return method_pieces(designs, axes, MethodName.TIGHT.value)
+        window_sets = [window_bounds(designs, q, cap_until)
+                       for q in every for cap_until in (0.0, np.inf)]
+        # tight's box repeated into the windows' shape, so that either can be kept
+        shapes = window_sets[::2]
+        own = stacked_pieces(designs, [_shaped_like(tight_bounds(designs, axes, q), shape)
+                                       for q, shape in zip(every, shapes, strict=True)])
+        windows = stacked_pieces(designs, window_sets)
+        chosen = [_larger(_larger(piece, windows[2 * i], ideal), windows[2 * i + 1], ideal)
+                  for i, piece in enumerate(own)]
+        return _with_velocity_caps(designs, axes, chosen, shapes)
     if method == MethodName.PAPER.value:
         return stacked_pieces(designs, [paper_bounds(designs, axes, q) for q in every])
     if method == MethodName.PHASE.value:
@@ -211,14 +224,26 @@ def method_pieces(designs: Designs, axes: Axes, method: str) -> list[StackedPiec
                                                        | binds | near))
             chosen.append(_larger(own, pieces[len(every) + i], layer) if layer.any() else own)
         return chosen
-    chosen = stacked_pieces(designs, [tight_bounds(designs, axes, q) for q in every])
+    return _with_velocity_caps(designs, axes, stacked_pieces(
+        designs, [tight_bounds(designs, axes, q) for q in every]))
+
+
+def _with_velocity_caps(designs: Designs, axes: Axes, chosen: list[StackedPiece],
+                        shapes: Sequence[StackedBounds] | None = None) -> list[StackedPiece]:
+    """Each orthant's ``chosen`` piece or, where one certifies more, ``tight``'s
+    velocity-capped alternative (:func:`certify.bounds.velocity_capped`), each weight
+    in turn (its box repeated into ``shapes``' phases, the chosen pieces' shape, when
+    given); a cap within rounding of binding is the single path's."""
+    every = orthants(len(axes))
     caps = [cap_binds(designs, axes, q) for q in every]
     # the velocity-capped alternatives only for the designs where a cap can bind
     rows = np.flatnonzero(np.any([binds for binds, _ in caps], axis=0))
     if len(rows):
         some = designs.subset(rows)
-        capped = stacked_pieces(some, [tight_bounds(some, axes, q, w) for q in every
-                                       for w in CAP_WEIGHTS])
+        capped = stacked_pieces(some, [
+            tight_bounds(some, axes, q, w) if shapes is None
+            else _shaped_like(tight_bounds(some, axes, q, w), shapes[i])
+            for i, q in enumerate(every) for w in CAP_WEIGHTS])
         for i, (binds, _) in enumerate(caps):
             for other in capped[i * len(CAP_WEIGHTS):(i + 1) * len(CAP_WEIGHTS)]:
                 chosen[i] = _larger(chosen[i], _scattered(chosen[i], other, rows), binds)
@@ -250,6 +275,8 @@ def _larger(best: StackedPiece, other: StackedPiece, offered: np.ndarray) -> Sta
         close = offered & (np.abs(a - threshold) <= MARGIN * np.maximum(b, 1e-300))
     if isinstance(best.shape, Segments) and isinstance(other.shape, Segments):
         close &= ~((other.shape.lo == best.shape.lo) & (other.shape.hi == best.shape.hi))
+    # nothing certifies more than an unbounded piece: the single path keeps it
+    close &= np.isfinite(b)
     chosen = _either(more, other, best)
     return replace(chosen, decided=chosen.decided & ~close & (other.decided | ~offered))
 
@@ -271,6 +298,12 @@ def _scattered(full: Any, part: Any, rows: np.ndarray) -> Any:
 def _either(mask: np.ndarray, a: Any, b: Any) -> Any:
     """``a``'s arrays where ``mask`` holds, ``b``'s elsewhere, along the leading design
     axis, through dataclasses and tuples (:func:`_paired`)."""
+    # (one whole when the mask is: most alternatives win nowhere)
+    if not mask.any():
+        return b
+    if mask.all():
+        return a
+
     def choose(x: np.ndarray, y: np.ndarray) -> np.ndarray:
         if x.shape[0] != len(mask):
             return x

@@ -10,8 +10,10 @@ leading design axis: the same states, term for term, as
 σ each; the other axes are held.  A moving z enters as its depth and as
 G = g − e_z, both affine in the set-point (``phase`` bounds it as ``tight`` does:
 :func:`certify.bounds.phase_bounds`).  Which designs a method's other
-alternatives could change is said by :func:`cap_binds` and :func:`windows_apply`;
-the caller leaves those to the single-problem path.
+alternatives could change is said by :func:`cap_binds` and :func:`windows_apply`:
+the velocity caps are computed here too, and so are a vertical motion's reaching
+windows (:mod:`certify.batch.windows`); a horizontal motion's windows are left to
+the single-problem path.
 """
 
 from __future__ import annotations

@@ -425,21 +425,43 @@ class StackedRows:
     largest: tuple[tuple[np.ndarray, np.ndarray], ...] | None
 
 
+def _distinct(parts: tuple[tuple[np.ndarray, np.ndarray], ...]
+              ) -> list[tuple[np.ndarray, np.ndarray]]:
+    """``parts`` without repeats (the same arrays again)."""
+    seen: set[int] = set()
+    out = []
+    for alpha, beta in parts:
+        if id(alpha) not in seen:
+            seen.add(id(alpha))
+            out.append((alpha, beta))
+    return out
+
+
 def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
     """The rows of :func:`certify.conditions.condition_rows`, every design at once."""
+    known: dict[tuple[int, ...], tuple[np.ndarray, np.ndarray]] = {}
+
+    def numerators(phase: StackedPhase, lower: bool) -> tuple[np.ndarray, np.ndarray]:
+        # a phase repeated (its boxes the same objects: a shape repeated into another's)
+        # is computed once, and its rows are written once
+        key = (*map(id, phase.boxes), lower)
+        if key not in known:
+            known[key] = phase.numerators(designs, lower)
+        return known[key]
+
     with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
-        smallest = tuple(phase.numerators(designs) for phase in bounds.phases)
+        smallest = tuple(numerators(phase, True) for phase in bounds.phases)
         largest = None
         ratio_lo, ratio_hi = length_over_depth(designs, bounds.position_lo, bounds.position_hi)
         per_newton = (designs.scale / designs.mass)[:, None]
         tau_lo = per_newton * designs.min_tension[:, None] / ratio_lo
         n, d = len(designs), bounds.A_extra.shape[2]
-        blocks = [(alpha, beta, True) for alpha, beta in smallest]
+        blocks = [(alpha, beta, True) for alpha, beta in _distinct(smallest)]
         has_max = ~np.isnan(designs.max_tension)
         if has_max.any():
-            largest = tuple(phase.numerators(designs, lower=False) for phase in bounds.phases)
+            largest = tuple(numerators(phase, False) for phase in bounds.phases)
             tau_hi = per_newton * np.where(has_max, designs.max_tension, np.inf)[:, None] / ratio_hi
-            blocks += [(alpha, beta, False) for alpha, beta in largest]
+            blocks += [(alpha, beta, False) for alpha, beta in _distinct(largest)]
         # every row written once into its place (no parts to concatenate)
         extra = bounds.A_extra.shape[1]
         widths = [int(np.prod(beta.shape[1:])) for _, beta, _ in blocks]
@@ -472,6 +494,6 @@ def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
         safe = np.where(trivial, 1.0, norms)
         # in place: A is this function's own (concatenated above)
         A /= safe[..., None]
-        A[trivial] = 0.0
+        np.multiply(A, ~trivial[..., None], out=A)
         b = np.where(trivial, 1.0, b / safe)
     return StackedRows(A, b, ~finite, vacuous & finite, smallest, largest)

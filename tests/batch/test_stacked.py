@@ -22,10 +22,11 @@ from certify.batch.methods import cap_binds, paper_bounds, phase_bounds
 from certify.batch.polygons import clip
 from certify.batch.stacked import Designs, condition_rows
 from certify.bounds import QUADRANTS
+from certify.bounds.methods import WINDOW_ENDS
 from certify.check import check_problem
 from certify.errors import NumericalError, ProblemError
 from certify.overrides import with_overrides
-from certify.problem import Switching, load_problem
+from certify.problem import Switching, load_problem, shallowest_depth
 from certify.workspace import certified_set
 
 CHEAP = sorted(STACKED_METRICS)
@@ -124,16 +125,58 @@ def vertical_designs(seed, n):
             "controller.lambda": uniform(rng, 0.05, 3.0, n)}
 
 
-@pytest.mark.parametrize(("method", "least"), [("paper", 0.9), ("tight", 0.9), ("phase", 0.0)])
+@pytest.mark.parametrize("method", ["paper", "tight", "phase"])
 @pytest.mark.parametrize("stem", ["acc2004-table1-z-F3", "acc2004-table1-z-F0"])
-def test_vertical_designs_equal_the_single_problem_path(stem, method, least):
+def test_vertical_designs_equal_the_single_problem_path(stem, method):
     # a downward z is certified to every depth below the threshold (unbounded: no
-    # number), bounded or empty above it; phase's reaching windows, always tried for
-    # a moving z under ideal sliding, are the single path's
-    decided = assert_rows_equal_single_path(vertical(stem), vertical_designs(53, 40),
-                                            method=method, least_decided=least)
-    if method == "phase":
-        assert not decided.any()
+    # number), bounded or empty above it
+    assert_rows_equal_single_path(vertical(stem), vertical_designs(53, 40), method=method)
+
+
+def steep_vertical_designs(seed, n):
+    """λ and η over three decades each: upward, phase's reaching windows then often
+    certify more than its own piece."""
+    rng = np.random.default_rng(seed)
+    return {"controller.eta": list(10 ** rng.uniform(-2.0, 1.5, n)),
+            "robot.mass": uniform(rng, 3.0, 30.0, n),
+            "disturbance.force[2]": uniform(rng, 0.0, 60.0, n),
+            "controller.lambda": list(10 ** rng.uniform(-1.5, 1.5, n))}
+
+
+def window_pieces(base, overrides):
+    """How many designs' single-path set keeps a reaching-window piece."""
+    count = 0
+    for i in range(len(next(iter(overrides.values())))):
+        region = certified_set(with_overrides(base, {p: v[i] for p, v in overrides.items()})
+                               .with_method("phase"))
+        count += any("reaching window" in phase.name for q in region.orthants
+                     for phase in region.bounds_for(q).phases)
+    return count
+
+
+@pytest.mark.parametrize("depth_range", [None, (0.5, 1.5)])
+def test_vertical_designs_whose_reaching_windows_win_equal_the_single_problem_path(
+        depth_range):
+    # phase's alternatives in the single path's order (windows without and with the
+    # travel cap, then the velocity caps), each window per design as its own ends
+    base = vertical("acc2004-table1-z-F3", depth_range)
+    overrides = steep_vertical_designs(71, 40)
+    assert window_pieces(base, overrides) >= 4
+    assert_rows_equal_single_path(base, overrides, method="phase")
+
+
+@pytest.mark.parametrize("end", WINDOW_ENDS)
+def test_vertical_designs_at_a_window_end_equal_the_single_problem_path(end):
+    # λ²D̄/η = c: the window ending at c/λ and T̄ = λD̄/η coincide, a choice within
+    # rounding that the stacked path leaves to the single path or makes as it does
+    base = vertical("acc2004-table1-z-F3", (0.2, 3.5))
+    lam = np.array([0.5, 2.0, 7.0, 20.0])
+    # upward from the start to the shallowest depth allowed
+    reach = base.motion.start[2] - max(base.motion.depth_range[0],
+                                       shallowest_depth(base.robot))
+    overrides = {"controller.lambda": list(lam), "controller.eta": list(lam**2 * reach / end),
+                 "robot.mass": [11.68] * 4, "disturbance.force[2]": [3.0] * 4}
+    assert_rows_equal_single_path(base, overrides, method="phase", least_decided=0.0)
 
 
 @pytest.mark.parametrize("method", ["paper", "tight"])

@@ -1,0 +1,157 @@
+"""``phase``'s reaching windows for a vertical motion, every design at once.
+
+:func:`certify.bounds.methods.reaching_windows_bounds` for a moving z axis alone
+(x and y held) under ideal sliding, with a leading design axis.  Per design the
+early motion is cut at t = c/λ for each c of
+:data:`certify.bounds.methods.WINDOW_ENDS` below T̄ = λD̄/η, then at T̄; a window
+[t_a, t_b] bounds the progress u = σ(z − z_0) ∈ [0, min(1, λt_b) D] (with the
+travel cap P(t_b) where that is less at the farthest set-point, in the variant
+that uses it) and σe_z ∈ [lo, max(k − η(1 − e^{−λt_a}), f)], lo the larger at
+the farthest set-point of −λ²D − f and −λV(t_b) − f; after T̄ (when finite) the
+late window: σe_z ∈ [lo, f], lo with the speed (k + f)/λ.  Designs have
+different numbers of windows: each has :data:`SLOTS` phases, its last window
+repeated into the slots it does not need (a repeated phase adds only repeated
+rows).  A choice between formulas within rounding of its threshold leaves the
+design to the single path (``unsettled``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from certify.batch.stacked import Affine, Designs, StackedBounds, StackedPhase
+from certify.bounds import Orthant
+from certify.bounds.methods import WINDOW_ENDS
+
+#: Phases per design: every window an unbounded reach can need, and the late one.
+SLOTS = len(WINDOW_ENDS) + 2
+#: A choice between formulas this close (relative) to its threshold is left to the
+#: single path, whose rounding may differ by an ulp.
+ROUNDING = 1e-12
+
+
+def _near(x: np.ndarray, threshold: np.ndarray | float) -> np.ndarray:
+    """(n,): ``x`` within rounding of ``threshold`` (both finite)."""
+    with np.errstate(invalid="ignore"):
+        return np.abs(x - threshold) <= ROUNDING * np.maximum(np.abs(threshold), 1e-300)
+
+
+def _chosen(mask: np.ndarray, a: Affine, b: Affine) -> Affine:
+    """``a`` where ``mask`` holds, ``b`` elsewhere (rows and constants)."""
+    return np.where(mask[:, None], a[0], b[0]), np.where(mask, a[1], b[1])
+
+
+def window_bounds(designs: Designs, sigma: Orthant, cap_until: float) -> StackedBounds:
+    """The reaching windows of a vertical motion toward ``sigma`` (one sign), with the
+    travel cap in the windows with λt_b ≤ ``cap_until`` (0: none, ∞: every finite
+    one; no other value is asked for, so λt_b has no threshold there): as
+    :func:`certify.bounds.methods.reaching_windows_bounds` for ``cap_until`` = 0 and
+    :func:`~certify.bounds.methods.travel_capped_windows` for ∞.  Under ideal sliding
+    only: the caller offers it to ideal designs alone."""
+    n = len(designs)
+    s = float(sigma[0])
+    z0 = designs.start[:, 2]
+    lam, eta = designs.surface_slope[:, 2], designs.reaching_rate[:, 2]
+    f = designs.force[:, 2] / designs.mass
+    k = f + eta
+    g = designs.gravity
+    reach = designs.reach(sigma, (2,))[:, 0]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        t_all = lam * reach / eta
+    finite = np.isfinite(t_all)
+    unsettled = np.zeros(n, dtype=bool)
+
+    # the windows' ends: c/λ below T̄, then T̄ (∞ for an unbounded reach)
+    cuts = np.stack([c / lam for c in WINDOW_ENDS], axis=1)              # (n, 9)
+    below = cuts < t_all[:, None]
+    unsettled |= np.any(_near(cuts, t_all[:, None]) & finite[:, None], axis=1)
+    count = below.sum(axis=1) + 1                                        # windows
+    ends = np.where(below, cuts, np.inf)
+    ends = np.concatenate([np.sort(ends, axis=1), np.full((n, 1), np.inf)], axis=1)
+    ends[np.arange(n), count - 1] = t_all
+
+    zero = np.zeros(n)
+    # D = σ(z_d − z_0): row σ, constant −σ z_0
+    D = (np.full((n, 1), s), -s * z0)
+
+    def scaled(a: Affine, c: np.ndarray) -> Affine:
+        return c[:, None] * a[0], c * a[1]
+
+    def constant(c: np.ndarray) -> Affine:
+        return np.zeros((n, 1)), c
+
+    def lower_end(far: np.ndarray, speed: np.ndarray) -> tuple[Affine, np.ndarray]:
+        # −λ²D − f where it is the larger at the farthest set-point, else −λ·speed − f
+        by_speed = -lam * speed - f
+        with np.errstate(invalid="ignore", over="ignore"):
+            at_far = -(lam**2) * far - f
+        use_distance = at_far >= by_speed
+        by_distance = scaled(D, -(lam**2))
+        end = (np.where(use_distance[:, None], by_distance[0], 0.0),
+               np.where(use_distance, by_distance[1] - f, by_speed))
+        return end, np.isfinite(at_far) & _near(at_far, by_speed)
+
+    def phase(u_hi: Affine, e_lo: Affine, e_hi: Affine) -> StackedPhase:
+        # z = z_0 + σu, u ∈ [0, u_hi]; σe ∈ [e_lo, e_hi]; G = g − e_z
+        z_ends = ((np.zeros((n, 1)), z0), (s * u_hi[0], s * u_hi[1] + z0))
+        e_ends = ((s * e_lo[0], s * e_lo[1]), (s * e_hi[0], s * e_hi[1]))
+        z_interval = z_ends if s > 0 else z_ends[::-1]
+        e_lo_z, e_hi_z = e_ends if s > 0 else e_ends[::-1]
+        G = ((-e_hi_z[0], g - e_hi_z[1]), (-e_lo_z[0], g - e_lo_z[1]))
+        return StackedPhase(((held[0], held[1], z_interval, held_e[0], held_e[1], G),))
+
+    # x and y held at the start, e ∈ [−f, f] (ideal sliding)
+    row0 = np.zeros((n, 1))
+    held = [((row0, designs.start[:, j]), (row0, designs.start[:, j])) for j in (0, 1)]
+    held_e = []
+    for j in (0, 1):
+        fj = designs.force[:, j] / designs.mass
+        held_e.append(((row0, -fj), (row0, fj)))
+
+    phases = []
+    t_a = zero
+    for slot in range(len(WINDOW_ENDS) + 1):
+        t_b = ends[:, slot]
+        real = slot < count
+        # a slot past the design's windows repeats its last window
+        last = np.minimum(slot, count - 1)
+        t_b = np.where(real, t_b, ends[np.arange(n), last])
+        t_a = np.where(real, t_a, np.where(last > 0, ends[np.arange(n), np.maximum(last - 1, 0)],
+                                           0.0))
+        bounded_t = np.isfinite(t_b)
+        with np.errstate(invalid="ignore", over="ignore"):
+            lt = lam * t_b
+            speed = np.where(bounded_t, (k + f) / lam * (-np.expm1(-lt)), (k + f) / lam)
+            u_scale = np.where(lt < 1.0, lt, 1.0)
+            unsettled |= bounded_t & _near(lt, 1.0)
+            u_hi = scaled(D, u_scale)
+            travel = (k + f) / lam * (t_b + np.expm1(-lt) / lam)
+            cap_limit = np.minimum(1.0, lt) * reach
+            capped = bounded_t & (lt <= cap_until) & (travel < cap_limit)
+            unsettled |= bounded_t & (lt <= cap_until) & np.isfinite(cap_limit) & _near(
+                travel, cap_limit)
+        u_hi = (np.where(capped[:, None], 0.0, u_hi[0]), np.where(capped, travel, u_hi[1]))
+        e_lo, near = lower_end(reach, speed)
+        unsettled |= near
+        e_hi = constant(np.maximum(k + eta * np.expm1(-lam * t_a), f))
+        phases.append(phase(u_hi, e_lo, e_hi))
+        t_a = t_b
+    # after T̄: sliding, σe ∈ [lo, f] with the speed (k + f)/λ; none for T̄ = ∞ (the
+    # last window repeated)
+    e_lo, near = lower_end(reach, (k + f) / lam)
+    unsettled |= near & finite
+    late = phase(D, e_lo, constant(f)).boxes[0]
+    last_window = phases[-1].boxes[0]
+    box = tuple((_chosen(finite, late_lo, window_lo), _chosen(finite, late_hi, window_hi))
+                for (late_lo, late_hi), (window_lo, window_hi) in zip(late, last_window,
+                                                                      strict=True))
+    phases.append(StackedPhase((box,)))  # type: ignore[arg-type]
+
+    bounded = np.isfinite(reach)
+    A_extra = (np.full((n, 1, 1), s) * bounded[:, None, None])
+    b_extra = np.where(bounded, reach + s * z0, 1.0)[:, None]
+    limits_lo, limits_hi = designs.start.copy(), designs.start.copy()
+    far = z0 + s * reach
+    limits_lo[:, 2], limits_hi[:, 2] = np.minimum(z0, far), np.maximum(z0, far)
+    return StackedBounds(tuple(sigma), z0[:, None], tuple(phases), A_extra, b_extra,
+                         limits_lo, limits_hi, reach[:, None], unsettled)
