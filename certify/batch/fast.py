@@ -259,22 +259,31 @@ def _shaped_like(bounds: StackedBounds, template: StackedBounds) -> StackedBound
                                         for phase in template.phases))
 
 
+#: Two segments with the same ends tie (neither certifies more) when their length is
+#: at least this fraction of |lo| + |hi|: 10⁻¹² of it is then some 45 ulps of the ends.
+TIE_LENGTH = 1e-2
+
+
 def _larger(best: StackedPiece, other: StackedPiece, offered: np.ndarray) -> StackedPiece:
     """``other`` where it is offered (an alternative with something to offer) and
     certifies more (a larger measure beyond rounding,
     :func:`certify.sets.base._certifies_more`), ``best`` elsewhere; a comparison
     within rounding of its threshold is left to the single path, but for two
-    segments with the same ends: each end is the bound of a row both pieces have
-    (their states agree where it binds), which the single path computes alike for
-    both, so it finds neither longer and keeps ``best`` (``tight``'s velocity cap on
-    a downward z motion binds without moving the ends)."""
+    segments with the same ends and a length of at least :data:`TIE_LENGTH` of
+    their ends' size: the single path's ends differ from these by a few ulps of
+    that size, far less than its threshold 10⁻¹² of the length, so it finds
+    neither longer and keeps ``best`` (``tight``'s velocity cap on a downward z
+    motion binds without moving the ends)."""
     a, b = other.area, best.area
     threshold = b * (1 + 1e-12) + 1e-15
     more = offered & (a > threshold)
     with np.errstate(invalid="ignore"):     # two unbounded lengths: neither is more
         close = offered & (np.abs(a - threshold) <= MARGIN * np.maximum(b, 1e-300))
     if isinstance(best.shape, Segments) and isinstance(other.shape, Segments):
-        close &= ~((other.shape.lo == best.shape.lo) & (other.shape.hi == best.shape.hi))
+        lo, hi = best.shape.lo, best.shape.hi
+        with np.errstate(invalid="ignore", over="ignore"):
+            long = b >= TIE_LENGTH * (np.abs(lo) + np.abs(hi))
+        close &= ~((other.shape.lo == lo) & (other.shape.hi == hi) & long)
     # nothing certifies more than an unbounded piece: the single path keeps it
     close &= np.isfinite(b)
     chosen = _either(more, other, best)

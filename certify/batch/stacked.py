@@ -470,9 +470,12 @@ def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
         A[:, :extra], b[:, :extra] = bounds.A_extra, bounds.b_extra
         at = extra
         for (alpha, beta, lower), width in zip(blocks, widths, strict=True):
-            rows_A = A[:, at:at + width].reshape(alpha.shape)     # views: a split axis
+            # views (splitting one axis never copies), checked: a copy would leave the
+            # rows unwritten
+            rows_A = A[:, at:at + width].reshape(alpha.shape)
             rows_b = b[:, at:at + width].reshape(beta.shape)
-            assert np.may_share_memory(rows_A, A) and np.may_share_memory(rows_b, b)
+            if not (np.shares_memory(rows_A, A) and np.shares_memory(rows_b, b)):
+                raise RuntimeError("condition_rows: a block of rows is not a view")
             if lower:       # N_i ≥ τ_lo:  −α · p ≤ β − τ_lo
                 np.negative(alpha, out=rows_A)
                 np.subtract(beta, tau_lo[:, :, None], out=rows_b)
