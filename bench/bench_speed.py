@@ -8,16 +8,15 @@ Prints, in one run:
    same optimisation that the query replaced (the tests' reference), and the ratio;
 3. batch throughput (``certify.batch.evaluate``: area, chebyshev_radius, certified,
    min_tension), every design at once (``paper``, ``tight``, ``phase``; a boundary
-   layer; a vertical motion by ``paper`` and ``tight``) and design by design
-   (``phase`` on a vertical motion under ideal sliding, whose reaching windows are
-   the single path's to try), with as many threads as cores and with one, beside a
-   loop building one cvxpy problem per design;
+   layer; a vertical motion by each method) and design by design (an x-y-z
+   motion, whose slices are the single path's), with as many threads as cores and
+   with one, beside a loop building one cvxpy problem per design;
 4. how cost grows with the number of designs, of simulated set-points and of
    reports written, with the log-log slope (1 = linear); the wall time of
    ``certify report`` on the nine seed problems, and of one validated report.
 
 Run: ``python bench/bench_speed.py [--repeat 5] [--designs 100 1000 10000 100000]
-[--per-design 10 100 300] [--set-points 100 1000 10000] [--reports 1 3 9] [--quick]``.  Byte-code is
+[--per-design 10 30 100] [--set-points 100 1000 10000] [--reports 1 3 9] [--quick]``.  Byte-code is
 compiled first (an installed package has it; ``PYTHONDONTWRITEBYTECODE`` would charge every start
 for compiling).  Timings, not assertions: nothing here fails on a slow machine.
 """
@@ -163,16 +162,19 @@ def batch(designs: list[int], per_design: list[int]) -> None:
     layered = problem.with_switching(Switching("boundary_layer", layer_width=0.01))
     cases.append(("phase, boundary layer", designs[:-1], "every design at once"))
     vertical = load_problem(ROOT / "problems" / "acc2004-table1-z-F3.toml")
+    volume = load_problem(ROOT / "problems" / "acc2004-table1-xyz-F0.toml")
     cases.append(("paper, z motion", designs[:-1], "every design at once"))
     cases.append(("tight, z motion", designs[:-1], "every design at once"))
-    # phase's reaching windows, always tried for a moving z under ideal sliding
-    cases.append(("phase, z motion", per_design, "design by design"))
+    cases.append(("phase, z motion", designs[:-1], "every design at once"))
+    # an x-y-z set's slices need 3-D clipping: the single path's
+    cases.append(("paper, x-y-z motion", per_design, "design by design"))
     cores = available_cores()
     print(f"  (default: {cores} threads on this machine's {cores} cores, in parts of at least "
           f"{THREAD_FROM} designs; 'one thread' is workers=1)")
     for method, sizes, how in cases:
         print(f"  method {method} ({how})")
-        base = layered if "boundary" in method else vertical if "z motion" in method else problem
+        base = (layered if "boundary" in method else volume if "x-y-z" in method
+                else vertical if "z motion" in method else problem)
         seconds = []
         for n in sizes:
             overrides = sample(n)
@@ -246,8 +248,8 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--designs", type=int, nargs="+", default=[100, 1000, 10000, 100000],
                         help="batch sizes of the stacked path (paper, tight, phase)")
-    parser.add_argument("--per-design", type=int, nargs="+", default=[10, 100, 300],
-                        help="batch sizes of the design-by-design path (phase on a z motion)")
+    parser.add_argument("--per-design", type=int, nargs="+", default=[10, 30, 100],
+                        help="batch sizes of the design-by-design path (an x-y-z motion)")
     parser.add_argument("--set-points", type=int, nargs="+", default=[100, 1000, 10000])
     parser.add_argument("--reports", type=int, nargs="+", default=[1, 3, 9],
                         help="numbers of seed problems reported at once")
