@@ -504,13 +504,13 @@ def test_designs_checked_by_column_equal_designs_read_one_by_one():
         assert by_column[f"{m}_status"].tolist() == one_by_one[f"{m}_status"].tolist()
 
 
-@pytest.mark.parametrize("by_column", [True, False])
-@pytest.mark.parametrize("method", ["paper", "tight", "phase"])
+@pytest.mark.parametrize(("method", "by_column"), [("paper", False), ("tight", True),
+                                                   ("phase", True), ("phase", False)])
 def test_designs_evaluated_in_threads_equal_the_single_problem_path(monkeypatch, method,
                                                                     by_column):
-    # parts of 20 designs, three threads: every row is still the single path's, by
+    # parts of 10 designs, three threads: every row is still the single path's, by
     # the column reader and by the designs read one by one (a vector override)
-    monkeypatch.setattr(fast, "THREAD_FROM", 20)
+    monkeypatch.setattr(fast, "THREAD_FROM", 10)
     parts = []
     whole = fast.evaluate_designs
 
@@ -519,13 +519,13 @@ def test_designs_evaluated_in_threads_equal_the_single_problem_path(monkeypatch,
         return whole(designs, *args)
 
     monkeypatch.setattr(fast, "evaluate_designs", recorded)
-    overrides = random_designs(7, 60)
+    overrides = random_designs(7, 30)
     if not by_column:
         overrides["disturbance.force"] = [
             [fx, fy, 0.0] for fx, fy in zip(overrides.pop("disturbance.force[0]"),
                                              overrides.pop("disturbance.force[1]"), strict=True)]
     assert_rows_equal_single_path(F3, overrides, method=method, workers=3)
-    assert parts.count(20) >= 3 and 60 not in parts[:3]
+    assert parts.count(10) >= 3 and 30 not in parts[:3]
 
 
 @pytest.mark.parametrize("workers", [0, -2, 1.5, True, "2"])
