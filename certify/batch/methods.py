@@ -132,8 +132,8 @@ def _drift(s_T: np.ndarray, T: np.ndarray, rate: np.ndarray, swing: np.ndarray,
         w_low = np.minimum(np.minimum(0.0, delta - (mbar + s_T) ** 2 / (2 * K)),
                            delta - (s_T - mbar) ** 2 / (2 * rate))
         drift = mbar / lam + (w_high - w_low)
-        settled = ((np.abs(rate) > _ROUNDING * np.abs(swing)) & (s_T > 0)
-                   & ~(np.abs(swing * T - mbar) <= _ROUNDING * np.abs(mbar)))
+        settled = ((np.abs(rate) > ROUNDING * np.abs(swing)) & (s_T > 0)
+                   & ~(np.abs(swing * T - mbar) <= ROUNDING * np.abs(mbar)))
     return np.where((rate > 0) & (s_T > 0) & ~(swing * T > mbar), drift, np.inf), settled
 
 
@@ -178,16 +178,16 @@ def cap_binds(designs: Designs, axes: Axes, sigma: Orthant) -> tuple[np.ndarray,
     cap = designs.surface_slope[:, axes] ** 2 * designs.reach(sigma, axes)
     # the cap is ideal sliding's only
     binds = designs.ideal & np.any(cap > k + f, axis=1)
-    near = designs.ideal & np.any(np.abs(cap - (k + f)) <= _ROUNDING * (k + f), axis=1)
+    near = designs.ideal & np.any(np.abs(cap - (k + f)) <= ROUNDING * (k + f), axis=1)
     return binds, near
 
 
 #: A choice between formulas this close (relative) to its threshold is left to the
 #: single path, whose rounding may differ by an ulp.
-_ROUNDING = 1e-12
+ROUNDING = 1e-12
 
 
-def _held(designs: Designs, band: Bands, j: int,
+def held_axis(designs: Designs, band: Bands, j: int,
           d: int) -> tuple[Interval, Interval, np.ndarray]:
     """A held axis j: at its start with e ∈ [−f, f] (ideal sliding, or undisturbed), or
     wobbling within its band (:func:`certify.bounds.methods._held`); and the wobble."""
@@ -236,7 +236,7 @@ def _box_bounds(designs: Designs, axes: Axes, sigma: Orthant, band: Bands, *,
     limits_lo, limits_hi = start.copy(), start.copy()
     for j in range(3):
         if j not in axes:
-            position, force, wobble = _held(designs, band, j, d)
+            position, force, wobble = held_axis(designs, band, j, d)
             positions.append(position)
             forces.append(force)
             limits_lo[:, j], limits_hi[:, j] = start[:, j] - wobble, start[:, j] + wobble
@@ -263,16 +263,26 @@ def _box_bounds(designs: Designs, axes: Axes, sigma: Orthant, band: Bands, *,
     G = ((zero_row - row_high, g - e_z_high), (zero_row - row_low, g - e_z_low))
     intervals = (positions[0], positions[1], positions[2], forces[0], forces[1], G)
     reach = designs.reach(sigma, axes)
-    # no row where the reach is infinite (downward z): a zero row cuts nothing
-    bounded = np.isfinite(reach)
-    A_extra = np.broadcast_to(np.diag(s), (n, d, d)) * bounded[:, :, None]
+    A_extra, b_extra = reach_rows(designs, axes, sigma, reach)
     x0 = start[:, axes]
-    b_extra = np.where(bounded, reach + s * x0, 1.0)
     near = x0 - s * under[:, axes]
     far = x0 + s * (reach + over[:, axes])
     limits_lo[:, axes], limits_hi[:, axes] = np.minimum(near, far), np.maximum(near, far)
     return StackedBounds(tuple(sigma), x0, (StackedPhase((intervals,)),), A_extra, b_extra,
                          limits_lo, limits_hi, reach, _unsettled(designs, axes, band))
+
+
+def reach_rows(designs: Designs, axes: Axes, sigma: Orthant,
+               reach: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The rows σ_j(p_j − x_{0,j}) ≤ D̄_j of the moving axes, (n, d, d) and (n, d), given
+    the ``reach`` D̄ (n, d) (:func:`certify.bounds.core.reach_rows`); a zero row that
+    cuts nothing where the reach is infinite (downward z)."""
+    n, d = len(designs), len(axes)
+    s = np.asarray(sigma, dtype=float)
+    bounded = np.isfinite(reach)
+    A = np.broadcast_to(np.diag(s), (n, d, d)) * bounded[:, :, None]
+    b = np.where(bounded, reach + s * designs.start[:, axes], 1.0)
+    return A, b
 
 
 def windows_apply(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
@@ -284,7 +294,7 @@ def windows_apply(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
     lam = designs.surface_slope[:, axes]
     # within rounding of the threshold counts as tried: the caller leaves both alike
     return designs.ideal & (np.max(lam, axis=1) * reaching_time(designs, axes, sigma)
-                            >= WINDOWS_FROM * (1 - _ROUNDING))
+                            >= WINDOWS_FROM * (1 - ROUNDING))
 
 
 def reaching_time(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
@@ -319,7 +329,7 @@ def phase_bounds(designs: Designs, axes: Axes, sigma: Orthant) -> StackedBounds:
     # smaller at the farthest set-point
     timed = lam * t_late[:, None] * reach + speed * t_late[:, None]
     by_time = timed <= reach + over
-    near = np.any(np.abs(timed - (reach + over)) <= _ROUNDING * (reach + over), axis=1)
+    near = np.any(np.abs(timed - (reach + over)) <= ROUNDING * (reach + over), axis=1)
     progress = (np.where(by_time, lam * t_late[:, None], 1.0),
                 np.where(by_time, speed * t_late[:, None], over))
     early = _box_bounds(designs, axes, sigma, band,

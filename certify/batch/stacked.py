@@ -425,25 +425,14 @@ class StackedRows:
     largest: tuple[tuple[np.ndarray, np.ndarray], ...] | None
 
 
-def _distinct(parts: tuple[tuple[np.ndarray, np.ndarray], ...]
-              ) -> list[tuple[np.ndarray, np.ndarray]]:
-    """``parts`` without repeats (the same arrays again)."""
-    seen: set[int] = set()
-    out = []
-    for alpha, beta in parts:
-        if id(alpha) not in seen:
-            seen.add(id(alpha))
-            out.append((alpha, beta))
-    return out
-
-
 def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
     """The rows of :func:`certify.conditions.condition_rows`, every design at once."""
-    known: dict[tuple[int, ...], tuple[np.ndarray, np.ndarray]] = {}
+    # each distinct phase's numerators, (boxes' ids, lower) → (α, β): a phase repeated
+    # (its boxes the same objects, a shape repeated into another's) is computed once,
+    # and its rows are written once
+    known: dict[tuple[Any, ...], tuple[np.ndarray, np.ndarray]] = {}
 
     def numerators(phase: StackedPhase, lower: bool) -> tuple[np.ndarray, np.ndarray]:
-        # a phase repeated (its boxes the same objects: a shape repeated into another's)
-        # is computed once, and its rows are written once
         key = (*map(id, phase.boxes), lower)
         if key not in known:
             known[key] = phase.numerators(designs, lower)
@@ -456,12 +445,12 @@ def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
         per_newton = (designs.scale / designs.mass)[:, None]
         tau_lo = per_newton * designs.min_tension[:, None] / ratio_lo
         n, d = len(designs), bounds.A_extra.shape[2]
-        blocks = [(alpha, beta, True) for alpha, beta in _distinct(smallest)]
         has_max = ~np.isnan(designs.max_tension)
         if has_max.any():
             largest = tuple(numerators(phase, False) for phase in bounds.phases)
             tau_hi = per_newton * np.where(has_max, designs.max_tension, np.inf)[:, None] / ratio_hi
-            blocks += [(alpha, beta, False) for alpha, beta in _distinct(largest)]
+        # the smallest values' rows first, then the largest's (the order they were asked)
+        blocks = [(alpha, beta, key[-1]) for key, (alpha, beta) in known.items()]
         # every row written once into its place (no parts to concatenate)
         extra = bounds.A_extra.shape[1]
         widths = [int(np.prod(beta.shape[1:])) for _, beta, _ in blocks]
@@ -495,7 +484,7 @@ def condition_rows(designs: Designs, bounds: StackedBounds) -> StackedRows:
         # single path's) it is the single path's to decide
         finite &= ~np.any(trivial & (np.abs(b) <= TRIVIAL_MARGIN * size[:, None]), axis=1)
         safe = np.where(trivial, 1.0, norms)
-        # in place: A is this function's own (concatenated above)
+        # in place: A is this function's own (allocated above)
         A /= safe[..., None]
         np.multiply(A, ~trivial[..., None], out=A)
         b = np.where(trivial, 1.0, b / safe)

@@ -19,15 +19,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from certify.batch.methods import ROUNDING, bands, held_axis, reach_rows
 from certify.batch.stacked import Affine, Designs, StackedBounds, StackedPhase
 from certify.bounds import Orthant
 from certify.bounds.methods import WINDOW_ENDS
 
 #: Phases per design: every window an unbounded reach can need, and the late one.
 SLOTS = len(WINDOW_ENDS) + 2
-#: A choice between formulas this close (relative) to its threshold is left to the
-#: single path, whose rounding may differ by an ulp.
-ROUNDING = 1e-12
 
 
 def _near(x: np.ndarray, threshold: np.ndarray | float) -> np.ndarray:
@@ -101,16 +99,13 @@ def window_bounds(designs: Designs, sigma: Orthant, cap_until: float) -> Stacked
         return StackedPhase(((held[0], held[1], z_interval, held_e[0], held_e[1], G),))
 
     # x and y held at the start, e ∈ [−f, f] (ideal sliding)
-    row0 = np.zeros((n, 1))
-    held = [((row0, designs.start[:, j]), (row0, designs.start[:, j])) for j in (0, 1)]
-    held_e = []
-    for j in (0, 1):
-        fj = designs.force[:, j] / designs.mass
-        held_e.append(((row0, -fj), (row0, fj)))
+    ideal_band = bands(designs)
+    held, held_e = zip(*(held_axis(designs, ideal_band, j, 1)[:2] for j in (0, 1)),
+                       strict=True)
 
     phases = []
     t_a = zero
-    for slot in range(len(WINDOW_ENDS) + 1):
+    for slot in range(SLOTS - 1):
         t_b = ends[:, slot]
         real = slot < count
         # a slot past the design's windows repeats its last window
@@ -147,9 +142,7 @@ def window_bounds(designs: Designs, sigma: Orthant, cap_until: float) -> Stacked
                                                                       strict=True))
     phases.append(StackedPhase((box,)))  # type: ignore[arg-type]
 
-    bounded = np.isfinite(reach)
-    A_extra = (np.full((n, 1, 1), s) * bounded[:, None, None])
-    b_extra = np.where(bounded, reach + s * z0, 1.0)[:, None]
+    A_extra, b_extra = reach_rows(designs, (2,), sigma, reach[:, None])
     limits_lo, limits_hi = designs.start.copy(), designs.start.copy()
     far = z0 + s * reach
     limits_lo[:, 2], limits_hi[:, 2] = np.minimum(z0, far), np.maximum(z0, far)
