@@ -8,8 +8,9 @@ Prints, in one run:
    same optimisation that the query replaced (the tests' reference), and the ratio;
 3. batch throughput (``certify.batch.evaluate``: area, chebyshev_radius, certified,
    min_tension), every design at once (``paper``, ``tight``, ``phase``; a boundary
-   layer; a vertical motion by each method) and design by design (an x-y-z
-   motion, whose slices are the single path's), with as many threads as cores and
+   layer; a vertical and an x-y-z motion by each method) and design by design
+   (``phase`` where its reaching windows apply to a horizontal motion, which the
+   single path compares), with as many threads as cores and
    with one, beside a loop building one cvxpy problem per design;
 4. how cost grows with the number of designs, of simulated set-points and of
    reports written, with the log-log slope (1 = linear); the wall time of
@@ -141,6 +142,7 @@ def query_costs(path: Path, repeat: int) -> None:
 def batch(designs: list[int], per_design: list[int]) -> None:
     from certify.batch import available_cores, evaluate
     from certify.batch.fast import THREAD_FROM
+    from certify.overrides import with_overrides
     from certify.problem import Switching, load_problem
     from certify.queries import contains, margin
     from certify.queries.chebyshev import chebyshev_lp
@@ -158,23 +160,23 @@ def batch(designs: list[int], per_design: list[int]) -> None:
     print("   designs varying eta, mass and F_x (uniform), Table I x-y")
     evaluate(problem, sample(2), metrics)               # imports pandas, fills caches
     rates = {}
-    cases = [(m, designs, "every design at once") for m in ("paper", "tight", "phase")]
+    at_once = "every design at once"
+    cases = [(m, problem, designs, at_once) for m in ("paper", "tight", "phase")]
     layered = problem.with_switching(Switching("boundary_layer", layer_width=0.01))
-    cases.append(("phase, boundary layer", designs[:-1], "every design at once"))
-    vertical = load_problem(ROOT / "problems" / "acc2004-table1-z-F3.toml")
-    volume = load_problem(ROOT / "problems" / "acc2004-table1-xyz-F0.toml")
-    cases.append(("paper, z motion", designs[:-1], "every design at once"))
-    cases.append(("tight, z motion", designs[:-1], "every design at once"))
-    cases.append(("phase, z motion", designs[:-1], "every design at once"))
-    # an x-y-z set's slices need 3-D clipping: the single path's
-    cases.append(("paper, x-y-z motion", per_design, "design by design"))
+    cases.append(("phase, boundary layer", layered, designs[:-1], at_once))
+    for stem, motion in (("z-F3", "z"), ("xyz-F0", "x-y-z")):
+        other = load_problem(ROOT / "problems" / f"acc2004-table1-{stem}.toml")
+        cases += [(f"{m}, {motion} motion", other, designs[:-1], at_once)
+                  for m in ("paper", "tight", "phase")]
+    # λ = 1: phase's reaching windows apply to a horizontal motion (λT̄ ≥ 0.2), and
+    # the single path compares them
+    steep = with_overrides(problem, {"controller.lambda": 1.0})
+    cases.append(("phase, lambda = 1 (reaching windows)", steep, per_design, "design by design"))
     cores = available_cores()
     print(f"  (default: {cores} threads on this machine's {cores} cores, in parts of at least "
           f"{THREAD_FROM} designs; 'one thread' is workers=1)")
-    for method, sizes, how in cases:
+    for method, base, sizes, how in cases:
         print(f"  method {method} ({how})")
-        base = (layered if "boundary" in method else volume if "x-y-z" in method
-                else vertical if "z motion" in method else problem)
         seconds = []
         for n in sizes:
             overrides = sample(n)
@@ -249,7 +251,7 @@ def main() -> None:
     parser.add_argument("--designs", type=int, nargs="+", default=[100, 1000, 10000, 100000],
                         help="batch sizes of the stacked path (paper, tight, phase)")
     parser.add_argument("--per-design", type=int, nargs="+", default=[10, 30, 100],
-                        help="batch sizes of the design-by-design path (an x-y-z motion)")
+                        help="batch sizes of the design-by-design path (phase's windows)")
     parser.add_argument("--set-points", type=int, nargs="+", default=[100, 1000, 10000])
     parser.add_argument("--reports", type=int, nargs="+", default=[1, 3, 9],
                         help="numbers of seed problems reported at once")

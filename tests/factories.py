@@ -172,3 +172,49 @@ def lp_chebyshev_radius(normals: np.ndarray, offsets: np.ndarray,
                            "dual_feasibility_tolerance": 1e-10})
     assert res.status == 0, res.message
     return -float(res.fun) * size
+
+
+def single_path(problem: Problem, metrics: Any) -> dict[str, Any]:
+    """The batch's oracle: each metric from the design's own certified set, by the
+    single-problem path."""
+    from certify.batch import METRICS
+    from certify.workspace import certified_set
+
+    region = certified_set(problem)
+    return {m: METRICS[m](region) for m in metrics}
+
+
+def assert_rows_equal_single_path(base: Problem, overrides: dict[str, Any],
+                                  method: str = "paper", least_decided: float = 0.9,
+                                  workers: int | None = None) -> np.ndarray:
+    """Every row of ``certify.batch.evaluate`` over ``overrides`` (the stacked metrics)
+    equals the single path's for that design (values to 1e-9, statuses), and at least
+    ``least_decided`` of the designs were decided by the stacked path; returns where
+    they were."""
+    import pandas as pd
+    import pytest
+
+    from certify.batch import evaluate
+    from certify.batch.fast import STACKED_METRICS, evaluate_stacked, stackable
+    from certify.overrides import with_overrides
+
+    cheap = sorted(STACKED_METRICS)
+    df = evaluate(base, overrides, cheap, method=method, workers=workers)
+    n = len(df)
+    designs = [with_overrides(base, {p: v[i] for p, v in overrides.items()})
+               .with_method(method) for i in range(n)]
+    assert stackable(designs, None)
+    decided = evaluate_stacked(designs, cheap).decided
+    assert decided.mean() >= least_decided, "the stacked path was not used"
+    for i, design in enumerate(designs):
+        expected = single_path(design, cheap)
+        for m in cheap:
+            got, want = df.loc[i, m], expected[m]
+            assert df.loc[i, f"{m}_status"] == want.status, (i, m)
+            if want.value is None:
+                assert pd.isna(got), (i, m)
+            elif isinstance(want.value, bool):
+                assert bool(got) == want.value, (i, m)
+            else:
+                assert float(got) == pytest.approx(want.value, rel=1e-9, abs=1e-12), (i, m)
+    return decided

@@ -11,10 +11,13 @@ its status column says which.
 
 The metrics are those of the single-problem path (:mod:`certify.queries`,
 :mod:`certify.check`), so a row equals what ``certify query`` / ``certify check``
-answer for that design.  The cheap ones of x, y, z and x-y designs (``area``,
-``chebyshev_radius``, ``certified``, ``min_tension``, ``pass``) are computed for
-every design at once, by any method and switching (:mod:`certify.batch.fast`);
-the rest, and any design whose answer is borderline there, design by design.
+answer for that design.  The cheap ones (``area``, ``chebyshev_radius``,
+``certified``, ``min_tension``, ``pass``) are computed for every design at once,
+for every motion kind, by any method and switching (:mod:`certify.batch.fast`);
+the rest, and any design whose answer is borderline there or that the single
+path answers with more than a method's own bounds can say here (``phase``'s
+reaching windows on a horizontal motion; an x-y-z set empty at its start depth),
+design by design.
 """
 
 from __future__ import annotations

@@ -1,12 +1,14 @@
-"""The cheap metrics of many designs at once: x, y, z and x-y motions, by
-``paper``, ``tight`` or ``phase``, under any switching semantics.
+"""The cheap metrics of many designs at once: every motion kind, by ``paper``,
+``tight`` or ``phase``, under any switching semantics.
 
 For designs that share a motion, a start and a task region, :func:`evaluate_stacked`
 computes ``area``, ``chebyshev_radius``, ``certified``, ``min_tension`` and
 ``pass`` with every design on a leading array axis: the methods' states
 (:mod:`certify.batch.methods`) and their rows (:mod:`certify.batch.stacked`),
 the pieces cut from each orthant's reach rectangle or segment
-(:mod:`certify.batch.polygons`), the answers as :mod:`certify.queries` and
+(:mod:`certify.batch.polygons`), an x-y-z motion's conditions at the task
+region's depths (:mod:`certify.batch.volume`), the answers as
+:mod:`certify.queries` and
 :mod:`certify.requirements` define them.  A design whose answer is
 not clearly decided here (a borderline emptiness, convexity, verdict or
 optimum, a coefficient out of range) is returned as undecided, and the caller
@@ -47,13 +49,15 @@ from certify.batch.stacked import (
     StackedPhase,
     StackedRows,
     condition_rows,
-    length_over_depth,
 )
+from certify.batch.task import MARGIN, excess, tension_bounds, verdicts
+from certify.batch.volume import OWN_BOUNDS, XYZ, task_answers
 from certify.batch.windows import window_bounds
 from certify.bounds import CAP_WEIGHTS, orthants
 from certify.problem import Problem
 from certify.sets.planar import CONVEXITY_TOL
 from certify.sets.split import split_by_orthant
+from certify.sets.volume import witness_depths
 from certify.shapes import TaskRegion
 from certify.tolerance import GEOMETRY_TOL
 from certify.vocabulary import MethodName, MotionKind, Status, SwitchingKind
@@ -66,11 +70,9 @@ STACKED_METHODS = frozenset({MethodName.PAPER.value, MethodName.TIGHT.value,
                              MethodName.PHASE.value})
 #: The switching semantics computed here.
 STACKED_SWITCHING = frozenset(SwitchingKind)
-#: The motions computed here: every one but x-y-z (its slices need 3-D clipping).
-STACKED_MOTIONS = frozenset({MotionKind.X, MotionKind.Y, MotionKind.Z, MotionKind.XY})
-#: A verdict or a convexity test this close (relative) to its threshold is left to
-#: the single-problem path.
-MARGIN = 1e-11
+#: The motions computed here: every one (x-y-z by its conditions at fixed depths).
+STACKED_MOTIONS = frozenset({MotionKind.X, MotionKind.Y, MotionKind.Z, MotionKind.XY,
+                             MotionKind.XYZ})
 
 
 @dataclass(frozen=True)
@@ -356,82 +358,199 @@ def evaluate_stacked(problems: Sequence[Problem], metrics: Sequence[str],
 
 def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
                      metrics: Sequence[str]) -> StackedValues:
-    """``metrics`` of designs given as arrays, moving ``axes`` (x, y or both), which
-    share a start and the task region ``task``, by ``method`` (one of
+    """``metrics`` of designs given as arrays, moving ``axes`` (x, y, z, x-y or
+    x-y-z), which share a start and the task region ``task``, by ``method`` (one of
     :data:`STACKED_METHODS`)."""
-    n = len(designs)
-    # area is always computed: it decides emptiness
     needed = set(metrics) | ({"certified", "min_tension"} if "pass" in metrics else set())
+    answer = (_volume_values if tuple(axes) == XYZ else _values)(designs, axes, task, method,
+                                                                 needed)
+    values, statuses, decided, contained = answer
+    for m in ("certified", "min_tension"):
+        if m not in values:
+            values[m] = np.full(len(designs), np.nan)
+            statuses[m] = np.full(len(designs), "not_applicable", dtype=object)
+    if "pass" in metrics:
+        passed, known = _passes(designs, axes, task, method, values, statuses, contained)
+        decided &= known
+        values["pass"] = passed.astype(float)
+        statuses["pass"] = verdicts(passed)
+    return StackedValues({m: values[m] for m in metrics}, {m: statuses[m] for m in metrics},
+                         decided)
+
+
+#: Values, statuses, decided and the containment verdict, as the metric functions
+#: below give them.
+Answers = tuple[dict[str, np.ndarray], dict[str, np.ndarray], np.ndarray, np.ndarray]
+
+
+def _values(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
+            needed: set[str]) -> Answers:
+    """The ``needed`` metrics of x, y, z and x-y designs, from their pieces."""
+    n = len(designs)
     decided = np.ones(n, dtype=bool)
     chosen = method_pieces(designs, axes, method)
     for piece in chosen:
         decided &= piece.decided
     conditions = [piece.rows for piece in chosen]
     bounds_of = [piece.bounds for piece in chosen]
-    areas = np.stack([piece.area for piece in chosen], axis=1)         # (n, orthants)
-    total = areas.sum(axis=1)
+    # area is always computed: it decides emptiness
+    union = Union.of(chosen)
+    decided &= union.exact
+    empty, unbounded = union.empty, union.unbounded
+    values = {"area": union.area}
+    statuses = {"area": union.status}
     shapes = [piece.shape for piece in chosen]
-    if len(axes) == 1:
-        nonempty = np.stack([~s.empty for s in shapes], axis=1)         # type: ignore[union-attr]
-    else:
-        nonempty = np.stack([s.count >= 3 for s in shapes], axis=1)     # type: ignore[union-attr]
-        # slivers are decided by the single-problem path's tolerances
-        decided &= np.all(~nonempty | (areas > 1e-10), axis=1)
-    empty = ~nonempty.any(axis=1)
-    # a downward z motion may be certified to every depth: no number then
-    unbounded = ~empty & ~np.isfinite(total)
-    values: dict[str, np.ndarray] = {}
-    statuses: dict[str, np.ndarray] = {}
-    set_status = np.where(unbounded, Status.UNBOUNDED.value,
-                          _verdicts(~empty, Status.EMPTY)).astype(object)
-    values["area"] = np.where(empty, 0.0, np.where(unbounded, np.nan, total))
-    statuses["area"] = set_status
     if "chebyshev_radius" in needed:
         radius, exact = (_longest_half(shapes) if len(axes) == 1  # type: ignore[arg-type]
-                         else _chebyshev(shapes, nonempty, total))  # type: ignore[arg-type]
+                         else _chebyshev(shapes, union.nonempty,  # type: ignore[arg-type]
+                                         union.total))
         decided &= exact | empty | unbounded
         values["chebyshev_radius"] = np.where(empty | unbounded, np.nan, radius)
-        statuses["chebyshev_radius"] = set_status
+        statuses["chebyshev_radius"] = union.status
     contained = np.zeros(n, dtype=bool)
     if task is not None and ({"certified", "min_tension"} & needed):
         parts = split_by_orthant(task, designs.start[0, list(axes)])
         if not parts:
             decided[:] = False
-            parts = []
         index = {q: i for i, q in enumerate(orthants(len(axes)))}
-        excess = np.full(n, -np.inf)
+        worst = np.full(n, -np.inf)
         for q, vertices in parts:
-            rows = conditions[index[q]]
-            part = np.full(n, -np.inf)
-            # vertex by vertex: (n, R) at a time, not (n, vertices, R)
-            for vertex in np.atleast_2d(vertices):
-                value = rows.A[..., 0] * vertex[0]
-                for j in range(1, len(vertex)):
-                    value += rows.A[..., j] * vertex[j]
-                value -= rows.b
-                part = np.maximum(part, value.max(axis=1, initial=-np.inf))
-            excess = np.maximum(excess, np.where(rows.vacuous, np.inf, part))
-        decided &= np.abs(excess) > MARGIN
-        contained = excess <= 0.0
+            worst = np.maximum(worst, excess(conditions[index[q]], vertices))
+        decided &= np.abs(worst) > MARGIN
+        contained = worst <= 0.0
         values["certified"] = contained.astype(float)
-        statuses["certified"] = _verdicts(contained)
+        statuses["certified"] = verdicts(contained)
         if "min_tension" in needed:
-            value, status, close = _margin(designs, [(bounds_of[index[q]], conditions[index[q]],
-                                                      v) for q, v in parts])
+            value, status, close = tension_bounds(designs, [
+                (bounds_of[index[q]], [(conditions[index[q]], v)], v) for q, v in parts])
             decided &= ~close
             values["min_tension"] = value
             statuses["min_tension"] = status
-    for m in ("certified", "min_tension"):
-        if m not in values:
-            values[m] = np.full(n, np.nan)
-            statuses[m] = np.full(n, "not_applicable", dtype=object)
-    if "pass" in metrics:
-        passed, known = _passes(designs, axes, task, method, values, statuses, contained)
+    return values, statuses, decided, contained
+
+
+@dataclass(frozen=True)
+class Union:
+    """The union of each design's pieces, measured: its total length or area, which
+    pieces are nonempty, and where its emptiness is decided here (slivers are the
+    single path's, by its tolerances)."""
+
+    total: np.ndarray
+    nonempty: np.ndarray
+    exact: np.ndarray
+
+    @classmethod
+    def of(cls, pieces: Sequence[StackedPiece]) -> Union:
+        areas = np.stack([piece.area for piece in pieces], axis=1)       # (n, orthants)
+        shapes = [piece.shape for piece in pieces]
+        if isinstance(shapes[0], Segments):
+            nonempty = np.stack([~s.empty for s in shapes], axis=1)       # type: ignore[union-attr]
+            exact = np.ones(len(areas), dtype=bool)
+        else:
+            nonempty = np.stack([s.count >= 3 for s in shapes], axis=1)   # type: ignore[union-attr]
+            exact = np.all(~nonempty | (areas > 1e-10), axis=1)
+        return cls(areas.sum(axis=1), nonempty, exact)
+
+    @property
+    def empty(self) -> np.ndarray:
+        return ~self.nonempty.any(axis=1)
+
+    @property
+    def unbounded(self) -> np.ndarray:
+        """A downward z motion may be certified to every depth: no number then."""
+        return ~self.empty & ~np.isfinite(self.total)
+
+    @property
+    def area(self) -> np.ndarray:
+        return np.where(self.empty, 0.0, np.where(self.unbounded, np.nan, self.total))
+
+    @property
+    def status(self) -> np.ndarray:
+        return np.where(self.unbounded, Status.UNBOUNDED.value,
+                        verdicts(~self.empty, Status.EMPTY)).astype(object)
+
+
+def _volume_values(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
+                   needed: set[str]) -> Answers:
+    """The ``needed`` metrics of x-y-z designs: ``certified`` and ``min_tension`` from
+    the octants' rows at the task's depths (:func:`certify.batch.volume.task_answers`);
+    ``area`` and ``chebyshev_radius`` have no number, and the set's status
+    is :func:`_volume_status`'s."""
+    n = len(designs)
+    not_applicable = np.full(n, "not_applicable", dtype=object)
+    values: dict[str, np.ndarray] = {"area": np.full(n, np.nan)}
+    statuses: dict[str, np.ndarray] = {"area": not_applicable.copy()}
+    decided = np.ones(n, dtype=bool)
+    if "area" in needed:
+        found, known = _volume_status(designs, method)
         decided &= known
-        values["pass"] = passed.astype(float)
-        statuses["pass"] = _verdicts(passed)
-    return StackedValues({m: values[m] for m in metrics}, {m: statuses[m] for m in metrics},
-                         decided)
+        statuses["area"] = np.where(~found, Status.EMPTY.value, np.where(
+            np.isfinite(designs.depth_range[:, 1]), not_applicable,
+            Status.UNBOUNDED.value)).astype(object)
+    values["chebyshev_radius"] = np.full(n, np.nan)
+    statuses["chebyshev_radius"] = not_applicable.copy()
+    contained = np.zeros(n, dtype=bool)
+    if task is not None and ({"certified", "min_tension"} & needed):
+        answer = task_answers(designs, task, method, tension="min_tension" in needed)
+        decided &= answer.decided
+        contained = answer.contained
+        values["certified"] = contained.astype(float)
+        statuses["certified"] = verdicts(contained)
+        if answer.min_tension is not None and answer.tension_status is not None:
+            values["min_tension"] = answer.min_tension
+            statuses["min_tension"] = answer.tension_status
+    return values, statuses, decided, contained
+
+
+def _volume_status(designs: Designs, method: str) -> tuple[np.ndarray, np.ndarray]:
+    """Where each x-y-z design's set holds a certified set-point, and where that is
+    decided here (:attr:`certify.sets.VolumeSet.witness`): the slices at the
+    witness depths in the single path's order (:func:`certify.sets.volume.witness_depths`)
+    until one holds a polygon, every design at once.  The slice at the start depth
+    is the x-y motion's by the method's own bounds; one above or below it is the
+    upward or downward octants' bounds at its depth
+    (:meth:`certify.sets.VolumeSet.slice`).  A polygon of area over 10⁻¹⁰ holds
+    its vertices' mean, the single path's witness; a slice too close to call
+    leaves the design to the single path."""
+    n = len(designs)
+    found = np.zeros(n, dtype=bool)
+    known = np.zeros(n, dtype=bool)
+    z0 = float(designs.start[0, 2])
+    for depth_range in np.unique(designs.depth_range, axis=0):
+        mine = np.all(designs.depth_range == depth_range, axis=1)
+        lo, hi = depth_range
+        open_ = mine.copy()
+        for depth in witness_depths((lo, hi), z0):
+            rows = np.flatnonzero(open_)
+            if not len(rows) or not lo <= depth <= hi:
+                continue
+            some = designs.subset(rows)
+            # the room the z reach row leaves at this depth, 0 ≤ b_z (none at the start)
+            room = np.full(len(rows), np.inf)
+            if depth == z0:
+                bounds = [OWN_BOUNDS[method](some, (0, 1), q) for q in orthants(2)]
+            else:
+                side = 1 if depth > z0 else -1
+                bounds = []
+                for q in orthants(2):
+                    at = OWN_BOUNDS[method](some, XYZ, (*q, side)).at_depth(float(depth))
+                    room = np.minimum(room, at.b_extra[:, 2])
+                    bounds.append(replace(at, A_extra=at.A_extra[:, :2],
+                                          b_extra=at.b_extra[:, :2]))
+            pieces = stacked_pieces(some, bounds)
+            union = Union.of(pieces)
+            clear = union.exact & np.all([piece.decided for piece in pieces], axis=0)
+            # at a range end the room is 0 up to rounding, which decides the slice only
+            # where its polygon is not clearly empty anyway
+            near = np.abs(room) <= MARGIN * (1.0 + abs(depth) + abs(z0))
+            beyond = (room < 0) & ~near
+            holds = clear & ~union.empty & ~near & ~beyond
+            found[rows] = holds
+            known[rows] = holds
+            open_[rows] = beyond | (clear & union.empty)
+        # no slice holds a polygon, each clearly: empty
+        known |= open_
+    return found, known
 
 
 #: Fewer designs than this per thread are evaluated in the calling thread: a part's
@@ -466,11 +585,6 @@ def evaluate_in_parts(designs: Designs, axes: Axes, task: TaskRegion | None, met
 
     with ThreadPoolExecutor(max_workers=count) as pool:
         return list(pool.map(part, np.array_split(np.arange(n), count)))
-
-
-def _verdicts(yes: np.ndarray, otherwise: Status = Status.NOT_CERTIFIED) -> np.ndarray:
-    """(n,) of object: ``certified`` where ``yes`` holds, ``otherwise`` elsewhere."""
-    return np.where(yes, Status.CERTIFIED.value, otherwise.value).astype(object)
 
 
 def _passes(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
@@ -614,45 +728,3 @@ def _longest_half(segments: Sequence[Segments]) -> tuple[np.ndarray, np.ndarray]
                        np.maximum(length_minus, length_plus))
     decided = ~(both & (np.abs(gap) <= MARGIN * (1.0 + np.abs(plus.lo)))) & (longest > 1e-12)
     return 0.5 * longest, decided
-
-
-def _at(numerators: tuple[np.ndarray, np.ndarray], vertices: np.ndarray) -> np.ndarray:
-    """α · p + β (n, 6, W) at each of the set-points ``vertices`` (T, d): (n, 6, W, T)."""
-    alpha, beta = numerators
-    return alpha @ vertices.T + beta[..., None]
-
-
-def _margin(designs: Designs, parts: list) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`certify.queries.margin`'s lower bound on every cable's tension over the
-    task's parts (quadrant bounds, task vertices), and its verdict; plus where the
-    verdict is too close to call here."""
-    n = len(designs)
-    lower = np.full((n, 6), np.inf)
-    upper = np.full((n, 6), -np.inf)
-    leaves = np.zeros(n, dtype=bool)
-    per_newton = (designs.mass / designs.scale)[:, None]
-    for bounds, rows, vertices in parts:
-        leaves |= np.any(bounds.A_extra @ vertices.T > bounds.b_extra[:, :, None], axis=(1, 2))
-        # N_i's extremes over the box of states at each task vertex: at the corners
-        # that bind (binding_numerators), the same as over every corner
-        for p, phase in enumerate(bounds.phases):
-            n_min = _at(rows.smallest[p], vertices).min(axis=(2, 3))
-            # the largest tension matters only where a maximum is set
-            n_max = (np.full_like(n_min, -np.inf) if rows.largest is None
-                     else _at(rows.largest[p], vertices).max(axis=(2, 3)))
-            ratio_lo, ratio_hi = length_over_depth(designs, *phase.positions(vertices))
-            low = np.where(n_min >= 0, ratio_lo, ratio_hi) * n_min
-            high = np.where(n_max >= 0, ratio_hi, ratio_lo) * n_max
-            lower = np.minimum(lower, per_newton * low)
-            upper = np.maximum(upper, per_newton * high)
-    value = lower.min(axis=1)
-    tmin, tmax = designs.min_tension, designs.max_tension
-    ok = value >= tmin
-    close = np.abs(value - tmin) <= MARGIN * (1.0 + np.abs(tmin))
-    has_max = ~np.isnan(tmax)
-    top = upper.max(axis=1)
-    ok &= ~has_max | (top <= np.where(has_max, tmax, np.inf))
-    close |= has_max & (np.abs(top - np.where(has_max, tmax, 0.0))
-                        <= MARGIN * (1.0 + np.abs(np.where(has_max, tmax, 0.0))))
-    close |= ~np.isfinite(value)
-    return np.where(leaves, np.nan, value), _verdicts(~leaves & ok), close

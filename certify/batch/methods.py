@@ -1,4 +1,4 @@
-"""The bound methods for many designs at once, for x, y, z and x-y motions, under
+"""The bound methods for many designs at once, for every motion kind, under
 every switching semantics.
 
 :func:`certify.bounds.paper_bounds`, :func:`~certify.bounds.tight_bounds` (and its
@@ -13,7 +13,8 @@ G = g − e_z, both affine in the set-point (``phase`` bounds it as ``tight`` do
 alternatives could change is said by :func:`cap_binds` and :func:`windows_apply`:
 the velocity caps are computed here too, and so are a vertical motion's reaching
 windows (:mod:`certify.batch.windows`); a horizontal motion's windows are left to
-the single-problem path.
+the single-problem path.  In x-y-z motion ``phase``'s reaching time and late
+window are the horizontal axes', and z keeps ``tight``'s interval in both windows.
 """
 
 from __future__ import annotations
@@ -321,15 +322,22 @@ def phase_bounds(designs: Designs, axes: Axes, sigma: Orthant) -> StackedBounds:
     f = designs.force / designs.mass[:, None]
     lam = designs.surface_slope[:, axes]
     reach = designs.reach(sigma, axes)
-    t_bar = reaching_time(designs, axes, sigma)
+    # the reaching time and the late window are the horizontal axes' (x-y-z: a moving
+    # z keeps tight's whole-motion interval in both windows)
+    flat = np.array([j < 2 for j in axes])
+    horizontal = tuple(j for j in axes if j < 2)
+    t_bar = reaching_time(designs, horizontal, tuple(q for q, h in zip(sigma, flat,
+                                                                       strict=True) if h))
     band = bands(designs, _reach(designs, axes, sigma), t_bar)
-    t_late = t_bar + np.max(band.settle[:, axes], axis=1)
+    t_late = t_bar + np.max(band.settle[:, horizontal], axis=1)
     speed, over = band.speed[:, axes], band.overshoot[:, axes]
     # progress by T_late: (λD + speed) T_late, or the whole move D + overshoot, the
     # smaller at the farthest set-point
-    timed = lam * t_late[:, None] * reach + speed * t_late[:, None]
-    by_time = timed <= reach + over
-    near = np.any(np.abs(timed - (reach + over)) <= ROUNDING * (reach + over), axis=1)
+    with np.errstate(invalid="ignore"):     # a downward z's reach may be infinite
+        timed = lam * t_late[:, None] * reach + speed * t_late[:, None]
+        by_time = (timed <= reach + over) & flat
+        near = np.any(flat & (np.abs(timed - (reach + over)) <= ROUNDING * (reach + over)),
+                      axis=1)
     progress = (np.where(by_time, lam * t_late[:, None], 1.0),
                 np.where(by_time, speed * t_late[:, None], over))
     early = _box_bounds(designs, axes, sigma, band,
@@ -347,9 +355,11 @@ def _late_boxes(designs: Designs, axes: Axes, sigma: Orthant, t_bar: np.ndarray,
     components elsewhere (the corners of every box are the single path's vertices)."""
     n, d = len(designs), len(axes)
     s = np.asarray(sigma, dtype=float)
-    lam = designs.surface_slope[:, axes]
+    # the moving horizontal axes (set-point column, axis): a moving z keeps its box
+    moving = [(col, j) for col, j in enumerate(axes) if j < 2]
+    lam = designs.surface_slope[:, [j for _, j in moving]]
     zero, one = np.zeros(n), np.ones(n)
-    if d == 2:
+    if len(moving) == 2:
         rho_lo = 1.0 - lam * t_bar[:, None]
         wedge = np.isclose(lam[:, 0], lam[:, 1], rtol=1e-12) & np.all(rho_lo > 0, axis=1)
         with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
@@ -360,20 +370,21 @@ def _late_boxes(designs: Designs, axes: Axes, sigma: Orthant, t_bar: np.ndarray,
     else:
         fractions = [(zero,), (one,)]
     layer = bool(np.any(~designs.ideal))
-    offsets = [(band.eps_low[:, j], band.eps_high[:, j]) if layer else (zero,) for j in axes]
+    offsets = [(band.eps_low[:, j], band.eps_high[:, j]) if layer else (zero,)
+               for _, j in moving]
     boxes = []
     for phi in fractions:
         for eps in _product(offsets):
             parts = list(early)
-            for col, j in enumerate(axes):
+            for k, (col, j) in enumerate(moving):
                 unit = np.zeros((n, d))
                 unit[:, col] = 1.0
                 x0, sj = designs.start[:, j], s[col]
-                lam2 = lam[:, col] ** 2
+                lam2 = lam[:, k] ** 2
                 # r = φD + ε: x = (1 − φ) x_d + φ x_0 − σε, e = −λ²φ(x_d − x_0) − σλ²ε + σβ
-                x = ((1.0 - phi[col])[:, None] * unit, phi[col] * x0 - sj * eps[col])
-                e_row = -(lam2 * phi[col])[:, None] * unit
-                e_const = lam2 * phi[col] * x0 - sj * lam2 * eps[col]
+                x = ((1.0 - phi[k])[:, None] * unit, phi[k] * x0 - sj * eps[k])
+                e_row = -(lam2 * phi[k])[:, None] * unit
+                e_const = lam2 * phi[k] * x0 - sj * lam2 * eps[k]
                 beta = ((band.beta_low[:, j], band.beta_high[:, j]) if sj > 0
                         else (-band.beta_high[:, j], -band.beta_low[:, j]))
                 parts[j] = (x, x)

@@ -44,6 +44,8 @@ class Designs:
         The set-point depths a vertical motion may reach (z_min, z_max; z_max may be
         infinite): its ``depth_range``, never above the shallowest depth the layout
         hangs at (:func:`certify.bounds.axis_reach`).
+    depth_range : ndarray (n, 2)
+        The motion's ``depth_range`` as given (an x-y-z set's witness depths span it).
     min_tension, max_tension : ndarray (n,)
         The tension limits (max NaN where none is set).
     layer_width, sample_time : ndarray (n,)
@@ -70,6 +72,7 @@ class Designs:
     force: np.ndarray
     start: np.ndarray
     depths: np.ndarray
+    depth_range: np.ndarray
     min_tension: np.ndarray
     max_tension: np.ndarray
     layer_width: np.ndarray
@@ -118,6 +121,7 @@ class Designs:
             start=np.array([p.motion.start for p in problems], dtype=float).reshape(-1, 3),
             depths=np.array([(max(p.motion.depth_range[0], read[k][3]), p.motion.depth_range[1])
                              for p, k in zip(problems, which, strict=True)], dtype=float),
+            depth_range=np.array([p.motion.depth_range for p in problems], dtype=float),
             min_tension=np.array([p.tension_limits.minimum for p in problems]),
             max_tension=np.array([np.nan if p.tension_limits.maximum is None
                                   else p.tension_limits.maximum for p in problems]),
@@ -223,8 +227,8 @@ class StackedPhase:
     Attributes
     ----------
     boxes : tuple of Box
-        Each component's (lower, upper) end as (row (n, 2), constant (n,)); the ends
-        of an interval are ordered over the whole quadrant.
+        Each component's (lower, upper) end as (row (n, d), constant (n,)); the ends
+        of an interval are ordered over the whole orthant.
     """
 
     boxes: tuple[Box, ...]
@@ -276,6 +280,34 @@ class StackedBounds:
     position_hi: np.ndarray
     reach: np.ndarray
     unsettled: np.ndarray
+
+    def at_depth(self, depth: float) -> StackedBounds:
+        """The bounds of an x-y-z octant with z_d = ``depth`` fixed, over (x_d, y_d)
+        (:meth:`certify.bounds.QuadrantBounds.at_depth`): each affine end
+        r · p + c becomes (r_x, r_y) · (x_d, y_d) + (c + r_z z_d)."""
+        fixed: dict[int, Affine] = {}
+        boxes: dict[int, Box] = {}
+
+        def at(end: Affine) -> Affine:
+            # an end shared by two intervals (a held component) stays shared, and a
+            # box repeated stays one object: binding_numerators and condition_rows
+            # tell repeats by identity
+            if id(end) not in fixed:
+                row, const = end
+                fixed[id(end)] = (row[:, :2], const + row[:, 2] * depth)
+            return fixed[id(end)]
+
+        def box_at(box: Box) -> Box:
+            if id(box) not in boxes:
+                boxes[id(box)] = tuple((at(lo), at(hi)) for lo, hi in box)
+            return boxes[id(box)]
+
+        return replace(self, quadrant=self.quadrant[:2], start=self.start[:, :2],
+                       phases=tuple(StackedPhase(tuple(box_at(b) for b in phase.boxes))
+                                    for phase in self.phases),
+                       A_extra=self.A_extra[:, :, :2],
+                       b_extra=self.b_extra - self.A_extra[:, :, 2] * depth,
+                       reach=self.reach[:, :2])
 
 
 def binding_numerators(designs: Designs, box: Box,

@@ -29,6 +29,24 @@ from certify.vocabulary import Status
 WITNESS_DEPTHS = 33
 
 
+def shown_depths(depth_range: tuple[float, float], start_depth: float,
+                 count: int = 7) -> np.ndarray:
+    """Depths to show: across the depth range, or about the start depth z_0 (from
+    z_0/2 to 2 z_0) where the range is wider or unbounded."""
+    lo, hi = depth_range
+    return np.linspace(max(lo, 0.5 * start_depth), min(hi, 2.0 * start_depth), count)
+
+
+def witness_depths(depth_range: tuple[float, float], start_depth: float) -> np.ndarray:
+    """The depths searched for a certified set-point of an x-y-z set: the start
+    depth first, then the shown depths, then :data:`WITNESS_DEPTHS` across the
+    range (to 2 z_0 where it is unbounded)."""
+    lo, hi = depth_range
+    span_hi = hi if np.isfinite(hi) else max(2.0 * start_depth, lo)
+    grid = np.linspace(lo, span_hi, WITNESS_DEPTHS)
+    return np.concatenate([[start_depth], shown_depths(depth_range, start_depth), grid])
+
+
 @dataclass(frozen=True, eq=False)
 class VolumePiece(Piece):
     """The certified set-points of one octant of x-y-z motion."""
@@ -141,20 +159,11 @@ class VolumeSet(CertifiedSet):
 
     def default_depths(self, count: int = 7) -> np.ndarray:
         """Depths to show: across the depth range, or about the start when unbounded."""
-        z0 = self.problem.motion.start[2]
-        lo, hi = self.depth_range
-        lo = max(lo, 0.5 * z0)
-        hi = min(hi, 2.0 * z0)
-        return np.linspace(lo, hi, count)
+        return shown_depths(self.depth_range, self.problem.motion.start[2], count)
 
     def witness_depths(self) -> np.ndarray:
-        """The depths searched for a certified set-point: the start depth first,
-        then the shown depths, then a finer grid across the range."""
-        lo, hi = self.depth_range
-        z0 = self.problem.motion.start[2]
-        span_hi = hi if np.isfinite(hi) else max(2.0 * z0, lo)
-        grid = np.linspace(lo, span_hi, WITNESS_DEPTHS)
-        return np.concatenate([[z0], self.default_depths(), grid])
+        """The depths searched for a certified set-point (:func:`witness_depths`)."""
+        return witness_depths(self.depth_range, self.problem.motion.start[2])
 
     @cached_property
     def witness(self) -> np.ndarray | None:

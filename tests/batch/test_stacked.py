@@ -14,7 +14,7 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 import pytest
-from factories import shipped
+from factories import assert_rows_equal_single_path, shipped, single_path
 
 from certify.batch import METRICS, evaluate, fast
 from certify.batch.fast import STACKED_METRICS, box_of, evaluate_stacked, stackable
@@ -31,35 +31,6 @@ from certify.workspace import certified_set
 
 CHEAP = sorted(STACKED_METRICS)
 F3 = load_problem(shipped("acc2004-table1-xy-F3"))
-
-
-def single_path(problem, metrics):
-    """The oracle: each metric from the design's own certified set."""
-    region = certified_set(problem)
-    return {m: METRICS[m](region) for m in metrics}
-
-
-def assert_rows_equal_single_path(base, overrides, method="paper", least_decided=0.9,
-                                  workers=None):
-    df = evaluate(base, overrides, CHEAP, method=method, workers=workers)
-    n = len(df)
-    designs = [with_overrides(base, {p: v[i] for p, v in overrides.items()})
-               .with_method(method) for i in range(n)]
-    assert stackable(designs, None)
-    decided = evaluate_stacked(designs, CHEAP).decided
-    assert decided.mean() >= least_decided, "the stacked path was not used"
-    for i, design in enumerate(designs):
-        expected = single_path(design, CHEAP)
-        for m in CHEAP:
-            got, want = df.loc[i, m], expected[m]
-            assert df.loc[i, f"{m}_status"] == want.status, (i, m)
-            if want.value is None:
-                assert pd.isna(got), (i, m)
-            elif isinstance(want.value, bool):
-                assert bool(got) == want.value, (i, m)
-            else:
-                assert float(got) == pytest.approx(want.value, rel=1e-9, abs=1e-12), (i, m)
-    return decided
 
 
 def uniform(rng, lo, hi, n):
@@ -453,7 +424,7 @@ def test_a_verdict_at_its_threshold_is_left_to_the_single_problem_path():
         "min_tension"].status
 
 
-def test_only_x_y_designs_under_ideal_sliding_are_stacked():
+def test_designs_are_stacked_when_they_share_a_motion_method_switching_and_start():
     assert stackable([F3, F3], None)
     assert stackable([F3, F3], "tight")
     assert stackable([F3, F3], "phase")
@@ -464,7 +435,9 @@ def test_only_x_y_designs_under_ideal_sliding_are_stacked():
     assert not stackable([F3, load_problem(shipped("acc2004-table1-x-F3"))], None)
     assert stackable([load_problem(shipped("acc2004-table1-y-F3"))] * 2, None)
     assert stackable([load_problem(shipped("acc2004-table1-z-F3"))] * 2, None)
-    assert not stackable([load_problem(shipped("acc2004-table1-xyz-F0"))] * 2, None)
+    assert stackable([load_problem(shipped("acc2004-table1-xyz-F0"))] * 2, None)
+    assert not stackable([load_problem(shipped("acc2004-table1-xyz-F0")),
+                          load_problem(shipped("acc2004-table1-z-F3"))], None)
     assert not stackable([], None)
 
 

@@ -223,13 +223,15 @@ chunk_size = 2
 
 
 @pytest.fixture(scope="module")
-def clean_run(tmp_path_factory) -> bytes:
-    """The table of an uninterrupted run of SLOW_GRID."""
+def clean_run(tmp_path_factory) -> tuple[bytes, float]:
+    """The table of an uninterrupted run of SLOW_GRID, and its wall time (s) as the
+    killed runs start it: a process of its own."""
     folder = tmp_path_factory.mktemp("clean")
     sweep = sweep_file(folder, SLOW_GRID)
-    assert main(["sweep", str(sweep), "-o", str(folder / "clean.csv"), "--workers", "1",
-                 "-q"]) == 0
-    return (folder / "clean.csv").read_bytes()
+    started = time.time()
+    proc = _cli("sweep", str(sweep), "-o", str(folder / "clean.csv"), "--workers", "1", "-q")
+    assert proc.wait() == 0
+    return (folder / "clean.csv").read_bytes(), time.time() - started
 
 
 def _cli(*args: str, cwd: Path | None = None) -> subprocess.Popen:
@@ -237,12 +239,13 @@ def _cli(*args: str, cwd: Path | None = None) -> subprocess.Popen:
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
-#: When the run is killed: once this many chunks are on disk, or after this many
-#: seconds (while it starts, or between two chunks' writes), three of them drawn at
-#: random (seeded, so that a failure can be replayed).
+#: When the run is killed: once this many chunks are on disk, or after this share of
+#: a clean run's wall time (while it starts, or between two chunks' writes: a share,
+#: not seconds, so that a fast machine does not finish first), three of them drawn
+#: at random (seeded, so that a failure can be replayed).
 _MOMENTS = random.Random(13)
-KILLS = [("chunks", 1), ("chunks", 12), ("seconds", 0.3), ("seconds", 1.1),
-         *(("seconds", round(_MOMENTS.uniform(0.2, 2.5), 3)) for _ in range(3))]
+KILLS = [("chunks", 1), ("chunks", 12), ("share", 0.1), ("share", 0.45),
+         *(("share", round(_MOMENTS.uniform(0.08, 0.9), 3)) for _ in range(3))]
 
 
 @pytest.mark.parametrize(("when", "after"), KILLS)
@@ -250,11 +253,12 @@ def test_resume_after_sigkill_equals_a_clean_run(tmp_path, clean_run, when, afte
     sweep = sweep_file(tmp_path, SLOW_GRID)
     out = tmp_path / "out.csv"
     parts = tmp_path / "out.csv.parts"
+    table, seconds = clean_run
     proc = _cli("sweep", str(sweep), "-o", str(out), "--workers", "1")
     started = time.time()
     while time.time() < started + 120 and proc.poll() is None:
         if (len(list(parts.glob("chunk-*.pkl"))) >= after if when == "chunks"
-                else time.time() - started >= after):
+                else time.time() - started >= after * seconds):
             break
         time.sleep(0.01)
     assert proc.poll() is None, "the sweep ended before the kill: nothing was tested"
@@ -264,7 +268,7 @@ def test_resume_after_sigkill_equals_a_clean_run(tmp_path, clean_run, when, afte
     assert main(["sweep", str(sweep), "-o", str(out), "--workers", "1", "--resume",
                  "-q"]) == 0
     assert not parts.exists()
-    assert out.read_bytes() == clean_run
+    assert out.read_bytes() == table
 
 
 def test_resume_reuses_finished_chunks_and_says_so(tmp_path):

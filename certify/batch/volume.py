@@ -1,0 +1,111 @@
+"""x-y-z designs at once: each octant's own bounds, and its conditions at the task
+region's depths.
+
+An x-y-z set compares no alternatives (:attr:`certify.sets.VolumeSet.compares_pieces`):
+each octant's piece is the method's own bounds.  Its tension conditions are
+multilinear in the set-point and linear in (x_d, y_d) at a fixed depth, so a part
+of the task region in one octant is certified exactly when its faces at its
+smallest and largest depth are (:meth:`certify.sets.volume.VolumePiece.violation`):
+
+.. math::  \\max_{z ∈ \\{z_{lo}, z_{hi}\\}} \\max_{v ∈ F_z} \\max_r (a_r(z) · v − b_r(z)) ≤ 0,
+
+with the rows a_r(z) · (x_d, y_d) ≤ b_r(z) of the octant's bounds at depth z
+(:meth:`certify.batch.stacked.StackedBounds.at_depth`) and F_z the face's
+vertices: every design at once.  The tension bounds over the task are
+:func:`certify.queries.margin`'s: N_i from the same rows' numerators at the faces'
+vertices, L_i/d over the positions the three-axis states take at the part's
+vertices.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from certify.batch.methods import Axes, paper_bounds, phase_bounds, tight_bounds
+from certify.batch.stacked import Designs, StackedBounds, condition_rows
+from certify.batch.task import MARGIN, Face, excess, tension_bounds, verdicts
+from certify.bounds import Orthant, orthants
+from certify.sets.split import split_by_orthant
+from certify.shapes import TaskRegion
+from certify.tolerance import CERTIFY_TOL
+
+#: The axes of an x-y-z motion.
+XYZ: Axes = (0, 1, 2)
+
+#: Each method's own bounds (:attr:`certify.bounds.BoundMethod.bound`).
+OWN_BOUNDS: dict[str, Callable[[Designs, Axes, Orthant], StackedBounds]] = {
+    "paper": paper_bounds, "tight": tight_bounds, "phase": phase_bounds}
+
+
+@dataclass(frozen=True)
+class VolumeAnswers:
+    """The task region's answers for n x-y-z designs.
+
+    Attributes
+    ----------
+    excess : ndarray (n,)
+        The largest excess (m) of a condition over the task: ≤ 0 certifies it.
+    min_tension, tension_status : ndarray (n,) or None
+        :func:`certify.queries.margin`'s bound (NaN for none) and status, when asked.
+    decided : ndarray (n,) of bool
+        False where the single-problem path must answer instead: a bound it refuses
+        or decides within rounding in any octant, a coefficient out of range, a
+        verdict within :data:`~certify.batch.task.MARGIN` of its threshold.
+    """
+
+    excess: np.ndarray
+    min_tension: np.ndarray | None
+    tension_status: np.ndarray | None
+    decided: np.ndarray
+
+    @property
+    def contained(self) -> np.ndarray:
+        """(n,): the task region certified."""
+        return self.excess <= CERTIFY_TOL
+
+
+def octant_bounds(designs: Designs, method: str) -> dict[Orthant, StackedBounds]:
+    """The method's own bounds of every octant (``certify check`` validates each)."""
+    return {q: OWN_BOUNDS[method](designs, XYZ, q) for q in orthants(3)}
+
+
+def task_answers(designs: Designs, task: TaskRegion, method: str,
+                 tension: bool = True) -> VolumeAnswers:
+    """Whether ``task`` is certified for each x-y-z design by ``method`` (and, with
+    ``tension``, the certified bound on every cable's tension over it), from the
+    rows at the depths of each part's faces."""
+    n = len(designs)
+    every = octant_bounds(designs, method)
+    decided = np.ones(n, dtype=bool)
+    for bounds in every.values():
+        decided &= ~bounds.unsettled
+    parts = split_by_orthant(task, designs.start[0])
+    if not parts:
+        decided[:] = False
+    worst = np.full(n, -np.inf)
+    tension_parts: list[tuple[StackedBounds, list[Face], np.ndarray]] = []
+    for q, vertices in parts:
+        bounds = every[q]
+        # the binding corners need a positive depth; a reach without room is the
+        # single path's
+        decided &= (np.all(bounds.reach > 0, axis=1)
+                    & (bounds.position_lo[:, 2] + designs.depth_offset > 0))
+        faces: list[Face] = []
+        for depth in np.unique(vertices[:, 2]):
+            rows = condition_rows(designs, bounds.at_depth(float(depth)))
+            face = vertices[vertices[:, 2] == depth, :2]
+            decided &= ~rows.defective
+            worst = np.maximum(worst, excess(rows, face))
+            faces.append((rows, face))
+        tension_parts.append((bounds, faces, vertices))
+    decided &= np.abs(worst - CERTIFY_TOL) > MARGIN
+    value = status = None
+    if tension and parts:
+        value, status, close = tension_bounds(designs, tension_parts)
+        decided &= ~close
+    elif tension:
+        value, status = np.full(n, np.nan), verdicts(np.zeros(n, dtype=bool))
+    return VolumeAnswers(worst, value, status, decided)
