@@ -8,9 +8,9 @@ Prints, in one run:
    same optimisation that the query replaced (the tests' reference), and the ratio;
 3. batch throughput (``certify.batch.evaluate``: area, chebyshev_radius, certified,
    min_tension), every design at once (``paper``, ``tight``, ``phase``; a boundary
-   layer; a vertical and an x-y-z motion by each method) and design by design
-   (``phase`` where its reaching windows apply to a horizontal motion, which the
-   single path compares), with as many threads as cores and
+   layer; a vertical and an x-y-z motion by each method; ``phase`` where its
+   reaching windows apply to a horizontal motion) and design by design (the
+   largest inscribed box), with as many threads as cores and
    with one, beside a loop building one cvxpy problem per design;
 4. how cost grows with the number of designs, of simulated set-points and of
    reports written, with the log-log slope (1 = linear); the wall time of
@@ -168,23 +168,26 @@ def batch(designs: list[int], per_design: list[int]) -> None:
         other = load_problem(ROOT / "problems" / f"acc2004-table1-{stem}.toml")
         cases += [(f"{m}, {motion} motion", other, designs[:-1], at_once)
                   for m in ("paper", "tight", "phase")]
-    # λ = 1: phase's reaching windows apply to a horizontal motion (λT̄ ≥ 0.2), and
-    # the single path compares them
+    # λ = 1: phase's reaching windows and velocity caps apply to a horizontal motion
+    # (λT̄ ≥ 0.2, λ²D̄ > k + f) and are compared, stacked too
     steep = with_overrides(problem, {"controller.lambda": 1.0})
-    cases.append(("phase, lambda = 1 (reaching windows)", steep, per_design, "design by design"))
+    cases.append(("phase, lambda = 1 (reaching windows)", steep, designs[:-1], at_once))
+    # the largest inscribed box: its direct solves, one design after another
+    cases.append(("paper, box_area only", problem, per_design, "design by design"))
     cores = available_cores()
     print(f"  (default: {cores} threads on this machine's {cores} cores, in parts of at least "
           f"{THREAD_FROM} designs; 'one thread' is workers=1)")
     for method, base, sizes, how in cases:
         print(f"  method {method} ({how})")
+        asked = ["box_area"] if "box_area" in method else metrics
         seconds = []
         for n in sizes:
             overrides = sample(n)
             t = time.perf_counter()
-            evaluate(base, overrides, metrics, method=method.split(",")[0], workers=1)
+            evaluate(base, overrides, asked, method=method.split(",")[0], workers=1)
             alone = time.perf_counter() - t
             t = time.perf_counter()
-            evaluate(base, overrides, metrics, method=method.split(",")[0])
+            evaluate(base, overrides, asked, method=method.split(",")[0])
             seconds.append(time.perf_counter() - t)
             print(f"  {n:7d} designs  {seconds[-1]:9.3f} s   {n / seconds[-1]:9.1f} designs/s"
                   f"   (one thread {alone:.3f} s)")
@@ -251,7 +254,7 @@ def main() -> None:
     parser.add_argument("--designs", type=int, nargs="+", default=[100, 1000, 10000, 100000],
                         help="batch sizes of the stacked path (paper, tight, phase)")
     parser.add_argument("--per-design", type=int, nargs="+", default=[10, 30, 100],
-                        help="batch sizes of the design-by-design path (phase's windows)")
+                        help="batch sizes of the design-by-design path (box_area)")
     parser.add_argument("--set-points", type=int, nargs="+", default=[100, 1000, 10000])
     parser.add_argument("--reports", type=int, nargs="+", default=[1, 3, 9],
                         help="numbers of seed problems reported at once")

@@ -14,10 +14,8 @@ The metrics are those of the single-problem path (:mod:`certify.queries`,
 answer for that design.  The cheap ones (``area``, ``chebyshev_radius``,
 ``certified``, ``min_tension``, ``pass``) are computed for every design at once,
 for every motion kind, by any method and switching (:mod:`certify.batch.fast`);
-the rest, and any design whose answer is borderline there or that the single
-path answers with more than a method's own bounds can say here (``phase``'s
-reaching windows on a horizontal motion; an x-y-z set empty at its start depth),
-design by design.
+the rest (``box_area``, ``max_disturbance``, ``max_eta``), and any design whose
+answer is borderline there, design by design.
 """
 
 from __future__ import annotations

@@ -31,6 +31,7 @@ from certify.batch.methods import (
     phase_bounds,
     tight_bounds,
     windows_apply,
+    windows_near,
 )
 from certify.batch.polygons import (
     PolygonStack,
@@ -52,7 +53,7 @@ from certify.batch.stacked import (
 )
 from certify.batch.task import MARGIN, excess, tension_bounds, verdicts
 from certify.batch.volume import OWN_BOUNDS, XYZ, task_answers
-from certify.batch.windows import window_bounds
+from certify.batch.windows import horizontal_window_bounds, window_bounds
 from certify.bounds import CAP_WEIGHTS, orthants
 from certify.problem import Problem
 from certify.sets.planar import CONVEXITY_TOL
@@ -184,10 +185,10 @@ def _segment_piece(designs: Designs, bounds: StackedBounds, rows: StackedRows) -
 
 
 def method_pieces(designs: Designs, axes: Axes, method: str) -> list[StackedPiece]:
-    """Each orthant's piece by ``method``: ``paper``'s own; ``phase``'s own, where its
-    alternatives have nothing to offer; for ``tight`` its own or, where one
-    certifies more, a velocity-capped alternative
-    (:meth:`certify.sets.CertifiedSet.method_bounds`)."""
+    """Each orthant's piece by ``method``: ``paper``'s own; for ``tight`` and ``phase``
+    their own or, where one certifies more, an alternative
+    (:meth:`certify.sets.CertifiedSet.method_bounds`): velocity caps, and for
+    ``phase`` its reaching windows (:func:`_phase_pieces`)."""
     every = orthants(len(axes))
     if method == MethodName.PHASE.value and all(j == 2 for j in axes):
         # phase bounds a vertical motion as tight does (certify.bounds.phase_bounds);
@@ -210,47 +211,88 @@ def method_pieces(designs: Designs, axes: Axes, method: str) -> list[StackedPiec
     if method == MethodName.PAPER.value:
         return stacked_pieces(designs, [paper_bounds(designs, axes, q) for q in every])
     if method == MethodName.PHASE.value:
-        layer = ~designs.ideal
-        own_bounds = [phase_bounds(designs, axes, q) for q in every]
-        # tight's box, repeated into phase's shape, so that either can be kept per design
-        pieces = stacked_pieces(designs, own_bounds + (
-            [_shaped_like(tight_bounds(designs, axes, q), b) for q, b in zip(
-                every, own_bounds, strict=True)] if layer.any() else []))
-        chosen = []
-        for i, q in enumerate(every):
-            own = pieces[i]
-            # ideal sliding: its alternatives (reaching windows, velocity caps) are the
-            # single path's to try; a boundary layer: tight's piece where it is larger
-            binds, near = cap_binds(designs, axes, q)
-            own = replace(own, decided=own.decided & ~(windows_apply(designs, axes, q)
-                                                       | binds | near))
-            chosen.append(_larger(own, pieces[len(every) + i], layer) if layer.any() else own)
-        return chosen
+        return _phase_pieces(designs, axes)
     return _with_velocity_caps(designs, axes, stacked_pieces(
         designs, [tight_bounds(designs, axes, q) for q in every]))
 
 
+def _phase_pieces(designs: Designs, axes: Axes) -> list[StackedPiece]:
+    """``phase``'s pieces of a horizontal motion: its own or, where one certifies more,
+    in the single path's order (:data:`certify.bounds.METHODS`' alternatives):
+    ``tight``'s under a boundary layer or sampled switching; under ideal sliding
+    the reaching windows without and with the travel cap where they are tried
+    (:func:`certify.batch.methods.windows_apply`), then the velocity caps of
+    ``phase`` and of ``tight``.  Every candidate of an orthant is repeated into one
+    shape (the windows' where they are built, :func:`_windows_shaped`), so that
+    any can be kept per design; a design within rounding of the windows'
+    threshold is the single path's."""
+    every = orthants(len(axes))
+    layer = ~designs.ideal
+    own = [phase_bounds(designs, axes, q) for q in every]
+    tried = [windows_apply(designs, axes, q) for q in every]
+    windows = [(horizontal_window_bounds(designs, axes, q, 0.0),
+                horizontal_window_bounds(designs, axes, q, np.inf)) if t.any() else None
+               for q, t in zip(every, tried, strict=True)]
+    shapes = [b if w is None else w[0] for b, w in zip(own, windows, strict=True)]
+    candidates = [_windows_shaped(b, shape) for b, shape in zip(own, shapes, strict=True)]
+    if layer.any():
+        candidates += [_windows_shaped(tight_bounds(designs, axes, q), shape)
+                       for q, shape in zip(every, shapes, strict=True)]
+    pieces = stacked_pieces(designs, candidates + [b for w in windows if w for b in w])
+    at = len(candidates)
+    chosen = []
+    for i, q in enumerate(every):
+        best = pieces[i]
+        if layer.any():
+            best = _larger(best, pieces[len(every) + i], layer)
+        if windows[i] is not None:
+            for _ in range(2):
+                best = _larger(best, pieces[at], tried[i])
+                at += 1
+        near = windows_near(designs, axes, q)
+        chosen.append(replace(best, decided=best.decided & ~near))
+    return _with_velocity_caps(designs, axes, chosen, shapes,
+                               capped_bounds=(phase_bounds, tight_bounds))
+
+
 def _with_velocity_caps(designs: Designs, axes: Axes, chosen: list[StackedPiece],
-                        shapes: Sequence[StackedBounds] | None = None) -> list[StackedPiece]:
-    """Each orthant's ``chosen`` piece or, where one certifies more, ``tight``'s
-    velocity-capped alternative (:func:`certify.bounds.velocity_capped`), each weight
-    in turn (its box repeated into ``shapes``' phases, the chosen pieces' shape, when
-    given); a cap within rounding of binding is the single path's."""
+                        shapes: Sequence[StackedBounds] | None = None,
+                        capped_bounds: Sequence[Callable[..., StackedBounds]] = (tight_bounds,),
+                        ) -> list[StackedPiece]:
+    """Each orthant's ``chosen`` piece or, where one certifies more, a velocity-capped
+    alternative (:func:`certify.bounds.velocity_capped`) of each of
+    ``capped_bounds`` in turn (default ``tight``'s), each weight in turn (repeated
+    into ``shapes``, the chosen pieces' shape, when given); a cap within rounding
+    of binding is the single path's."""
     every = orthants(len(axes))
     caps = [cap_binds(designs, axes, q) for q in every]
     # the velocity-capped alternatives only for the designs where a cap can bind
     rows = np.flatnonzero(np.any([binds for binds, _ in caps], axis=0))
     if len(rows):
         some = designs.subset(rows)
+        per_orthant = len(capped_bounds) * len(CAP_WEIGHTS)
         capped = stacked_pieces(some, [
-            tight_bounds(some, axes, q, w) if shapes is None
-            else _shaped_like(tight_bounds(some, axes, q, w), shapes[i])
-            for i, q in enumerate(every) for w in CAP_WEIGHTS])
+            bound(some, axes, q, w) if shapes is None
+            else _windows_shaped(bound(some, axes, q, w), shapes[i])
+            for i, q in enumerate(every) for bound in capped_bounds for w in CAP_WEIGHTS])
         for i, (binds, _) in enumerate(caps):
-            for other in capped[i * len(CAP_WEIGHTS):(i + 1) * len(CAP_WEIGHTS)]:
+            for other in capped[i * per_orthant:(i + 1) * per_orthant]:
                 chosen[i] = _larger(chosen[i], _scattered(chosen[i], other, rows), binds)
     return [replace(best, decided=best.decided & ~near)
             for best, (_, near) in zip(chosen, caps, strict=True)]
+
+
+def _windows_shaped(bounds: StackedBounds, template: StackedBounds) -> StackedBounds:
+    """``bounds`` repeated into ``template``'s phases: one box into every phase and box
+    (:func:`_shaped_like`); ``phase``'s early window into every reaching window and
+    its late window kept, when ``template`` has the windows' slots (the same
+    states: repeats add only repeated rows)."""
+    if len(bounds.phases) == 1:
+        return _shaped_like(bounds, template)
+    if len(bounds.phases) == len(template.phases):
+        return bounds
+    early, late = bounds.phases
+    return replace(bounds, phases=(early,) * (len(template.phases) - 1) + (late,))
 
 
 def _shaped_like(bounds: StackedBounds, template: StackedBounds) -> StackedBounds:
@@ -286,6 +328,12 @@ def _larger(best: StackedPiece, other: StackedPiece, offered: np.ndarray) -> Sta
         with np.errstate(invalid="ignore", over="ignore"):
             long = b >= TIE_LENGTH * (np.abs(lo) + np.abs(hi))
         close &= ~((other.shape.lo == lo) & (other.shape.hi == hi) & long)
+    else:
+        # two polygons of the same area to the last bit (phase's reaching windows and
+        # its own piece cut by the same late window's rows): their areas differ by
+        # rounding, some 10⁻¹⁵ of them, in the single path too, far below its
+        # threshold 10⁻¹² of the area, so it keeps ``best``
+        close &= ~((a == b) & (b > 0))
     # nothing certifies more than an unbounded piece: the single path keeps it
     close &= np.isfinite(b)
     chosen = _either(more, other, best)

@@ -11,9 +11,8 @@ leading design axis: the same states, term for term, as
 G = g − e_z, both affine in the set-point (``phase`` bounds it as ``tight`` does:
 :func:`certify.bounds.phase_bounds`).  Which designs a method's other
 alternatives could change is said by :func:`cap_binds` and :func:`windows_apply`:
-the velocity caps are computed here too, and so are a vertical motion's reaching
-windows (:mod:`certify.batch.windows`); a horizontal motion's windows are left to
-the single-problem path.  In x-y-z motion ``phase``'s reaching time and late
+the velocity caps are computed here too, and so are the reaching windows
+(:mod:`certify.batch.windows`).  In x-y-z motion ``phase``'s reaching time and late
 window are the horizontal axes', and z keeps ``tight``'s interval in both windows.
 """
 
@@ -298,6 +297,17 @@ def windows_apply(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
                             >= WINDOWS_FROM * (1 - ROUNDING))
 
 
+def windows_near(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
+    """(n,): where :func:`windows_apply`'s test of a horizontal motion is within
+    rounding of its threshold, so that the single path may try them or not."""
+    if 2 in axes:
+        return np.zeros(len(designs), dtype=bool)
+    lam = designs.surface_slope[:, axes]
+    with np.errstate(invalid="ignore"):
+        value = np.max(lam, axis=1) * reaching_time(designs, axes, sigma)
+        return designs.ideal & (np.abs(value - WINDOWS_FROM) <= ROUNDING * WINDOWS_FROM)
+
+
 def reaching_time(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
     """T̄ = max_j λ_j D̄_j / rate_j over the moving axes (n,): every axis is on its
     surface (or in its layer) from then on."""
@@ -307,8 +317,10 @@ def reaching_time(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
         return np.max(lam * designs.reach(sigma, axes) / rate, axis=1)
 
 
-def phase_bounds(designs: Designs, axes: Axes, sigma: Orthant) -> StackedBounds:
-    """``phase``'s states (:func:`certify.bounds.phase_bounds`).
+def phase_bounds(designs: Designs, axes: Axes, sigma: Orthant,
+                 weight: float = 1.0) -> StackedBounds:
+    """``phase``'s states (:func:`certify.bounds.phase_bounds`); ``weight`` θ < 1 mixes
+    the early window's lower end of σe with the velocity cap, as :func:`tight_bounds`.
 
     *Early* (t ≤ T_late = T̄ + the bands' settling): per moving axis
     u = σ(x − x_0) ∈ [−undershoot, u_hi] with u_hi = (λD + speed) T_late where that
@@ -341,13 +353,14 @@ def phase_bounds(designs: Designs, axes: Axes, sigma: Orthant) -> StackedBounds:
     progress = (np.where(by_time, lam * t_late[:, None], 1.0),
                 np.where(by_time, speed * t_late[:, None], over))
     early = _box_bounds(designs, axes, sigma, band,
-                        upper=f + designs.reaching_rate[:, :3] + band.e_high, progress=progress)
+                        upper=f + designs.reaching_rate[:, :3] + band.e_high, weight=weight,
+                        progress=progress)
     early = replace(early, unsettled=early.unsettled | near)
-    late = StackedPhase(_late_boxes(designs, axes, sigma, t_bar, band, early.phases[0].boxes[0]))
+    late = StackedPhase(late_boxes(designs, axes, sigma, t_bar, band, early.phases[0].boxes[0]))
     return replace(early, phases=(early.phases[0], late))
 
 
-def _late_boxes(designs: Designs, axes: Axes, sigma: Orthant, t_bar: np.ndarray,
+def late_boxes(designs: Designs, axes: Axes, sigma: Orthant, t_bar: np.ndarray,
                 band: Bands, early: Box) -> tuple[Box, ...]:
     """The late window's states as one box per vertex φ of the fractions and end of
     each moving axis's ε: x_j = x_{d,j} − σ_j(φ_j D_j + ε_j) and

@@ -1,26 +1,30 @@
-"""``phase``'s reaching windows for a vertical motion, every design at once.
+"""``phase``'s reaching windows, every design at once.
 
-:func:`certify.bounds.methods.reaching_windows_bounds` for a moving z axis alone
-(x and y held) under ideal sliding, with a leading design axis.  Per design the
-early motion is cut at t = c/λ for each c of
-:data:`certify.bounds.methods.WINDOW_ENDS` below T̄ = λD̄/η, then at T̄; a window
-[t_a, t_b] bounds the progress u = σ(z − z_0) ∈ [0, min(1, λt_b) D] (with the
-travel cap P(t_b) where that is less at the farthest set-point, in the variant
-that uses it) and σe_z ∈ [lo, max(k − η(1 − e^{−λt_a}), f)], lo the larger at
-the farthest set-point of −λ²D − f and −λV(t_b) − f; after T̄ (when finite) the
-late window: σe_z ∈ [lo, f], lo with the speed (k + f)/λ.  Designs have
-different numbers of windows: each has :data:`SLOTS` phases, its last window
-repeated into the slots it does not need (a repeated phase adds only repeated
-rows).  A choice between formulas within rounding of its threshold leaves the
-design to the single path (``unsettled``).
+:func:`certify.bounds.methods.reaching_windows_bounds` under ideal sliding, with a
+leading design axis: for a moving z axis alone (x and y held,
+:func:`window_bounds`) and for x, y and x-y motions
+(:func:`horizontal_window_bounds`).  Per design the early motion is cut at
+t = c/λ_min for each c of :data:`certify.bounds.methods.WINDOW_ENDS` below
+T̄ = max_j λ_j D̄_j/η_j, then at T̄; a window [t_a, t_b] bounds each moving axis's
+progress u = σ(x − x_0) ∈ [0, min(1, λt_b) D] (with the travel cap P(t_b) where
+that is less at the farthest set-point, in the variant that uses it) and
+σe ∈ [lo, max(k − η(1 − e^{−λt_a}), f)], lo the larger at the farthest set-point
+of −λ²D − f and −λV(t_b) − f; after T̄ (when finite) the late window: for z,
+σe_z ∈ [lo, f], lo with the speed (k + f)/λ; for x and y, ``phase``'s own late
+window.  Designs have different numbers of windows: each has :data:`SLOTS`
+phases, its last window repeated into the slots it does not need (a repeated
+phase adds only repeated rows).  A choice between formulas within rounding of
+its threshold leaves the design to the single path (``unsettled``).
 """
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
-from certify.batch.methods import ROUNDING, bands, held_axis, reach_rows
-from certify.batch.stacked import Affine, Designs, StackedBounds, StackedPhase
+from certify.batch.methods import ROUNDING, Axes, bands, held_axis, late_boxes, reach_rows
+from certify.batch.stacked import Affine, Box, Designs, StackedBounds, StackedPhase
 from certify.bounds import Orthant
 from certify.bounds.methods import WINDOW_ENDS
 
@@ -148,3 +152,114 @@ def window_bounds(designs: Designs, sigma: Orthant, cap_until: float) -> Stacked
     limits_lo[:, 2], limits_hi[:, 2] = np.minimum(z0, far), np.maximum(z0, far)
     return StackedBounds(tuple(sigma), z0[:, None], tuple(phases), A_extra, b_extra,
                          limits_lo, limits_hi, reach[:, None], unsettled)
+
+
+def horizontal_window_bounds(designs: Designs, axes: Axes, sigma: Orthant,
+                             cap_until: float) -> StackedBounds:
+    """The reaching windows of an x, y or x-y motion toward ``sigma``, the travel cap
+    as in :func:`window_bounds`: per design the early motion cut at c/λ_min below
+    T̄ = max_j λ_j D̄_j/η_j, then at T̄ (finite: the reach is); each window a box, per
+    moving axis j, of u_j = σ_j(x_j − x_{0,j}) ∈ [0, min(1, λ_j t_b) D_j] (or the
+    travel cap) and σ_j e_j ∈ [lo, max(k_j − η_j(1 − e^{−λ_j t_a}), f_j)]; the held
+    axes at their start (ideal sliding); after T̄ ``phase``'s late window with
+    ideal sliding's band (:func:`certify.batch.methods.late_boxes`).  Designs are
+    padded to :data:`SLOTS` phases as there.  Under ideal sliding only: the caller
+    offers it to ideal designs where the windows are tried
+    (:func:`certify.batch.methods.windows_apply`)."""
+    n, d = len(designs), len(axes)
+    s = np.asarray(sigma, dtype=float)
+    lam = designs.surface_slope[:, axes]
+    eta = designs.reaching_rate[:, axes]
+    f = designs.force[:, axes] / designs.mass[:, None]
+    k = f + eta
+    reach = designs.reach(sigma, axes)
+    t_all = np.max(lam * reach / eta, axis=1)
+    lam_min = np.min(lam, axis=1)
+    unsettled = np.zeros(n, dtype=bool)
+
+    cuts = np.stack([c / lam_min for c in WINDOW_ENDS], axis=1)          # (n, 9)
+    below = cuts < t_all[:, None]
+    unsettled |= np.any(_near(cuts, t_all[:, None]), axis=1)
+    count = below.sum(axis=1) + 1
+    ends = np.where(below, cuts, np.inf)
+    ends = np.concatenate([np.sort(ends, axis=1), np.full((n, 1), np.inf)], axis=1)
+    ends[np.arange(n), count - 1] = t_all
+
+    ideal_band = bands(designs)
+    held = {j: held_axis(designs, ideal_band, j, d)[:2] for j in range(3) if j not in axes}
+    g = designs.gravity
+    (row_lo, e_z_lo), (row_hi, e_z_hi) = held[2][1]
+    G = ((-row_hi, g - e_z_hi), (-row_lo, g - e_z_lo))
+    zero_row = np.zeros((n, d))
+
+    def box(u_hi: list[Affine], e_lo: list[Affine], e_hi: list[Affine]) -> Box:
+        parts: list[Any] = [None] * 6
+        for j, (position, force) in held.items():
+            parts[j], parts[3 + j] = position, force
+        parts[5] = G
+        for col, j in enumerate(axes):
+            x0, sj = designs.start[:, j], s[col]
+            start = (zero_row, x0)
+            end = (sj * u_hi[col][0], sj * u_hi[col][1] + x0)
+            parts[j] = (start, end) if sj > 0 else (end, start)
+            low = (sj * e_lo[col][0], sj * e_lo[col][1])
+            high = (sj * e_hi[col][0], sj * e_hi[col][1])
+            parts[3 + j] = (low, high) if sj > 0 else (high, low)
+        return tuple(parts)
+
+    # D_j = σ_j(x_{d,j} − x_{0,j}): row σ_j e_j, constant −σ_j x_{0,j}
+    distance = []
+    for col, j in enumerate(axes):
+        unit = np.zeros((n, d))
+        unit[:, col] = s[col]
+        distance.append((unit, -s[col] * designs.start[:, j]))
+
+    def lower_end(col: int, speed: np.ndarray) -> tuple[Affine, np.ndarray]:
+        # −λ²D − f where it is the larger at the farthest set-point, else −λ·speed − f
+        lam_j, f_j = lam[:, col], f[:, col]
+        by_speed = -lam_j * speed - f_j
+        at_far = -(lam_j**2) * reach[:, col] - f_j
+        use_distance = at_far >= by_speed
+        row, const = distance[col]
+        end = (np.where(use_distance[:, None], -(lam_j**2)[:, None] * row, 0.0),
+               np.where(use_distance, -(lam_j**2) * const - f_j, by_speed))
+        return end, _near(at_far, by_speed)
+
+    phases = []
+    t_a = np.zeros(n)
+    for slot in range(SLOTS - 1):
+        real = slot < count
+        last = np.minimum(slot, count - 1)
+        t_b = np.where(real, ends[:, slot], ends[np.arange(n), last])
+        t_a = np.where(real, t_a, np.where(last > 0, ends[np.arange(n), np.maximum(last - 1, 0)],
+                                           0.0))
+        u_hi, e_lo, e_hi = [], [], []
+        for col in range(d):
+            lam_j, eta_j, f_j, k_j = lam[:, col], eta[:, col], f[:, col], k[:, col]
+            lt = lam_j * t_b
+            speed = (k_j + f_j) / lam_j * (-np.expm1(-lt))
+            u_scale = np.where(lt < 1.0, lt, 1.0)
+            unsettled |= _near(lt, 1.0)
+            row, const = distance[col]
+            travel = (k_j + f_j) / lam_j * (t_b + np.expm1(-lt) / lam_j)
+            cap_limit = np.minimum(1.0, lt) * reach[:, col]
+            capped = (lt <= cap_until) & (travel < cap_limit)
+            unsettled |= (lt <= cap_until) & _near(travel, cap_limit)
+            u_hi.append((np.where(capped[:, None], 0.0, u_scale[:, None] * row),
+                         np.where(capped, travel, u_scale * const)))
+            end, near = lower_end(col, speed)
+            unsettled |= near
+            e_lo.append(end)
+            e_hi.append((zero_row, np.maximum(k_j + eta_j * np.expm1(-lam_j * t_a), f_j)))
+        phases.append(StackedPhase((box(u_hi, e_lo, e_hi),)))
+        t_a = t_b
+    late = StackedPhase(late_boxes(designs, axes, sigma, t_all, ideal_band,
+                                   phases[0].boxes[0]))
+
+    A_extra, b_extra = reach_rows(designs, axes, sigma, reach)
+    limits_lo, limits_hi = designs.start.copy(), designs.start.copy()
+    x0 = designs.start[:, axes]
+    far = x0 + s * reach
+    limits_lo[:, axes], limits_hi[:, axes] = np.minimum(x0, far), np.maximum(x0, far)
+    return StackedBounds(tuple(sigma), x0, (*phases, late), A_extra, b_extra,
+                         limits_lo, limits_hi, reach, unsettled)

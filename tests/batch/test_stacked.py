@@ -18,15 +18,17 @@ from factories import assert_rows_equal_single_path, shipped, single_path
 
 from certify.batch import METRICS, evaluate, fast
 from certify.batch.fast import STACKED_METRICS, box_of, evaluate_stacked, stackable
-from certify.batch.methods import cap_binds, paper_bounds, phase_bounds
+from certify.batch.methods import cap_binds, paper_bounds, phase_bounds, windows_apply
 from certify.batch.polygons import clip
 from certify.batch.stacked import Designs, condition_rows
+from certify.batch.windows import horizontal_window_bounds
 from certify.bounds import QUADRANTS
-from certify.bounds.methods import WINDOW_ENDS
+from certify.bounds.methods import WINDOW_ENDS, WINDOWS_FROM, reaching_windows_bounds
 from certify.check import check_problem
 from certify.errors import NumericalError, ProblemError
 from certify.overrides import with_overrides
 from certify.problem import Switching, load_problem, shallowest_depth
+from certify.sets.planar import PolygonPiece
 from certify.workspace import certified_set
 
 CHEAP = sorted(STACKED_METRICS)
@@ -332,16 +334,45 @@ def test_other_layouts_equal_the_single_problem_path(stem, method):
         "disturbance.force[1]": uniform(rng, 0.0, 5.0, n)}, method=method, least_decided=0.5)
 
 
-def test_phase_leaves_designs_its_alternatives_could_change_to_the_single_path():
-    # steep surfaces and slow reaching: λT̄ ≥ 0.2 (reaching windows) or λ²D̄ > k + f
-    # (velocity caps) for some designs, whose sets the alternatives enlarge
+def keeping_a_window(designs):
+    """How many of ``designs`` keep, by the single path, a reaching-window piece in
+    some quadrant (its phases say so by name)."""
+    return sum(any(phase.name.startswith("reaching window")
+                   for piece in certified_set(design).pieces for phase in piece.bounds.phases)
+               for design in designs)
+
+
+@pytest.mark.parametrize("stem", ["acc2004-table1-xy-F3", "acc2004-table1-x-F3",
+                                  "illustrative-robocrane-3-3-xy-F3"])
+def test_phase_designs_whose_alternatives_win_equal_the_single_problem_path(stem):
+    # steep surfaces and slow reaching: λT̄ ≥ 0.2 (the reaching windows are tried) or
+    # λ²D̄ > k + f (the velocity caps), over 1.5 decades of λ and two of η
     rng = np.random.default_rng(29)
-    n = 12
-    lam = uniform(rng, 0.05, 3.0, n)
-    decided = assert_rows_equal_single_path(F3, {"controller.lambda": lam, "controller.eta":
-                                                 uniform(rng, 0.02, 0.4, n)},
-                                            method="phase", least_decided=0.1)
-    assert not decided.all()
+    n = 24
+    base = load_problem(shipped(stem))
+    overrides = {"controller.lambda": list(10 ** rng.uniform(-1.5, 0.5, n)),
+                 "controller.eta": list(10 ** rng.uniform(-2.0, 0.0, n)),
+                 "disturbance.force[0]": uniform(rng, 0.0, 6.0, n)}
+    decided = assert_rows_equal_single_path(base, overrides, method="phase")
+    assert decided.mean() >= 0.9
+    designs = [with_overrides(base, {p: v[i] for p, v in overrides.items()})
+               .with_method("phase") for i in range(n)]
+    # (phase's and tight's velocity caps are compared too, where they bind; over these
+    # ranges none certifies more than the windows)
+    assert keeping_a_window(designs) >= 3
+
+
+def test_phase_designs_at_the_reaching_windows_threshold_are_the_single_paths():
+    # λ T̄ = λ² D̄ / η exactly at WINDOWS_FROM: the windows may be tried or not
+    design = with_overrides(F3, {"controller.lambda": 0.5}).with_method("phase")
+    reach = Designs.of([design]).reach((1, 1))[0]
+    eta = 0.5 * float(np.max(0.5 * reach)) / WINDOWS_FROM
+    at = with_overrides(design, {"controller.eta": eta})
+    away = with_overrides(design, {"controller.eta": 0.5 * eta})
+    answer = evaluate_stacked([at, away], CHEAP)
+    assert list(answer.decided) == [False, True]
+    assert_rows_equal_single_path(design, {"controller.eta": [eta, 0.5 * eta]},
+                                  method="phase", least_decided=0.5)
 
 
 def test_a_vertical_disturbance_beyond_the_weight_changes_the_sign_of_g():
@@ -379,6 +410,20 @@ def test_empty_designs_have_no_numbers():
     assert df.loc[0, "area"] == 0.0
 
 
+def assert_holds_exactly(piece, i, contains, start):
+    """Design ``i``'s polygon of the stack ``piece`` against ``contains``: its vertices
+    pulled 1e-7 m toward its centroid are in, its edges' midpoints pushed 1e-6 m out
+    are not (but on the axes through ``start``, where the next quadrant begins)."""
+    V = piece.vertices[i, :piece.count[i]]
+    centre = V.mean(axis=0)
+    inward = V + 1e-7 * (centre - V) / np.linalg.norm(centre - V, axis=1)[:, None]
+    assert contains(inward).all()
+    midpoints = 0.5 * (V + np.roll(V, -1, axis=0))
+    outward = midpoints + 1e-6 * piece.normal[i, :piece.count[i]]
+    on_axis = np.any(np.isclose(outward, start, atol=1e-5), axis=1)
+    assert not contains(outward[~on_axis]).any()
+
+
 @pytest.mark.parametrize("bound", [paper_bounds, phase_bounds])
 def test_every_piece_holds_only_certified_set_points(bound):
     # vertices pulled 1e-7 m toward the piece's centroid are certified by the single
@@ -400,14 +445,43 @@ def test_every_piece_holds_only_certified_set_points(bound):
             if k < 3:
                 continue
             region = certified_set(design)
-            V = piece.vertices[i, :k]
-            centre = V.mean(axis=0)
-            inward = V + 1e-7 * (centre - V) / np.linalg.norm(centre - V, axis=1)[:, None]
-            assert region.contains_points(inward).all()
-            midpoints = 0.5 * (V + np.roll(V, -1, axis=0))
-            outward = midpoints + 1e-6 * piece.normal[i, :k]
-            on_axis = np.any(np.isclose(outward, region.start, atol=1e-5), axis=1)
-            assert not region.contains_points(outward[~on_axis]).any()
+            assert_holds_exactly(piece, i, region.contains_points, region.start)
+
+
+@pytest.mark.parametrize("cap_until", [0.0, np.inf])
+def test_every_reaching_window_piece_is_the_single_paths_window_piece(cap_until):
+    # a stacked window piece's vertices pulled 1e-7 m toward its centroid lie in the
+    # single path's piece of the same windows (reaching_windows_bounds); pushed 1e-6 m
+    # beyond an edge, they do not; a piece that certifies nothing (a window's row
+    # without a set-point term fails) is empty in both
+    rng = np.random.default_rng(19)
+    n = 20
+    designs = [with_overrides(F3, {"controller.eta": e, "controller.lambda": lam,
+                                   "disturbance.force[0]": f}).with_method("phase")
+               for e, lam, f in zip(10 ** rng.uniform(-2, -0.5, n), 10 ** rng.uniform(-0.5, 0.5, n),
+                                    rng.uniform(0.5, 6.0, n), strict=True)]
+    stacked = Designs.of(designs)
+    kept = 0
+    for sigma in QUADRANTS:
+        bounds = horizontal_window_bounds(stacked, (0, 1), sigma, cap_until)
+        stacked_piece = fast.stacked_pieces(stacked, [bounds])[0]
+        piece = stacked_piece.shape
+        tried = windows_apply(stacked, (0, 1), sigma)
+        for i, design in enumerate(designs):
+            if not (stacked_piece.decided[i] and tried[i]):
+                continue
+            single = PolygonPiece(sigma, reaching_windows_bounds(design, sigma, cap_until),
+                                  design, np.zeros(2))
+            k = piece.count[i]
+            # (a row the single path finds constant may be one the binding corners
+            # imply over the quadrant: empty either way)
+            assert not stacked_piece.rows.vacuous[i] or single.vacuous
+            assert not single.vacuous or k < 3
+            if k < 3:
+                continue
+            assert_holds_exactly(piece, i, single.contains, np.zeros(2))
+            kept += 1
+    assert kept >= 30
 
 
 def test_a_verdict_at_its_threshold_is_left_to_the_single_problem_path():
