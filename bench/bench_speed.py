@@ -172,6 +172,8 @@ def batch(designs: list[int], per_design: list[int]) -> None:
     # (λT̄ ≥ 0.2, λ²D̄ > k + f) and are compared, stacked too
     steep = with_overrides(problem, {"controller.lambda": 1.0})
     cases.append(("phase, lambda = 1 (reaching windows)", steep, designs[:-1], at_once))
+    # the largest tolerated disturbance: a stacked search
+    cases.append(("paper, max_disturbance only", problem, designs[:-1], "a stacked search"))
     # the largest inscribed box: its direct solves, one design after another
     cases.append(("paper, box_area only", problem, per_design, "design by design"))
     cores = available_cores()
@@ -179,7 +181,8 @@ def batch(designs: list[int], per_design: list[int]) -> None:
           f"{THREAD_FROM} designs; 'one thread' is workers=1)")
     for method, base, sizes, how in cases:
         print(f"  method {method} ({how})")
-        asked = ["box_area"] if "box_area" in method else metrics
+        asked = ([m for m in ("box_area", "max_disturbance") if m in method]
+                 or metrics)
         seconds = []
         for n in sizes:
             overrides = sample(n)

@@ -195,10 +195,10 @@ def assert_rows_equal_single_path(base: Problem, overrides: dict[str, Any],
     import pytest
 
     from certify.batch import evaluate
-    from certify.batch.fast import STACKED_METRICS, evaluate_stacked, stackable
+    from certify.batch.fast import CHEAP_METRICS, evaluate_stacked, stackable
     from certify.overrides import with_overrides
 
-    cheap = sorted(STACKED_METRICS)
+    cheap = sorted(CHEAP_METRICS)
     df = evaluate(base, overrides, cheap, method=method, workers=workers)
     n = len(df)
     designs = [with_overrides(base, {p: v[i] for p, v in overrides.items()})

@@ -14,8 +14,9 @@ The metrics are those of the single-problem path (:mod:`certify.queries`,
 answer for that design.  The cheap ones (``area``, ``chebyshev_radius``,
 ``certified``, ``min_tension``, ``pass``) are computed for every design at once,
 for every motion kind, by any method and switching (:mod:`certify.batch.fast`);
-the rest (``box_area``, ``max_disturbance``, ``max_eta``), and any design whose
-answer is borderline there, design by design.
+``max_disturbance`` too, by a stacked search, where no alternative piece is
+compared (:func:`certify.batch.fast._max_disturbance`); the rest (``box_area``,
+``max_eta``), and any design whose answer is borderline there, design by design.
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ from certify.batch.fast import (
     evaluate_in_parts,
     stackable,
 )
+from certify.batch.searches import LOWER_BOUND
 from certify.batch.stacked import Designs
 from certify.errors import NumericalError, ProblemError
 from certify.overrides import checked_columns, problem_document, with_overrides
@@ -46,9 +48,6 @@ if TYPE_CHECKING:
 #: The status of a metric the design does not define (an x-y-z set's Chebyshev
 #: disc, any requirement metric without ``requirements.region``).
 NOT_APPLICABLE = "not_applicable"
-#: The status of a largest tolerated value certified at its search's ceiling: the
-#: number is that ceiling, a lower bound only (nothing beyond it was tested).
-LOWER_BOUND = "lower_bound"
 #: The status of every metric of a design refused as input (``refused="row"``): its
 #: ``reason`` column says why.
 REFUSED = "refused"

@@ -44,6 +44,7 @@ from certify.batch.polygons import (
     rectangles,
     widened,
 )
+from certify.batch.searches import LOWER_BOUND, largest_scales
 from certify.batch.stacked import (
     Designs,
     StackedBounds,
@@ -63,8 +64,11 @@ from certify.shapes import TaskRegion
 from certify.tolerance import GEOMETRY_TOL
 from certify.vocabulary import MethodName, MotionKind, Status, SwitchingKind
 
-#: The metrics computed here.
-STACKED_METRICS = frozenset({"area", "chebyshev_radius", "certified", "min_tension", "pass"})
+#: The metrics one pass over the designs' pieces computes.
+CHEAP_METRICS = frozenset({"area", "chebyshev_radius", "certified", "min_tension", "pass"})
+#: The metrics computed here: the cheap ones, and the largest tolerated disturbance
+#: by a stacked search (:mod:`certify.batch.searches`).
+STACKED_METRICS = CHEAP_METRICS | {"max_disturbance"}
 #: The bound methods computed here (``paper`` under ideal sliding only, as the single
 #: path).
 STACKED_METHODS = frozenset({MethodName.PAPER.value, MethodName.TIGHT.value,
@@ -408,15 +412,19 @@ def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, meth
                      metrics: Sequence[str]) -> StackedValues:
     """``metrics`` of designs given as arrays, moving ``axes`` (x, y, z, x-y or
     x-y-z), which share a start and the task region ``task``, by ``method`` (one of
-    :data:`STACKED_METHODS`)."""
+    :data:`STACKED_METHODS`).  ``"excess"``, for the searches here, is the largest
+    excess (m) of a condition over the task, decided however close to 0."""
     needed = set(metrics) | ({"certified", "min_tension"} if "pass" in metrics else set())
     answer = (_volume_values if tuple(axes) == XYZ else _values)(designs, axes, task, method,
                                                                  needed)
     values, statuses, decided, contained = answer
-    for m in ("certified", "min_tension"):
+    for m in ("certified", "min_tension", "excess"):
         if m not in values:
             values[m] = np.full(len(designs), np.nan)
             statuses[m] = np.full(len(designs), "not_applicable", dtype=object)
+    statuses.setdefault("excess", statuses["certified"])
+    if "max_disturbance" in metrics:
+        _max_disturbance(designs, axes, task, method, values, statuses, decided)
     if "pass" in metrics:
         passed, known = _passes(designs, axes, task, method, values, statuses, contained)
         decided &= known
@@ -456,7 +464,7 @@ def _values(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
         values["chebyshev_radius"] = np.where(empty | unbounded, np.nan, radius)
         statuses["chebyshev_radius"] = union.status
     contained = np.zeros(n, dtype=bool)
-    if task is not None and ({"certified", "min_tension"} & needed):
+    if task is not None and ({"certified", "min_tension", "excess"} & needed):
         parts = split_by_orthant(task, designs.start[0, list(axes)])
         if not parts:
             decided[:] = False
@@ -464,7 +472,9 @@ def _values(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
         worst = np.full(n, -np.inf)
         for q, vertices in parts:
             worst = np.maximum(worst, excess(conditions[index[q]], vertices))
-        decided &= np.abs(worst) > MARGIN
+        if {"certified", "min_tension"} & needed:
+            decided &= np.abs(worst) > MARGIN
+        values["excess"] = worst
         contained = worst <= 0.0
         values["certified"] = contained.astype(float)
         statuses["certified"] = verdicts(contained)
@@ -538,10 +548,12 @@ def _volume_values(designs: Designs, axes: Axes, task: TaskRegion | None, method
     values["chebyshev_radius"] = np.full(n, np.nan)
     statuses["chebyshev_radius"] = not_applicable.copy()
     contained = np.zeros(n, dtype=bool)
-    if task is not None and ({"certified", "min_tension"} & needed):
-        answer = task_answers(designs, task, method, tension="min_tension" in needed)
+    if task is not None and ({"certified", "min_tension", "excess"} & needed):
+        answer = task_answers(designs, task, method, tension="min_tension" in needed,
+                              margin=bool({"certified", "min_tension"} & needed))
         decided &= answer.decided
         contained = answer.contained
+        values["excess"] = answer.excess
         values["certified"] = contained.astype(float)
         statuses["certified"] = verdicts(contained)
         if answer.min_tension is not None and answer.tension_status is not None:
@@ -599,6 +611,75 @@ def _volume_status(designs: Designs, method: str) -> tuple[np.ndarray, np.ndarra
         # no slice holds a polygon, each clearly: empty
         known |= open_
     return found, known
+
+
+def _direction(designs: Designs, axes: Axes) -> np.ndarray:
+    """f̂ (n, 3): each force bound over its largest entry, or ones on the moving axes
+    where it is zero (:func:`certify.queries.robustness.disturbance_direction`)."""
+    force = designs.force
+    top = force.max(axis=1, keepdims=True)
+    moving = np.array([1.0 if j in axes else 0.0 for j in range(3)])
+    return np.where(top > 0, force / np.where(top > 0, top, 1.0), moving)
+
+
+def _max_disturbance(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
+                     values: dict[str, np.ndarray], statuses: dict[str, np.ndarray],
+                     decided: np.ndarray) -> None:
+    """:func:`certify.queries.max_disturbance` of every design: the largest scale s of
+    the force bound s·f̂ keeping ``task`` certified (:func:`largest_scales`), written
+    into ``values`` and ``statuses``; ``decided`` narrowed to where the search is."""
+    n = len(designs)
+    if task is None:
+        values["max_disturbance"] = np.full(n, np.nan)
+        statuses["max_disturbance"] = np.full(n, "not_applicable", dtype=object)
+        return
+    # searched here only where its route cannot matter
+    searched = np.flatnonzero(_without_alternatives(designs, axes, method))
+    some = designs.subset(searched)
+    direction = _direction(some, axes)
+
+    def probe(rows: np.ndarray, scale: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        varied = some.subset(rows).with_force(scale[:, None] * direction[rows])
+        answer = evaluate_designs(varied, axes, task, method, ["excess"])
+        return answer.values["excess"], answer.decided
+
+    found = largest_scales(probe, len(searched))
+    known = np.zeros(n, dtype=bool)
+    known[searched] = found.decided
+    decided &= known
+    values["max_disturbance"] = np.full(n, np.nan)
+    values["max_disturbance"][searched] = found.value
+    statuses["max_disturbance"] = np.full(n, Status.INCONCLUSIVE.value, dtype=object)
+    statuses["max_disturbance"][searched] = np.where(found.at_ceiling, LOWER_BOUND,
+                                                     found.status)
+
+
+def _without_alternatives(designs: Designs, axes: Axes, method: str) -> np.ndarray:
+    """(n,): where no alternative of the method is compared at any disturbance bound.
+
+    Certification is then monotone in the disturbance scale (every state interval
+    widens with it), so every route of a bracketing search ends at the same
+    threshold, the single path's included.  Where the set keeps, per orthant, the
+    larger of two pieces, it need not be (one piece may win below a scale and the
+    other above it, and the task be certified on either side of a gap): there the
+    single path's route decides which threshold it reports, and it is left to it.
+    No alternative is compared for an x-y-z set, by ``paper``, or by ``tight``
+    where no velocity cap binds without disturbance (λ²D̄ ≤ η on every moving axis:
+    it binds less as the disturbance grows); ``phase`` needs, besides, ideal
+    sliding and its reaching windows not tried (their test does not depend on the
+    disturbance; a vertical motion always tries them)."""
+    n = len(designs)
+    if tuple(axes) == XYZ or method == MethodName.PAPER.value:
+        return np.ones(n, dtype=bool)
+    calm = designs.with_force(np.zeros((n, 3)))
+    ok = np.ones(n, dtype=bool)
+    for q in orthants(len(axes)):
+        binds, near = cap_binds(calm, axes, q)
+        ok &= ~binds & ~near
+        if method == MethodName.PHASE.value:
+            ok &= designs.ideal & ~windows_apply(designs, axes, q) & ~windows_near(
+                designs, axes, q)
+    return ok
 
 
 #: Fewer designs than this per thread are evaluated in the calling thread: a part's
@@ -709,10 +790,7 @@ def _certified_at(designs: Designs, axes: Axes, rows: np.ndarray, scale: np.ndar
                   task: TaskRegion, method: str) -> _Verdict:
     """Whether ``task`` is certified for designs ``rows`` with the disturbance bound
     scale·f̂ (:func:`certify.queries.robustness.disturbance_direction`)."""
-    force = designs.force[rows]
-    top = force.max(axis=1, keepdims=True)
-    moving = np.array([1.0 if j in axes else 0.0 for j in range(3)])   # ones if zero
-    direction = np.where(top > 0, force / np.where(top > 0, top, 1.0), moving)
+    direction = _direction(designs, axes)[rows]
     varied = designs.subset(rows).with_force(scale[:, None] * direction)
     answer = evaluate_designs(varied, axes, task, method, ["certified"])
     return _Verdict(answer.values["certified"] == 1.0, answer.decided)

@@ -73,10 +73,12 @@ def octant_bounds(designs: Designs, method: str) -> dict[Orthant, StackedBounds]
 
 
 def task_answers(designs: Designs, task: TaskRegion, method: str,
-                 tension: bool = True) -> VolumeAnswers:
+                 tension: bool = True, margin: bool = True) -> VolumeAnswers:
     """Whether ``task`` is certified for each x-y-z design by ``method`` (and, with
     ``tension``, the certified bound on every cable's tension over it), from the
-    rows at the depths of each part's faces."""
+    rows at the depths of each part's faces; ``margin`` False: an excess within
+    :data:`~certify.batch.task.MARGIN` of 0 is decided too (a search checks its
+    own)."""
     n = len(designs)
     every = octant_bounds(designs, method)
     decided = np.ones(n, dtype=bool)
@@ -101,7 +103,8 @@ def task_answers(designs: Designs, task: TaskRegion, method: str,
             worst = np.maximum(worst, excess(rows, face))
             faces.append((rows, face))
         tension_parts.append((bounds, faces, vertices))
-    decided &= np.abs(worst - CERTIFY_TOL) > MARGIN
+    if margin:
+        decided &= np.abs(worst - CERTIFY_TOL) > MARGIN
     value = status = None
     if tension and parts:
         value, status, close = tension_bounds(designs, tension_parts)

@@ -17,7 +17,7 @@ import pytest
 from factories import assert_rows_equal_single_path, shipped, single_path
 
 from certify.batch import METRICS, evaluate, fast
-from certify.batch.fast import STACKED_METRICS, box_of, evaluate_stacked, stackable
+from certify.batch.fast import CHEAP_METRICS, box_of, evaluate_stacked, stackable
 from certify.batch.methods import cap_binds, paper_bounds, phase_bounds, windows_apply
 from certify.batch.polygons import clip
 from certify.batch.stacked import Designs, condition_rows
@@ -31,7 +31,7 @@ from certify.problem import Switching, load_problem, shallowest_depth
 from certify.sets.planar import PolygonPiece
 from certify.workspace import certified_set
 
-CHEAP = sorted(STACKED_METRICS)
+CHEAP = sorted(CHEAP_METRICS)
 F3 = load_problem(shipped("acc2004-table1-xy-F3"))
 
 

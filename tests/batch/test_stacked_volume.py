@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from factories import assert_rows_equal_single_path, shipped, single_path
 
-from certify.batch.fast import STACKED_METRICS, evaluate_stacked
+from certify.batch.fast import CHEAP_METRICS, evaluate_stacked
 from certify.batch.methods import phase_bounds
 from certify.batch.stacked import Designs
 from certify.bounds import get_method
@@ -23,7 +23,7 @@ from certify.problem import load_problem
 from certify.shapes import Box
 
 XYZ_F0 = load_problem(shipped("acc2004-table1-xyz-F0"))
-CHEAP = sorted(STACKED_METRICS)
+CHEAP = sorted(CHEAP_METRICS)
 
 
 def xyz_designs(seed, n, *, per_axis_lambda=False):

@@ -248,22 +248,47 @@ KILLS = [("chunks", 1), ("chunks", 12), ("share", 0.1), ("share", 0.45),
          *(("share", round(_MOMENTS.uniform(0.08, 0.9), 3)) for _ in range(3))]
 
 
+#: Attempts at killing a run at a share of the clean run's time: a run that ends
+#: first (the clean run was timed on a busier minute) is started again with the
+#: moment halved.
+ATTEMPTS = 4
+
+
+def _killed_run(sweep: Path, parts: Path, when: str, after: float) -> bool:
+    """Start ``sweep`` and SIGKILL it at the moment ``when``/``after`` says; False if it
+    ended first."""
+    out = parts.with_suffix("")
+    proc = _cli("sweep", str(sweep), "-o", str(out), "--workers", "1")
+    started = time.time()
+    while time.time() < started + 120 and proc.poll() is None:
+        if (len(list(parts.glob("chunk-*.pkl"))) >= after if when == "chunks"
+                else time.time() - started >= after):
+            break
+        time.sleep(0.01)
+    if proc.poll() is not None:
+        proc.wait()
+        return False
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    return True
+
+
 @pytest.mark.parametrize(("when", "after"), KILLS)
 def test_resume_after_sigkill_equals_a_clean_run(tmp_path, clean_run, when, after):
     sweep = sweep_file(tmp_path, SLOW_GRID)
     out = tmp_path / "out.csv"
     parts = tmp_path / "out.csv.parts"
     table, seconds = clean_run
-    proc = _cli("sweep", str(sweep), "-o", str(out), "--workers", "1")
-    started = time.time()
-    while time.time() < started + 120 and proc.poll() is None:
-        if (len(list(parts.glob("chunk-*.pkl"))) >= after if when == "chunks"
-                else time.time() - started >= after * seconds):
+    moment = after if when == "chunks" else after * seconds
+    for _ in range(1 if when == "chunks" else ATTEMPTS):
+        if _killed_run(sweep, parts, when, moment):
             break
-        time.sleep(0.01)
-    assert proc.poll() is None, "the sweep ended before the kill: nothing was tested"
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
+        # ended before the kill: its table is the clean one; start afresh, earlier
+        assert out.read_bytes() == table
+        out.unlink()
+        moment *= 0.5
+    else:
+        pytest.fail("the sweep ended before every kill: nothing was tested")
     assert not out.exists()
     assert main(["sweep", str(sweep), "-o", str(out), "--workers", "1", "--resume",
                  "-q"]) == 0

@@ -1,0 +1,138 @@
+"""The stacked searches (``certify.batch.searches``) against the single path's own
+(``certify.queries.robustness``): the same answers on known excess functions, every
+design at once; and ``max_disturbance`` of many designs against
+``certify.queries.max_disturbance`` design by design, with designs whose set keeps
+the larger of two pieces left to the single path."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pandas as pd
+import pytest
+from factories import shipped
+
+from certify.batch import METRICS, evaluate, searches
+from certify.batch.fast import evaluate_stacked
+from certify.batch.searches import LOWER_BOUND, largest_scales
+from certify.overrides import with_overrides
+from certify.problem import load_problem
+from certify.queries.robustness import CEILING, largest_certified
+from certify.shapes import Box
+from certify.workspace import certified_set
+
+F3 = load_problem(shipped("acc2004-table1-xy-F3"))
+
+
+@pytest.fixture(autouse=True)
+def every_bracket_stacked(monkeypatch):
+    """Refine every bracket here, however few are left (the default leaves the last
+    few to the single path, a cost choice), so that the stacked route is what is
+    tested."""
+    monkeypatch.setattr(searches, "FEW", 1)
+
+
+def excess_functions():
+    """Monotone excesses with known thresholds: linear, steep, flat-ish, a kink, a
+    jump to infinity, certified nowhere, certified up to the ceiling."""
+    return [
+        lambda s: 0.01 * (s - 4.31065),
+        lambda s: 50.0 * (s - 0.0123),
+        lambda s: 1e-6 * (s - 733.0),
+        lambda s: np.where(s < 2.5, 0.02 * (s - 3.0), 0.1 * (s - 2.7)),
+        lambda s: np.where(s < 6.0, 0.01 * (s - 7.0), np.inf),
+        lambda s: 0.05 + 0.0 * s,
+        lambda s: -1.0 + 0.0 * s,
+    ]
+
+
+def test_the_stacked_search_answers_as_the_single_paths_search():
+    functions = excess_functions()
+    n = len(functions)
+
+    def probe(rows, x):
+        return np.array([float(functions[r](v)) for r, v in zip(rows, x, strict=True)]), \
+            np.ones(len(rows), dtype=bool)
+
+    found = largest_scales(probe, n)
+    for i, f in enumerate(functions):
+        want = largest_certified(lambda s, f=f: float(f(s)), smallest=0.0)
+        if want.value is None:
+            assert np.isnan(found.value[i]) and found.status[i] == "not_certified"
+            assert found.decided[i]
+        elif want.at_ceiling:
+            assert found.at_ceiling[i] and found.value[i] == CEILING and found.decided[i]
+        else:
+            assert found.value[i] == pytest.approx(want.value, rel=1e-9), i
+    # the kink and the jump are refined too; only the flat function is not clear of 0
+    # at its answer's neighbours (its excess there is ±4e-10 · 733 · 1e-6 m, under 1e-11)
+    assert found.decided.tolist() == [True, True, False, True, True, True, True]
+
+
+def test_a_test_left_to_the_single_path_leaves_its_design_to_it():
+    def probe(rows, x):
+        return 0.01 * (x - 3.0), rows != 1
+
+    found = largest_scales(probe, 3)
+    assert found.decided.tolist() == [True, False, True]
+
+
+def table1_designs(seed, n):
+    rng = np.random.default_rng(seed)
+    return {"controller.eta": list(rng.uniform(0.03, 0.6, n)),
+            "robot.mass": list(rng.uniform(6.0, 20.0, n)),
+            "disturbance.force[0]": list(rng.uniform(0.0, 6.0, n)),
+            "controller.lambda": list(rng.uniform(0.05, 0.2, n))}
+
+
+def assert_max_disturbance_equals_single_path(base, overrides, method, least_decided):
+    metrics = ["max_disturbance", "certified"]
+    df = evaluate(base, overrides, metrics, method=method)
+    n = len(df)
+    designs = [with_overrides(base, {p: v[i] for p, v in overrides.items()})
+               .with_method(method) for i in range(n)]
+    decided = evaluate_stacked(designs, metrics).decided
+    assert decided.mean() >= least_decided, "the stacked search was not used"
+    for i, design in enumerate(designs):
+        want = METRICS["max_disturbance"](certified_set(design))
+        assert df.loc[i, "max_disturbance_status"] == want.status, i
+        if want.value is None:
+            assert pd.isna(df.loc[i, "max_disturbance"]), i
+        else:
+            assert float(df.loc[i, "max_disturbance"]) == pytest.approx(want.value, rel=1e-9), i
+    return decided
+
+
+@pytest.mark.parametrize("method", ["paper", "tight", "phase"])
+def test_max_disturbance_of_many_designs_equals_the_single_problem_path(method):
+    assert_max_disturbance_equals_single_path(F3, table1_designs(81, 40), method, 0.8)
+
+
+@pytest.mark.parametrize(("stem", "method"), [("acc2004-table1-x-F3", "phase"),
+                                              ("acc2004-table1-xyz-F0", "paper")])
+def test_max_disturbance_of_other_motions_equals_the_single_problem_path(stem, method):
+    overrides = table1_designs(83, 30)
+    if "xyz" in stem:
+        overrides["disturbance.force[2]"] = list(np.linspace(0.0, 8.0, 30))
+    assert_max_disturbance_equals_single_path(load_problem(shipped(stem)), overrides, method,
+                                              0.6)
+
+
+def test_designs_whose_set_keeps_the_larger_of_two_pieces_are_the_single_paths():
+    # λ = 1: phase's reaching windows are tried, so a piece may win below a scale and
+    # another above it; the single path's search route decides its answer there
+    overrides = table1_designs(85, 8) | {"controller.lambda": [1.0] * 8}
+    decided = assert_max_disturbance_equals_single_path(F3, overrides, "phase", 0.0)
+    assert not decided.any()
+
+
+def test_a_task_certified_at_no_disturbance_has_no_number():
+    # far beyond the reach: not even the undisturbed design certifies it
+    designs = {"controller.eta": [0.3] * 20, "robot.mass": list(np.linspace(8.0, 15.0, 20))}
+    wide = replace(F3, requirements=replace(F3.requirements,
+                                            region=Box(((0.0, 0.3), (0.0, 0.3)))))
+    df = evaluate(wide, designs, ["max_disturbance"], method="paper")
+    assert set(df["max_disturbance_status"]) == {"not_certified"}
+    assert df["max_disturbance"].isna().all()
+    assert LOWER_BOUND not in set(df["max_disturbance_status"])
