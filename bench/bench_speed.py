@@ -174,6 +174,7 @@ def batch(designs: list[int], per_design: list[int]) -> None:
     cases.append(("phase, lambda = 1 (reaching windows)", steep, designs[:-1], at_once))
     # the largest tolerated disturbance: a stacked search
     cases.append(("paper, max_disturbance only", problem, designs[:-1], "a stacked search"))
+    cases.append(("phase, max_eta only", problem, designs[:-1], "a stacked search"))
     # the largest inscribed box: its direct solves, one design after another
     cases.append(("paper, box_area only", problem, per_design, "design by design"))
     cores = available_cores()
@@ -181,7 +182,7 @@ def batch(designs: list[int], per_design: list[int]) -> None:
           f"{THREAD_FROM} designs; 'one thread' is workers=1)")
     for method, base, sizes, how in cases:
         print(f"  method {method} ({how})")
-        asked = ([m for m in ("box_area", "max_disturbance") if m in method]
+        asked = ([m for m in ("box_area", "max_disturbance", "max_eta") if m in method]
                  or metrics)
         seconds = []
         for n in sizes:

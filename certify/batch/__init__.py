@@ -14,9 +14,10 @@ The metrics are those of the single-problem path (:mod:`certify.queries`,
 answer for that design.  The cheap ones (``area``, ``chebyshev_radius``,
 ``certified``, ``min_tension``, ``pass``) are computed for every design at once,
 for every motion kind, by any method and switching (:mod:`certify.batch.fast`);
-``max_disturbance`` too, by a stacked search, where no alternative piece is
-compared (:func:`certify.batch.fast._max_disturbance`); the rest (``box_area``,
-``max_eta``), and any design whose answer is borderline there, design by design.
+``max_disturbance`` and ``max_eta`` too, by stacked searches
+(:mod:`certify.batch.searches`), where the route of a search cannot matter; the
+rest (``box_area``, a conic solve per design), and any design whose answer is
+borderline there, design by design.
 """
 
 from __future__ import annotations

@@ -44,7 +44,7 @@ from certify.batch.polygons import (
     rectangles,
     widened,
 )
-from certify.batch.searches import LOWER_BOUND, largest_scales
+from certify.batch.searches import LOWER_BOUND, largest_on_grid, largest_scales
 from certify.batch.stacked import (
     Designs,
     StackedBounds,
@@ -67,8 +67,8 @@ from certify.vocabulary import MethodName, MotionKind, Status, SwitchingKind
 #: The metrics one pass over the designs' pieces computes.
 CHEAP_METRICS = frozenset({"area", "chebyshev_radius", "certified", "min_tension", "pass"})
 #: The metrics computed here: the cheap ones, and the largest tolerated disturbance
-#: by a stacked search (:mod:`certify.batch.searches`).
-STACKED_METRICS = CHEAP_METRICS | {"max_disturbance"}
+#: and reaching rate by stacked searches (:mod:`certify.batch.searches`).
+STACKED_METRICS = CHEAP_METRICS | {"max_disturbance", "max_eta"}
 #: The bound methods computed here (``paper`` under ideal sliding only, as the single
 #: path).
 STACKED_METHODS = frozenset({MethodName.PAPER.value, MethodName.TIGHT.value,
@@ -425,6 +425,8 @@ def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, meth
     statuses.setdefault("excess", statuses["certified"])
     if "max_disturbance" in metrics:
         _max_disturbance(designs, axes, task, method, values, statuses, decided)
+    if "max_eta" in metrics:
+        _max_eta(designs, axes, task, method, values, statuses, decided)
     if "pass" in metrics:
         passed, known = _passes(designs, axes, task, method, values, statuses, contained)
         decided &= known
@@ -633,8 +635,10 @@ def _max_disturbance(designs: Designs, axes: Axes, task: TaskRegion | None, meth
         values["max_disturbance"] = np.full(n, np.nan)
         statuses["max_disturbance"] = np.full(n, "not_applicable", dtype=object)
         return
-    # searched here only where its route cannot matter
-    searched = np.flatnonzero(_without_alternatives(designs, axes, method))
+    # searched here only where its route cannot matter (a velocity cap binds less as
+    # the disturbance grows: none binding undisturbed, none binds)
+    calm = designs.with_force(np.zeros((n, 3)))
+    searched = np.flatnonzero(_without_alternatives(calm, axes, method))
     some = designs.subset(searched)
     direction = _direction(some, axes)
 
@@ -654,27 +658,64 @@ def _max_disturbance(designs: Designs, axes: Axes, task: TaskRegion | None, meth
                                                      found.status)
 
 
-def _without_alternatives(designs: Designs, axes: Axes, method: str) -> np.ndarray:
-    """(n,): where no alternative of the method is compared at any disturbance bound.
+def _max_eta(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
+             values: dict[str, np.ndarray], statuses: dict[str, np.ndarray],
+             decided: np.ndarray) -> None:
+    """:func:`certify.queries.max_eta` of every design: the largest η, one value on
+    every axis, keeping ``task`` certified (:func:`largest_on_grid`, from the
+    design's own η where it is one value), written into ``values`` and
+    ``statuses``; ``decided`` narrowed to where the search is, and where no
+    alternative piece is compared from the lower end of the bracket it refined up
+    (:func:`_without_alternatives`; the grid's tests are clear of 0, so their
+    verdicts are the single path's whatever it compares)."""
+    n = len(designs)
+    if task is None:
+        values["max_eta"] = np.full(n, np.nan)
+        statuses["max_eta"] = np.full(n, "not_applicable", dtype=object)
+        return
+    searched = np.flatnonzero(designs.eta_uniform >= 0)
+    some = designs.subset(searched)
 
-    Certification is then monotone in the disturbance scale (every state interval
-    widens with it), so every route of a bracketing search ends at the same
-    threshold, the single path's included.  Where the set keeps, per orthant, the
-    larger of two pieces, it need not be (one piece may win below a scale and the
-    other above it, and the task be certified on either side of a gap): there the
-    single path's route decides which threshold it reports, and it is left to it.
-    No alternative is compared for an x-y-z set, by ``paper``, or by ``tight``
-    where no velocity cap binds without disturbance (λ²D̄ ≤ η on every moving axis:
-    it binds less as the disturbance grows); ``phase`` needs, besides, ideal
-    sliding and its reaching windows not tried (their test does not depend on the
-    disturbance; a vertical motion always tries them)."""
+    def probe(rows: np.ndarray, eta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        answer = evaluate_designs(some.subset(rows).with_reaching_rate(eta), axes, task,
+                                  method, ["excess"])
+        return answer.values["excess"], answer.decided
+
+    inside = np.where(some.eta_uniform == 1, some.reaching_rate[:, 0], np.nan)
+    found = largest_on_grid(probe, len(searched), inside)
+    refined = ~np.isnan(found.refined_from)
+    lowest = np.where(refined, found.refined_from, some.reaching_rate[:, 0])
+    quiet = _without_alternatives(some.with_reaching_rate(lowest), axes, method)
+    known = np.zeros(n, dtype=bool)
+    known[searched] = found.decided & (quiet | ~refined)
+    decided &= known
+    values["max_eta"] = np.full(n, np.nan)
+    values["max_eta"][searched] = found.value
+    statuses["max_eta"] = np.full(n, Status.INCONCLUSIVE.value, dtype=object)
+    statuses["max_eta"][searched] = np.where(found.at_ceiling, LOWER_BOUND, found.status)
+
+
+def _without_alternatives(designs: Designs, axes: Axes, method: str) -> np.ndarray:
+    """(n,): where the method compares no alternative piece for these designs.
+
+    A search's route cannot matter there: certification is monotone in the
+    disturbance scale (every state interval widens with it) and in η for ``paper``
+    and ``tight``, an interval in η for ``phase``, so every bracketing route ends at
+    the same threshold, the single path's included.  Where the set keeps, per
+    orthant, the larger of two pieces, it need not be (one piece may win below a
+    value and the other above it, and the task be certified on either side of a
+    gap): there the single path's route decides which threshold it reports.  No
+    alternative is compared for an x-y-z set, by ``paper``, or by ``tight`` where
+    no velocity cap binds (λ²D̄ ≤ k + f on every moving axis); ``phase`` needs,
+    besides, ideal sliding and its reaching windows not tried (a vertical motion
+    always tries them).  Both tests pass for larger η, and the caps' for larger
+    disturbances, so the callers ask them at the smallest of the search."""
     n = len(designs)
     if tuple(axes) == XYZ or method == MethodName.PAPER.value:
         return np.ones(n, dtype=bool)
-    calm = designs.with_force(np.zeros((n, 3)))
     ok = np.ones(n, dtype=bool)
     for q in orthants(len(axes)):
-        binds, near = cap_binds(calm, axes, q)
+        binds, near = cap_binds(designs, axes, q)
         ok &= ~binds & ~near
         if method == MethodName.PHASE.value:
             ok &= designs.ideal & ~windows_apply(designs, axes, q) & ~windows_near(

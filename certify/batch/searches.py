@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from certify.batch.task import MARGIN
-from certify.queries.robustness import CEILING, RELATIVE_RESOLUTION
+from certify.queries.robustness import CEILING, ETA_GRID, RELATIVE_RESOLUTION
 from certify.vocabulary import Status
 
 #: probe(rows, x) → (excess (m), known): the containment test of designs ``rows``
@@ -55,12 +55,14 @@ FEW = 16
 @dataclass(frozen=True)
 class Searched:
     """Each design's largest certified value (NaN for none), its status, whether it is
-    the search's ceiling (a lower bound only) and whether it is decided here."""
+    the search's ceiling (a lower bound only) and whether it is decided here; and
+    the lower end of the bracket it was refined from (NaN where none was)."""
 
     value: np.ndarray
     status: np.ndarray
     at_ceiling: np.ndarray
     decided: np.ndarray
+    refined_from: np.ndarray
 
 
 class _Search:
@@ -78,6 +80,7 @@ class _Search:
         self.value = np.full(n, np.nan)
         self.found = np.zeros(n, dtype=bool)
         self.ceiling = np.zeros(n, dtype=bool)
+        self.refined_from = np.full(n, np.nan)
 
     def test(self, rows: np.ndarray, x: np.ndarray, clear: bool = True) -> np.ndarray:
         """The excess of ``rows`` at ``x``; a test not decided here, or (``clear``) within
@@ -100,6 +103,7 @@ class _Search:
         check of each answer."""
         n = len(self.lo)
         lo, hi, f_lo, f_hi = self.lo, self.hi, self.f_lo, self.f_hi
+        self.refined_from = np.where(self.open, lo, np.nan)
         side = np.zeros(n)
         last = np.full(n, np.nan)         # the widths of the last two steps
         before = np.full(n, np.nan)
@@ -144,7 +148,7 @@ class _Search:
         status = np.where(self.found, Status.CERTIFIED.value,
                           Status.NOT_CERTIFIED.value).astype(object)
         return Searched(np.where(self.found, self.value, np.nan), status, self.ceiling,
-                        self.decided)
+                        self.decided, self.refined_from)
 
 
 def largest_scales(probe: Probe, n: int) -> Searched:
@@ -174,5 +178,60 @@ def largest_scales(probe: Probe, n: int) -> Searched:
             search.hi[capped], search.f_hi[capped] = CEILING, f_ceiling[f_ceiling > 0]
         rest = grow[search.hi[grow] <= CEILING]
         search.f_hi[rest] = search.test(rest, search.hi[rest])
+    search.refine()
+    return search.result()
+
+
+def largest_on_grid(probe: Probe, n: int, inside: np.ndarray) -> Searched:
+    """The largest x with excess ≤ 0 for each of n designs, for a property certified on
+    an interval of x (:func:`certify.queries.robustness.largest_on_grid` over
+    :data:`~certify.queries.robustness.ETA_GRID`): where the design's own value
+    ``inside`` (NaN: none) lies within the grid and is certified, the grid values
+    above it bisected; elsewhere the whole grid scanned; then the refinement up to
+    the next grid value."""
+    grid = ETA_GRID
+    search = _Search(probe, n)
+    every = np.arange(n)
+    within = np.flatnonzero(np.isfinite(inside) & (grid[0] < inside) & (inside < grid[-1]))
+    f_inside = search.test(within, inside[within])
+    climbing = within[f_inside <= 0]
+    # above[lo] certified (lo = −1: the own value), above[hi] not
+    first = np.searchsorted(grid, inside[climbing], side="right")
+    count = len(grid) - first
+    lo, hi = np.full(len(climbing), -1), count.copy()
+    f_lo, f_hi = f_inside[f_inside <= 0], np.full(len(climbing), np.inf)
+    while True:
+        step = np.flatnonzero((hi - lo > 1) & search.decided[climbing])
+        if not len(step):
+            break
+        mid = (lo[step] + hi[step]) // 2
+        f_mid = search.test(climbing[step], grid[first[step] + mid])
+        up = f_mid <= 0
+        lo[step[up]], f_lo[step[up]] = mid[up], f_mid[up]
+        hi[step[~up]], f_hi[step[~up]] = mid[~up], f_mid[~up]
+    top = hi == count
+    search.settle(climbing[top], np.full(int(top.sum()), grid[-1]), ceiling=True)
+    rest = ~top
+    rows = climbing[rest]
+    below = grid[first[rest] + np.maximum(lo[rest], 0)]
+    search.lo[rows] = np.where(lo[rest] < 0, inside[rows], below)
+    search.f_lo[rows] = f_lo[rest]
+    search.hi[rows] = grid[np.minimum(first[rest] + hi[rest], len(grid) - 1)]
+    search.f_hi[rows] = f_hi[rest]
+    # the whole grid for the others
+    scanned = np.setdiff1d(every, climbing)
+    values = np.full((len(scanned), len(grid)), np.inf)
+    for k, x in enumerate(grid):
+        values[:, k] = search.test(scanned, np.full(len(scanned), x))
+    ok = values <= 0
+    none = ~ok.any(axis=1)
+    search.open[scanned[none]] = False
+    last = np.where(none, -1, len(grid) - 1 - np.argmax(ok[:, ::-1], axis=1))
+    at_top = ~none & (last == len(grid) - 1)
+    search.settle(scanned[at_top], np.full(int(at_top.sum()), grid[-1]), ceiling=True)
+    inner = ~none & ~at_top
+    rows, k = scanned[inner], last[inner]
+    search.lo[rows], search.f_lo[rows] = grid[k], values[inner, k]
+    search.hi[rows], search.f_hi[rows] = grid[k + 1], values[inner, k + 1]
     search.refine()
     return search.result()

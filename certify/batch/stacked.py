@@ -46,6 +46,9 @@ class Designs:
         hangs at (:func:`certify.bounds.axis_reach`).
     depth_range : ndarray (n, 2)
         The motion's ``depth_range`` as given (an x-y-z set's witness depths span it).
+    eta_uniform : ndarray (n,) of int
+        1 where η is one value on all six axes, 0 where it is not, −1 where that is
+        not known here (a rotational axis's η overridden alone).
     min_tension, max_tension : ndarray (n,)
         The tension limits (max NaN where none is set).
     layer_width, sample_time : ndarray (n,)
@@ -73,6 +76,7 @@ class Designs:
     start: np.ndarray
     depths: np.ndarray
     depth_range: np.ndarray
+    eta_uniform: np.ndarray
     min_tension: np.ndarray
     max_tension: np.ndarray
     layer_width: np.ndarray
@@ -122,6 +126,8 @@ class Designs:
             depths=np.array([(max(p.motion.depth_range[0], read[k][3]), p.motion.depth_range[1])
                              for p, k in zip(problems, which, strict=True)], dtype=float),
             depth_range=np.array([p.motion.depth_range for p in problems], dtype=float),
+            eta_uniform=np.array([len(set(p.controller.reaching_rate)) == 1
+                                  for p in problems], dtype=int),
             min_tension=np.array([p.tension_limits.minimum for p in problems]),
             max_tension=np.array([np.nan if p.tension_limits.maximum is None
                                   else p.tension_limits.maximum for p in problems]),
@@ -162,6 +168,10 @@ class Designs:
                 target[:] = values[:, None]
             elif override.index < target.shape[1]:      # rotational gains enter nothing here
                 target[:, override.index] = values
+            if override.attribute == "reaching_rate":
+                # one value on every axis, or one axis changed (whether the six are then
+                # equal is not known from the three kept here)
+                out["eta_uniform"][:] = 1 if override.index is None else -1
         return Designs(**out)
 
     def subset(self, rows: np.ndarray) -> Designs:
@@ -171,6 +181,12 @@ class Designs:
     def with_force(self, force: np.ndarray) -> Designs:
         """These designs with the disturbance bounds ``force`` (n, 3)."""
         return replace(self, force=np.asarray(force, dtype=float))
+
+    def with_reaching_rate(self, eta: np.ndarray) -> Designs:
+        """These designs with the reaching rate ``eta`` (n,) on every axis."""
+        eta = np.asarray(eta, dtype=float)
+        return replace(self, reaching_rate=np.repeat(eta[:, None], 3, axis=1),
+                       eta_uniform=np.ones(len(eta), dtype=int))
 
     def _per_design(self, take: Callable[[np.ndarray], np.ndarray]) -> dict[str, Any]:
         """The fields, ``take`` applied to every per-design array."""

@@ -15,10 +15,12 @@ from factories import shipped
 
 from certify.batch import METRICS, evaluate, searches
 from certify.batch.fast import evaluate_stacked
-from certify.batch.searches import LOWER_BOUND, largest_scales
+from certify.batch.searches import LOWER_BOUND, largest_on_grid, largest_scales
+from certify.batch.stacked import Designs
 from certify.overrides import with_overrides
 from certify.problem import load_problem
-from certify.queries.robustness import CEILING, largest_certified
+from certify.queries.robustness import CEILING, ETA_GRID, largest_certified
+from certify.queries.robustness import largest_on_grid as single_largest_on_grid
 from certify.shapes import Box
 from certify.workspace import certified_set
 
@@ -78,6 +80,41 @@ def test_a_test_left_to_the_single_path_leaves_its_design_to_it():
     assert found.decided.tolist() == [True, False, True]
 
 
+def interval_functions():
+    """Excesses certified on an interval of η (known ends), as ``phase``'s are: below
+    zero between a and b (off the grid: a grid value at an end would be a test too
+    close to 0 to be clear, left to the single path); and certified nowhere, and up
+    to the grid's top."""
+    def interval(a, b, slope=1.0):
+        return lambda x: slope * np.maximum(a - x, x - b)
+    return [interval(0.02, 0.731), interval(1.1e-3, 0.0517), interval(0.3, 45.1),
+            interval(5e-4, 2.2e-4), lambda x: -1.0 + 0.0 * x, interval(0.105, 0.11)]
+
+
+@pytest.mark.parametrize("own", [None, 0.05, 0.2, 1e-5])
+def test_the_stacked_grid_search_answers_as_the_single_paths_search(own):
+    # with the design's own η as the single path takes it: none, inside the interval
+    # (the grid above it bisected), outside it (the whole grid), off the grid
+    functions = interval_functions()
+    n = len(functions)
+
+    def probe(rows, x):
+        return np.array([float(functions[r](v)) for r, v in zip(rows, x, strict=True)]), \
+            np.ones(len(rows), dtype=bool)
+
+    inside = np.full(n, np.nan if own is None else own)
+    found = largest_on_grid(probe, n, inside)
+    for i, f in enumerate(functions):
+        want = single_largest_on_grid(lambda x, f=f: float(f(x)), ETA_GRID, inside=own)
+        if want.value is None:
+            assert np.isnan(found.value[i]) and found.status[i] == "not_certified", i
+        elif want.at_ceiling:
+            assert found.at_ceiling[i] and found.value[i] == ETA_GRID[-1], i
+        else:
+            assert found.value[i] == pytest.approx(want.value, rel=1e-9), i
+        assert found.decided[i], i
+
+
 def table1_designs(seed, n):
     rng = np.random.default_rng(seed)
     return {"controller.eta": list(rng.uniform(0.03, 0.6, n)),
@@ -86,27 +123,27 @@ def table1_designs(seed, n):
             "controller.lambda": list(rng.uniform(0.05, 0.2, n))}
 
 
-def assert_max_disturbance_equals_single_path(base, overrides, method, least_decided):
-    metrics = ["max_disturbance", "certified"]
-    df = evaluate(base, overrides, metrics, method=method)
-    n = len(df)
+def assert_search_equals_single_path(metric, base, overrides, method, least_decided):
+    """Every design's ``metric`` (a search) from ``evaluate`` equals the single path's
+    to 1e-9 and in status, and at least ``least_decided`` were stacked."""
+    df = evaluate(base, overrides, [metric], method=method)
     designs = [with_overrides(base, {p: v[i] for p, v in overrides.items()})
-               .with_method(method) for i in range(n)]
-    decided = evaluate_stacked(designs, metrics).decided
+               .with_method(method) for i in range(len(df))]
+    decided = evaluate_stacked(designs, [metric]).decided
     assert decided.mean() >= least_decided, "the stacked search was not used"
     for i, design in enumerate(designs):
-        want = METRICS["max_disturbance"](certified_set(design))
-        assert df.loc[i, "max_disturbance_status"] == want.status, i
+        want = METRICS[metric](certified_set(design))
+        assert df.loc[i, f"{metric}_status"] == want.status, i
         if want.value is None:
-            assert pd.isna(df.loc[i, "max_disturbance"]), i
+            assert pd.isna(df.loc[i, metric]), i
         else:
-            assert float(df.loc[i, "max_disturbance"]) == pytest.approx(want.value, rel=1e-9), i
+            assert float(df.loc[i, metric]) == pytest.approx(want.value, rel=1e-9), i
     return decided
 
 
 @pytest.mark.parametrize("method", ["paper", "tight", "phase"])
 def test_max_disturbance_of_many_designs_equals_the_single_problem_path(method):
-    assert_max_disturbance_equals_single_path(F3, table1_designs(81, 40), method, 0.8)
+    assert_search_equals_single_path("max_disturbance", F3, table1_designs(81, 40), method, 0.8)
 
 
 @pytest.mark.parametrize(("stem", "method"), [("acc2004-table1-x-F3", "phase"),
@@ -115,15 +152,15 @@ def test_max_disturbance_of_other_motions_equals_the_single_problem_path(stem, m
     overrides = table1_designs(83, 30)
     if "xyz" in stem:
         overrides["disturbance.force[2]"] = list(np.linspace(0.0, 8.0, 30))
-    assert_max_disturbance_equals_single_path(load_problem(shipped(stem)), overrides, method,
-                                              0.6)
+    assert_search_equals_single_path("max_disturbance", load_problem(shipped(stem)),
+                                     overrides, method, 0.6)
 
 
 def test_designs_whose_set_keeps_the_larger_of_two_pieces_are_the_single_paths():
     # λ = 1: phase's reaching windows are tried, so a piece may win below a scale and
     # another above it; the single path's search route decides its answer there
     overrides = table1_designs(85, 8) | {"controller.lambda": [1.0] * 8}
-    decided = assert_max_disturbance_equals_single_path(F3, overrides, "phase", 0.0)
+    decided = assert_search_equals_single_path("max_disturbance", F3, overrides, "phase", 0.0)
     assert not decided.any()
 
 
@@ -136,3 +173,23 @@ def test_a_task_certified_at_no_disturbance_has_no_number():
     assert set(df["max_disturbance_status"]) == {"not_certified"}
     assert df["max_disturbance"].isna().all()
     assert LOWER_BOUND not in set(df["max_disturbance_status"])
+
+
+@pytest.mark.parametrize(("stem", "method"), [
+    ("acc2004-table1-xy-F3", "paper"), ("acc2004-table1-xy-F3", "tight"),
+    ("acc2004-table1-xy-F3", "phase"), ("acc2004-table1-xyz-F0", "phase")])
+def test_max_eta_of_many_designs_equals_the_single_problem_path(stem, method):
+    assert_search_equals_single_path("max_eta", load_problem(shipped(stem)),
+                                     table1_designs(87, 30), method, 0.7)
+
+
+def test_an_eta_set_on_one_axis_alone_is_searched_as_the_single_path_searches_it():
+    # the six η are then not one value, so the single path scans the whole grid; read
+    # one by one the stacked designs know it and scan it too; read by column (the
+    # three translational η alone) they do not, and leave it to the single path
+    overrides = {"controller.eta[3]": list(np.linspace(0.05, 0.2, 4))}
+    decided = assert_search_equals_single_path("max_eta", F3, overrides, "paper", 1.0)
+    assert decided.all()
+    by_column = Designs.of([F3]).with_columns({"controller.eta[3]": np.array([0.05, 0.1])})
+    assert by_column.eta_uniform.tolist() == [-1, -1]
+    assert Designs.of([F3]).eta_uniform.tolist() == [1]
