@@ -341,7 +341,9 @@ def _larger(best: StackedPiece, other: StackedPiece, offered: np.ndarray) -> Sta
     # nothing certifies more than an unbounded piece: the single path keeps it
     close &= np.isfinite(b)
     chosen = _either(more, other, best)
-    return replace(chosen, decided=chosen.decided & ~close & (other.decided | ~offered))
+    # what was left to the single path stays so, whichever piece wins: an earlier
+    # candidate too close to call might, by the single path's rounding, beat this one
+    return replace(chosen, decided=best.decided & ~close & (other.decided | ~offered))
 
 
 def _scattered(full: Any, part: Any, rows: np.ndarray) -> Any:

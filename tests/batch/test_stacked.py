@@ -362,6 +362,17 @@ def test_phase_designs_whose_alternatives_win_equal_the_single_problem_path(stem
     assert keeping_a_window(designs) >= 3
 
 
+def test_a_candidate_too_close_to_call_leaves_its_design_to_the_single_path():
+    # λ_x t_b = 1 at a window end (its progress formula within rounding of switching)
+    # in every quadrant: the windows are too close to call, so the design stays the
+    # single path's even where a later candidate (a velocity cap) wins
+    design = with_overrides(F3, {"controller.lambda[0]": 20.0, "controller.lambda[1]": 1.0,
+                                 "controller.eta": 0.01}).with_method("phase")
+    assert not evaluate_stacked([design, design], CHEAP).decided.any()
+    assert_rows_equal_single_path(design, {"controller.eta": [0.01, 0.01]}, method="phase",
+                                  least_decided=0.0)
+
+
 def test_phase_designs_at_the_reaching_windows_threshold_are_the_single_paths():
     # λ T̄ = λ² D̄ / η exactly at WINDOWS_FROM: the windows may be tried or not
     design = with_overrides(F3, {"controller.lambda": 0.5}).with_method("phase")
