@@ -53,7 +53,7 @@ from certify.batch.stacked import (
     condition_rows,
 )
 from certify.batch.task import MARGIN, excess, tension_bounds, verdicts
-from certify.batch.volume import OWN_BOUNDS, XYZ, task_answers
+from certify.batch.volume import OWN_BOUNDS, XYZ, task_answers, without_depth_row
 from certify.batch.windows import horizontal_window_bounds, window_bounds
 from certify.bounds import CAP_WEIGHTS, orthants
 from certify.problem import Problem
@@ -597,18 +597,17 @@ def _volume_status(designs: Designs, method: str) -> tuple[np.ndarray, np.ndarra
                 side = 1 if depth > z0 else -1
                 bounds = []
                 for q in orthants(2):
-                    at = OWN_BOUNDS[method](some, XYZ, (*q, side)).at_depth(float(depth))
-                    room = np.minimum(room, at.b_extra[:, 2])
-                    bounds.append(replace(at, A_extra=at.A_extra[:, :2],
-                                          b_extra=at.b_extra[:, :2]))
+                    at, room_q = without_depth_row(
+                        OWN_BOUNDS[method](some, XYZ, (*q, side)).at_depth(float(depth)))
+                    room = np.minimum(room, room_q)
+                    bounds.append(at)
             pieces = stacked_pieces(some, bounds)
             union = Union.of(pieces)
             clear = union.exact & np.all([piece.decided for piece in pieces], axis=0)
-            # at a range end the room is 0 up to rounding, which decides the slice only
-            # where its polygon is not clearly empty anyway
-            near = np.abs(room) <= MARGIN * (1.0 + abs(depth) + abs(z0))
-            beyond = (room < 0) & ~near
-            holds = clear & ~union.empty & ~near & ~beyond
+            # a depth beyond the reach: nothing certified there (the room is the single
+            # path's to the bit, so a range's end reads alike in both)
+            beyond = room < 0
+            holds = clear & ~union.empty & ~beyond
             found[rows] = holds
             known[rows] = holds
             open_[rows] = beyond | (clear & union.empty)

@@ -72,10 +72,10 @@ def tension_bounds(designs: Designs,
     close = np.zeros(n, dtype=bool)
     per_newton = (designs.mass / designs.scale)[:, None]
     for bounds, faces, vertices in parts:
+        # the reach rows are unit rows σ_j e_j: A v and b (D̄ + σ x_0) are the single
+        # path's to the bit, so this test is its own
         beyond = bounds.A_extra @ vertices.T - bounds.b_extra[:, :, None]
         leaves |= np.any(beyond > CERTIFY_TOL, axis=(1, 2))
-        close |= np.any(np.abs(beyond - CERTIFY_TOL)
-                        <= MARGIN * (1.0 + np.abs(bounds.b_extra[:, :, None])), axis=(1, 2))
         # N_i's extremes over the box of states at each task vertex: at the corners
         # that bind (binding_numerators), the same as over every corner
         for p, phase in enumerate(bounds.phases):

@@ -20,7 +20,7 @@ vertices.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -67,6 +67,20 @@ class VolumeAnswers:
         return self.excess <= CERTIFY_TOL
 
 
+def without_depth_row(at: StackedBounds) -> tuple[StackedBounds, np.ndarray]:
+    """An octant's bounds at a depth without its z reach row, and that row's room b_z
+    (n,): at a fixed depth the row reads 0 ≤ b_z, which holds everywhere (b_z ≥ 0)
+    or nowhere (b_z < 0, the depth beyond the reach), as the single path reads it
+    (:func:`certify.polytope.normalise_rows`: dropped, or a contradictory pair).  Its
+    b_z is the single path's to the bit (the same operations on the same numbers:
+    (D̄ + σz_0) − σz_d), so even at a range's end, where it is 0 up to rounding, the
+    two read it alike; the generic test for a row without a set-point term
+    (:data:`~certify.batch.stacked.TRIVIAL_MARGIN`) would leave such a face to the
+    single path."""
+    return (replace(at, A_extra=at.A_extra[:, :2], b_extra=at.b_extra[:, :2]),
+            at.b_extra[:, 2])
+
+
 def octant_bounds(designs: Designs, method: str) -> dict[Orthant, StackedBounds]:
     """The method's own bounds of every octant (``certify check`` validates each)."""
     return {q: OWN_BOUNDS[method](designs, XYZ, q) for q in orthants(3)}
@@ -97,10 +111,11 @@ def task_answers(designs: Designs, task: TaskRegion, method: str,
                     & (bounds.position_lo[:, 2] + designs.depth_offset > 0))
         faces: list[Face] = []
         for depth in np.unique(vertices[:, 2]):
-            rows = condition_rows(designs, bounds.at_depth(float(depth)))
+            at, room = without_depth_row(bounds.at_depth(float(depth)))
+            rows = condition_rows(designs, at)
             face = vertices[vertices[:, 2] == depth, :2]
             decided &= ~rows.defective
-            worst = np.maximum(worst, excess(rows, face))
+            worst = np.maximum(worst, np.where(room < 0, np.inf, excess(rows, face)))
             faces.append((rows, face))
         tension_parts.append((bounds, faces, vertices))
     if margin:

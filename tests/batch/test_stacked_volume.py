@@ -81,6 +81,17 @@ def test_a_task_across_every_octant_equals_the_single_problem_path(method, depth
     assert_rows_equal_single_path(task, xyz_designs(67, 12), method=method)
 
 
+@pytest.mark.parametrize(("method", "bounds"), [
+    ("paper", ((0.0, 0.05), (0.0, 0.05), (1.0, 2.0))),
+    ("phase", ((-0.03, 0.04), (-0.02, 0.05), (0.5, 2.0)))])
+def test_a_task_reaching_the_depth_ranges_ends_is_stacked(method, bounds):
+    # a face at a range's end: the z reach row reads 0 ≤ b_z with b_z 0 up to
+    # rounding, the single path's to the bit, so the two read it alike
+    decided = assert_rows_equal_single_path(with_task(XYZ_F0, bounds), xyz_designs(69, 12),
+                                            method=method)
+    assert decided.all()
+
+
 def test_sampled_x_y_z_designs_equal_the_single_problem_path():
     rng = np.random.default_rng(71)
     n = 12
