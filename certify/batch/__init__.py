@@ -16,7 +16,8 @@ answer for that design.  The cheap ones (``area``, ``chebyshev_radius``,
 for every motion kind, by any method and switching (:mod:`certify.batch.fast`);
 ``max_disturbance`` and ``max_eta`` too, by stacked searches
 (:mod:`certify.batch.searches`), where the route of a search cannot matter; the
-rest (``box_area``, a conic solve per design), and any design whose answer is
+rest (``box_area`` of x-y and x-y-z designs, conic solves per design; a one-axis
+motion's is its longest interval, stacked), and any design whose answer is
 borderline there, design by design.
 """
 

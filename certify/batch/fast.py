@@ -66,9 +66,10 @@ from certify.vocabulary import MethodName, MotionKind, Status, SwitchingKind
 
 #: The metrics one pass over the designs' pieces computes.
 CHEAP_METRICS = frozenset({"area", "chebyshev_radius", "certified", "min_tension", "pass"})
-#: The metrics computed here: the cheap ones, and the largest tolerated disturbance
-#: and reaching rate by stacked searches (:mod:`certify.batch.searches`).
-STACKED_METRICS = CHEAP_METRICS | {"max_disturbance", "max_eta"}
+#: The metrics computed here: the cheap ones, the largest tolerated disturbance and
+#: reaching rate by stacked searches (:mod:`certify.batch.searches`), and a one-axis
+#: motion's largest box (every other motion's is the single path's conic solves).
+STACKED_METRICS = CHEAP_METRICS | {"max_disturbance", "max_eta", "box_area"}
 #: The bound methods computed here (``paper`` under ideal sliding only, as the single
 #: path).
 STACKED_METHODS = frozenset({MethodName.PAPER.value, MethodName.TIGHT.value,
@@ -467,6 +468,19 @@ def _values(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
         decided &= exact | empty | unbounded
         values["chebyshev_radius"] = np.where(empty | unbounded, np.nan, radius)
         statuses["chebyshev_radius"] = union.status
+    if "box_area" in needed:
+        if len(axes) == 1:
+            # a one-axis motion's largest box is its longest certified interval
+            # (certify.queries.largest_box), the Chebyshev radius's twice
+            half, exact = _longest_half(shapes)  # type: ignore[arg-type]
+            decided &= exact | empty | unbounded
+            values["box_area"] = np.where(empty | unbounded, np.nan, 2.0 * half)
+            statuses["box_area"] = union.status
+        else:
+            # a log-area maximisation per pattern: the single path's solves
+            decided[:] = False
+            values["box_area"] = np.full(n, np.nan)
+            statuses["box_area"] = np.full(n, Status.INCONCLUSIVE.value, dtype=object)
     contained = np.zeros(n, dtype=bool)
     if task is not None and ({"certified", "min_tension", "excess"} & needed):
         parts = split_by_orthant(task, designs.start[0, list(axes)])
@@ -551,6 +565,11 @@ def _volume_values(designs: Designs, axes: Axes, task: TaskRegion | None, method
             Status.UNBOUNDED.value)).astype(object)
     values["chebyshev_radius"] = np.full(n, np.nan)
     statuses["chebyshev_radius"] = not_applicable.copy()
+    if "box_area" in needed:
+        # the largest box over pairs of depths: the single path's solves
+        decided[:] = False
+        values["box_area"] = np.full(n, np.nan)
+        statuses["box_area"] = np.full(n, Status.INCONCLUSIVE.value, dtype=object)
     contained = np.zeros(n, dtype=bool)
     if task is not None and ({"certified", "min_tension", "excess"} & needed):
         answer = task_answers(designs, task, method, tension="min_tension" in needed,

@@ -62,6 +62,29 @@ def test_one_axis_designs_equal_the_single_problem_path(stem, method):
                                   method=method, least_decided=0.5)
 
 
+@pytest.mark.parametrize(("stem", "method", "stacked"), [
+    ("acc2004-table1-x-F3", "paper", True), ("acc2004-table1-y-F0", "phase", True),
+    ("acc2004-table1-z-F3", "tight", True), ("acc2004-table1-xy-F3", "paper", False)])
+def test_box_area_of_many_designs_equals_the_single_problem_path(stem, method, stacked):
+    # a one-axis motion's largest box is its longest certified interval, stacked; an
+    # x-y motion's is the single path's conic solves
+    base = load_problem(shipped(stem))
+    overrides = random_designs(39, 16) | {"disturbance.force[2]": uniform(
+        np.random.default_rng(40), 0.0, 20.0, 16)}
+    df = evaluate(base, overrides, ["box_area"], method=method)
+    designs = [with_overrides(base, {p: v[i] for p, v in overrides.items()})
+               .with_method(method) for i in range(16)]
+    decided = evaluate_stacked(designs, ["box_area"]).decided
+    assert decided.all() if stacked else not decided.any()
+    for i, design in enumerate(designs):
+        want = single_path(design, ["box_area"])["box_area"]
+        assert df.loc[i, "box_area_status"] == want.status, i
+        if want.value is None:
+            assert pd.isna(df.loc[i, "box_area"]), i
+        else:
+            assert float(df.loc[i, "box_area"]) == pytest.approx(want.value, rel=1e-9), i
+
+
 @pytest.mark.parametrize("method", ["tight", "phase"])
 @pytest.mark.parametrize("stem", ["acc2004-table1-xy-F3", "acc2004-table1-x-F3",
                                   "illustrative-robocrane-3-3-xy-F3"])
