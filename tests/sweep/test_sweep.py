@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 import random
+import shutil
 import signal
 import subprocess
 import sys
@@ -270,7 +271,9 @@ def _killed_run(sweep: Path, parts: Path, when: str, after: float) -> bool:
         return False
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    return True
+    # killed after its table was written (it is written whole or not at all): that
+    # run ended first too
+    return not out.exists()
 
 
 @pytest.mark.parametrize(("when", "after"), KILLS)
@@ -286,6 +289,7 @@ def test_resume_after_sigkill_equals_a_clean_run(tmp_path, clean_run, when, afte
         # ended before the kill: its table is the clean one; start afresh, earlier
         assert out.read_bytes() == table
         out.unlink()
+        shutil.rmtree(parts, ignore_errors=True)
         moment *= 0.5
     else:
         pytest.fail("the sweep ended before every kill: nothing was tested")
