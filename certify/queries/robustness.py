@@ -1,19 +1,29 @@
 """How much reaching rate, or disturbance, a task region tolerates.
 
 Both are one-parameter searches.  A larger disturbance bound widens every
-state interval every method uses (k = F/m + η grows with it), so certification
-is monotone in the disturbance scale: doubling brackets the largest certified
-value, bracketed secant steps on the excess of the containment test refine it
-(:func:`_refine`).  In η it is monotone for ``paper`` and ``tight``
-(η only enters k), but not for ``phase``, whose reaching-time bound
-T̄ = λD̄/η grows as η shrinks: there the certified η form an interval, so the
-search first scans a logarithmic grid of η for the largest certified value,
-then refines between it and the next grid value.  The value reported is the
-largest one *verified*
-certified (:meth:`certify.sets.CertifiedSet.violation` of the same kind of set,
-rebuilt for the varied problem — a slice stays a slice at its depth — ≤ the
-feasibility tolerance, 1e-9 m), so it is at most the supremum of the values certified to
-that tolerance, and within the search's resolution of it.
+state interval every method uses (k = F/m + η grows with it), so each bound's
+piece only shrinks as the disturbance scale grows: doubling brackets the
+largest certified value, bracketed secant steps on the excess of the
+containment test refine it (:func:`_refine`).  In η it is monotone for
+``paper`` and ``tight`` (η only enters k), but not for ``phase``, whose
+reaching-time bound T̄ = λD̄/η grows as η shrinks: there the certified η form
+an interval, so the search first scans a logarithmic grid of η for the largest
+certified value, then refines between it and the next grid value.  The value
+reported is the largest one *verified* certified
+(:meth:`certify.sets.CertifiedSet.violation` of the same kind of set, rebuilt for
+the varied problem — a slice stays a slice at its depth — ≤ the feasibility
+tolerance, 1e-9 m), so it is at most the supremum of the values certified to
+that tolerance, and within the search's resolution of it where certification
+is monotone.
+
+Where a set keeps, per orthant, the larger of two pieces (``tight``'s velocity
+caps, ``phase``'s reaching windows and caps), it need not be: one piece may win
+below a value and another above it, and the task be certified on both sides of
+a gap.  One ``phase`` design at λ = 1 is certified below a scale of 6.13, not
+between 6.13 and 6.43, and again up to 6.69.  The search then reports a verified
+certified value at the end of the gap its route brackets (6.69 here), not
+necessarily the largest; :mod:`certify.batch.searches` leaves such designs to
+this search for that reason.
 """
 
 from __future__ import annotations
