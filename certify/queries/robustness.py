@@ -19,8 +19,9 @@ is monotone.
 Where a set keeps, per orthant, the larger of two pieces (``tight``'s velocity
 caps, ``phase``'s reaching windows and caps), it need not be: one piece may win
 below a value and another above it, and the task be certified on both sides of
-a gap.  One ``phase`` design at λ = 1 is certified below a scale of 6.13, not
-between 6.13 and 6.43, and again up to 6.69.  The search then reports a verified
+a gap.  One ``phase`` design (Table I x-y with F = (4.74, 3, 0) N, m = 6.95 kg,
+λ = 1.94, η = 0.78) is certified below a scale of 6.13, not between 6.13 and
+6.43, and again up to 6.69.  The search then reports a verified
 certified value at the end of the gap its route brackets (6.69 here), not
 necessarily the largest; :mod:`certify.batch.searches` leaves such designs to
 this search for that reason.
