@@ -19,6 +19,7 @@ its threshold leaves the design to the single path (``unsettled``).
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -43,6 +44,83 @@ def _chosen(mask: np.ndarray, a: Affine, b: Affine) -> Affine:
     return np.where(mask[:, None], a[0], b[0]), np.where(mask, a[1], b[1])
 
 
+def _window_ends(lam_min: np.ndarray, t_all: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each design's windows' ends (n, :data:`SLOTS`): c/λ_min for each c of
+    :data:`~certify.bounds.methods.WINDOW_ENDS` below T̄ = ``t_all``, then T̄ (∞ for an
+    unbounded reach); how many windows it has; and where an end is within rounding
+    of T̄ (the single path's to cut or not)."""
+    n = len(t_all)
+    finite = np.isfinite(t_all)
+    cuts = np.stack([c / lam_min for c in WINDOW_ENDS], axis=1)          # (n, 9)
+    below = cuts < t_all[:, None]
+    near = np.any(_near(cuts, t_all[:, None]) & finite[:, None], axis=1)
+    count = below.sum(axis=1) + 1                                        # windows
+    ends = np.where(below, cuts, np.inf)
+    ends = np.concatenate([np.sort(ends, axis=1), np.full((n, 1), np.inf)], axis=1)
+    ends[np.arange(n), count - 1] = t_all
+    return ends, count, near
+
+
+def _slot_times(ends: np.ndarray, count: np.ndarray) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """Each window slot's [t_a, t_b] per design: a slot past the design's windows
+    repeats its last window."""
+    n = len(count)
+    t_a = np.zeros(n)
+    for slot in range(SLOTS - 1):
+        real = slot < count
+        last = np.minimum(slot, count - 1)
+        t_b = np.where(real, ends[:, slot], ends[np.arange(n), last])
+        t_a = np.where(real, t_a, np.where(last > 0, ends[np.arange(n), np.maximum(last - 1, 0)],
+                                           0.0))
+        yield t_a, t_b
+        t_a = t_b
+
+
+def _lower_end(lam: np.ndarray, f: np.ndarray, far: np.ndarray, distance: Affine,
+               speed: np.ndarray) -> tuple[Affine, np.ndarray]:
+    """σe's lower end while σẋ ≤ min(λD, speed): −λ²D − f where it is the larger at
+    the farthest set-point (D = ``far``), else −λ·speed − f
+    (:func:`certify.bounds.methods._sliding_lower_end`); and where that choice is
+    within rounding of its threshold."""
+    by_speed = -lam * speed - f
+    with np.errstate(invalid="ignore", over="ignore"):
+        at_far = -(lam**2) * far - f
+    use_distance = at_far >= by_speed
+    row, const = distance
+    end = (np.where(use_distance[:, None], -(lam**2)[:, None] * row, 0.0),
+           np.where(use_distance, -(lam**2) * const - f, by_speed))
+    return end, np.isfinite(at_far) & _near(at_far, by_speed)
+
+
+def _axis_window(lam: np.ndarray, eta: np.ndarray, f: np.ndarray, reach: np.ndarray,
+                 distance: Affine, t_a: np.ndarray, t_b: np.ndarray, cap_until: float
+                 ) -> tuple[Affine, Affine, Affine, np.ndarray]:
+    """One moving axis's box in the window [t_a, t_b] (:func:`certify.bounds.methods.
+    _window_factor`): the progress's upper end min(1, λt_b) D, or the travel cap
+    P(t_b) where that is less at the farthest set-point (in the windows with
+    λt_b ≤ ``cap_until``), and σe's ends; and where a choice between formulas is
+    within rounding of its threshold.  ``distance`` is D = σ(x_d − x_0)."""
+    k = f + eta
+    row, const = distance
+    bounded_t = np.isfinite(t_b)
+    with np.errstate(invalid="ignore", over="ignore"):
+        lt = lam * t_b
+        speed = np.where(bounded_t, (k + f) / lam * (-np.expm1(-lt)), (k + f) / lam)
+        u_scale = np.where(lt < 1.0, lt, 1.0)
+        unsettled = bounded_t & _near(lt, 1.0)
+        travel = (k + f) / lam * (t_b + np.expm1(-lt) / lam)
+        cap_limit = np.minimum(1.0, lt) * reach
+        capped = bounded_t & (lt <= cap_until) & (travel < cap_limit)
+        unsettled |= bounded_t & (lt <= cap_until) & np.isfinite(cap_limit) & _near(
+            travel, cap_limit)
+    u_hi = (np.where(capped[:, None], 0.0, u_scale[:, None] * row),
+            np.where(capped, travel, u_scale * const))
+    e_lo, near = _lower_end(lam, f, reach, distance, speed)
+    e_hi = (np.zeros_like(row), np.maximum(k + eta * np.expm1(-lam * t_a), f))
+    return u_hi, e_lo, e_hi, unsettled | near
+
+
 def window_bounds(designs: Designs, sigma: Orthant, cap_until: float) -> StackedBounds:
     """The reaching windows of a vertical motion toward ``sigma`` (one sign), with the
     travel cap in the windows with λt_b ≤ ``cap_until`` (0: none, ∞: every finite
@@ -61,37 +139,9 @@ def window_bounds(designs: Designs, sigma: Orthant, cap_until: float) -> Stacked
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         t_all = lam * reach / eta
     finite = np.isfinite(t_all)
-    unsettled = np.zeros(n, dtype=bool)
-
-    # the windows' ends: c/λ below T̄, then T̄ (∞ for an unbounded reach)
-    cuts = np.stack([c / lam for c in WINDOW_ENDS], axis=1)              # (n, 9)
-    below = cuts < t_all[:, None]
-    unsettled |= np.any(_near(cuts, t_all[:, None]) & finite[:, None], axis=1)
-    count = below.sum(axis=1) + 1                                        # windows
-    ends = np.where(below, cuts, np.inf)
-    ends = np.concatenate([np.sort(ends, axis=1), np.full((n, 1), np.inf)], axis=1)
-    ends[np.arange(n), count - 1] = t_all
-
-    zero = np.zeros(n)
+    ends, count, unsettled = _window_ends(lam, t_all)
     # D = σ(z_d − z_0): row σ, constant −σ z_0
     D = (np.full((n, 1), s), -s * z0)
-
-    def scaled(a: Affine, c: np.ndarray) -> Affine:
-        return c[:, None] * a[0], c * a[1]
-
-    def constant(c: np.ndarray) -> Affine:
-        return np.zeros((n, 1)), c
-
-    def lower_end(far: np.ndarray, speed: np.ndarray) -> tuple[Affine, np.ndarray]:
-        # −λ²D − f where it is the larger at the farthest set-point, else −λ·speed − f
-        by_speed = -lam * speed - f
-        with np.errstate(invalid="ignore", over="ignore"):
-            at_far = -(lam**2) * far - f
-        use_distance = at_far >= by_speed
-        by_distance = scaled(D, -(lam**2))
-        end = (np.where(use_distance[:, None], by_distance[0], 0.0),
-               np.where(use_distance, by_distance[1] - f, by_speed))
-        return end, np.isfinite(at_far) & _near(at_far, by_speed)
 
     def phase(u_hi: Affine, e_lo: Affine, e_hi: Affine) -> StackedPhase:
         # z = z_0 + σu, u ∈ [0, u_hi]; σe ∈ [e_lo, e_hi]; G = g − e_z
@@ -108,38 +158,15 @@ def window_bounds(designs: Designs, sigma: Orthant, cap_until: float) -> Stacked
                        strict=True)
 
     phases = []
-    t_a = zero
-    for slot in range(SLOTS - 1):
-        t_b = ends[:, slot]
-        real = slot < count
-        # a slot past the design's windows repeats its last window
-        last = np.minimum(slot, count - 1)
-        t_b = np.where(real, t_b, ends[np.arange(n), last])
-        t_a = np.where(real, t_a, np.where(last > 0, ends[np.arange(n), np.maximum(last - 1, 0)],
-                                           0.0))
-        bounded_t = np.isfinite(t_b)
-        with np.errstate(invalid="ignore", over="ignore"):
-            lt = lam * t_b
-            speed = np.where(bounded_t, (k + f) / lam * (-np.expm1(-lt)), (k + f) / lam)
-            u_scale = np.where(lt < 1.0, lt, 1.0)
-            unsettled |= bounded_t & _near(lt, 1.0)
-            u_hi = scaled(D, u_scale)
-            travel = (k + f) / lam * (t_b + np.expm1(-lt) / lam)
-            cap_limit = np.minimum(1.0, lt) * reach
-            capped = bounded_t & (lt <= cap_until) & (travel < cap_limit)
-            unsettled |= bounded_t & (lt <= cap_until) & np.isfinite(cap_limit) & _near(
-                travel, cap_limit)
-        u_hi = (np.where(capped[:, None], 0.0, u_hi[0]), np.where(capped, travel, u_hi[1]))
-        e_lo, near = lower_end(reach, speed)
+    for t_a, t_b in _slot_times(ends, count):
+        u_hi, e_lo, e_hi, near = _axis_window(lam, eta, f, reach, D, t_a, t_b, cap_until)
         unsettled |= near
-        e_hi = constant(np.maximum(k + eta * np.expm1(-lam * t_a), f))
         phases.append(phase(u_hi, e_lo, e_hi))
-        t_a = t_b
     # after T̄: sliding, σe ∈ [lo, f] with the speed (k + f)/λ; none for T̄ = ∞ (the
     # last window repeated)
-    e_lo, near = lower_end(reach, (k + f) / lam)
+    e_lo, near = _lower_end(lam, f, reach, D, (k + f) / lam)
     unsettled |= near & finite
-    late = phase(D, e_lo, constant(f)).boxes[0]
+    late = phase(D, e_lo, (np.zeros((n, 1)), f)).boxes[0]
     last_window = phases[-1].boxes[0]
     box = tuple((_chosen(finite, late_lo, window_lo), _chosen(finite, late_hi, window_hi))
                 for (late_lo, late_hi), (window_lo, window_hi) in zip(late, last_window,
@@ -171,19 +198,9 @@ def horizontal_window_bounds(designs: Designs, axes: Axes, sigma: Orthant,
     lam = designs.surface_slope[:, axes]
     eta = designs.reaching_rate[:, axes]
     f = designs.force[:, axes] / designs.mass[:, None]
-    k = f + eta
     reach = designs.reach(sigma, axes)
     t_all = np.max(lam * reach / eta, axis=1)
-    lam_min = np.min(lam, axis=1)
-    unsettled = np.zeros(n, dtype=bool)
-
-    cuts = np.stack([c / lam_min for c in WINDOW_ENDS], axis=1)          # (n, 9)
-    below = cuts < t_all[:, None]
-    unsettled |= np.any(_near(cuts, t_all[:, None]), axis=1)
-    count = below.sum(axis=1) + 1
-    ends = np.where(below, cuts, np.inf)
-    ends = np.concatenate([np.sort(ends, axis=1), np.full((n, 1), np.inf)], axis=1)
-    ends[np.arange(n), count - 1] = t_all
+    ends, count, unsettled = _window_ends(np.min(lam, axis=1), t_all)
 
     ideal_band = bands(designs)
     held = {j: held_axis(designs, ideal_band, j, d)[:2] for j in range(3) if j not in axes}
@@ -214,45 +231,17 @@ def horizontal_window_bounds(designs: Designs, axes: Axes, sigma: Orthant,
         unit[:, col] = s[col]
         distance.append((unit, -s[col] * designs.start[:, j]))
 
-    def lower_end(col: int, speed: np.ndarray) -> tuple[Affine, np.ndarray]:
-        # −λ²D − f where it is the larger at the farthest set-point, else −λ·speed − f
-        lam_j, f_j = lam[:, col], f[:, col]
-        by_speed = -lam_j * speed - f_j
-        at_far = -(lam_j**2) * reach[:, col] - f_j
-        use_distance = at_far >= by_speed
-        row, const = distance[col]
-        end = (np.where(use_distance[:, None], -(lam_j**2)[:, None] * row, 0.0),
-               np.where(use_distance, -(lam_j**2) * const - f_j, by_speed))
-        return end, _near(at_far, by_speed)
-
     phases = []
-    t_a = np.zeros(n)
-    for slot in range(SLOTS - 1):
-        real = slot < count
-        last = np.minimum(slot, count - 1)
-        t_b = np.where(real, ends[:, slot], ends[np.arange(n), last])
-        t_a = np.where(real, t_a, np.where(last > 0, ends[np.arange(n), np.maximum(last - 1, 0)],
-                                           0.0))
+    for t_a, t_b in _slot_times(ends, count):
         u_hi, e_lo, e_hi = [], [], []
         for col in range(d):
-            lam_j, eta_j, f_j, k_j = lam[:, col], eta[:, col], f[:, col], k[:, col]
-            lt = lam_j * t_b
-            speed = (k_j + f_j) / lam_j * (-np.expm1(-lt))
-            u_scale = np.where(lt < 1.0, lt, 1.0)
-            unsettled |= _near(lt, 1.0)
-            row, const = distance[col]
-            travel = (k_j + f_j) / lam_j * (t_b + np.expm1(-lt) / lam_j)
-            cap_limit = np.minimum(1.0, lt) * reach[:, col]
-            capped = (lt <= cap_until) & (travel < cap_limit)
-            unsettled |= (lt <= cap_until) & _near(travel, cap_limit)
-            u_hi.append((np.where(capped[:, None], 0.0, u_scale[:, None] * row),
-                         np.where(capped, travel, u_scale * const)))
-            end, near = lower_end(col, speed)
+            u, lo, hi, near = _axis_window(lam[:, col], eta[:, col], f[:, col], reach[:, col],
+                                           distance[col], t_a, t_b, cap_until)
             unsettled |= near
-            e_lo.append(end)
-            e_hi.append((zero_row, np.maximum(k_j + eta_j * np.expm1(-lam_j * t_a), f_j)))
+            u_hi.append(u)
+            e_lo.append(lo)
+            e_hi.append(hi)
         phases.append(StackedPhase((box(u_hi, e_lo, e_hi),)))
-        t_a = t_b
     late = StackedPhase(late_boxes(designs, axes, sigma, t_all, ideal_band,
                                    phases[0].boxes[0]))
 
