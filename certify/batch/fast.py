@@ -44,7 +44,7 @@ from certify.batch.polygons import (
     rectangles,
     widened,
 )
-from certify.batch.searches import LOWER_BOUND, largest_on_grid, largest_scales
+from certify.batch.searches import LOWER_BOUND, Searched, largest_on_grid, largest_scales
 from certify.batch.stacked import (
     Designs,
     StackedBounds,
@@ -603,7 +603,8 @@ def _volume_status(designs: Designs, method: str) -> tuple[np.ndarray, np.ndarra
         mine = np.all(designs.depth_range == depth_range, axis=1)
         lo, hi = depth_range
         open_ = mine.copy()
-        for depth in witness_depths((lo, hi), z0):
+        # (a depth listed twice, the start's among the shown ones, is tested once)
+        for depth in dict.fromkeys(witness_depths((lo, hi), z0).tolist()):
             rows = np.flatnonzero(open_)
             if not len(rows) or not lo <= depth <= hi:
                 continue
@@ -652,8 +653,7 @@ def _max_disturbance(designs: Designs, axes: Axes, task: TaskRegion | None, meth
     into ``values`` and ``statuses``; ``decided`` narrowed to where the search is."""
     n = len(designs)
     if task is None:
-        values["max_disturbance"] = np.full(n, np.nan)
-        statuses["max_disturbance"] = np.full(n, "not_applicable", dtype=object)
+        _record_search("max_disturbance", n, np.arange(0), None, values, statuses)
         return
     # searched here only where its route cannot matter (a velocity cap binds less as
     # the disturbance grows: none binding undisturbed, none binds)
@@ -668,14 +668,7 @@ def _max_disturbance(designs: Designs, axes: Axes, task: TaskRegion | None, meth
         return answer.values["excess"], answer.decided
 
     found = largest_scales(probe, len(searched))
-    known = np.zeros(n, dtype=bool)
-    known[searched] = found.decided
-    decided &= known
-    values["max_disturbance"] = np.full(n, np.nan)
-    values["max_disturbance"][searched] = found.value
-    statuses["max_disturbance"] = np.full(n, Status.INCONCLUSIVE.value, dtype=object)
-    statuses["max_disturbance"][searched] = np.where(found.at_ceiling, LOWER_BOUND,
-                                                     found.status)
+    decided &= _record_search("max_disturbance", n, searched, found, values, statuses)
 
 
 def _max_eta(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
@@ -690,8 +683,7 @@ def _max_eta(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
     verdicts are the single path's whatever it compares)."""
     n = len(designs)
     if task is None:
-        values["max_eta"] = np.full(n, np.nan)
-        statuses["max_eta"] = np.full(n, "not_applicable", dtype=object)
+        _record_search("max_eta", n, np.arange(0), None, values, statuses)
         return
     searched = np.flatnonzero(designs.eta_uniform >= 0)
     some = designs.subset(searched)
@@ -706,13 +698,26 @@ def _max_eta(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
     refined = ~np.isnan(found.refined_from)
     lowest = np.where(refined, found.refined_from, some.reaching_rate[:, 0])
     quiet = _without_alternatives(some.with_reaching_rate(lowest), axes, method)
+    found = replace(found, decided=found.decided & (quiet | ~refined))
+    decided &= _record_search("max_eta", n, searched, found, values, statuses)
+
+
+def _record_search(metric: str, n: int, searched: np.ndarray, found: Searched | None,
+                   values: dict[str, np.ndarray], statuses: dict[str, np.ndarray]
+                   ) -> np.ndarray:
+    """Write a search's answers for the designs ``searched`` (of n) into ``values`` and
+    ``statuses`` (the ceiling as :data:`~certify.batch.searches.LOWER_BOUND`; the
+    designs not searched inconclusive here, for the single path; no task region,
+    ``found`` None: not applicable), and return where it is decided."""
+    values[metric] = np.full(n, np.nan)
+    statuses[metric] = np.full(n, Status.INCONCLUSIVE.value if found is not None
+                               else "not_applicable", dtype=object)
     known = np.zeros(n, dtype=bool)
-    known[searched] = found.decided & (quiet | ~refined)
-    decided &= known
-    values["max_eta"] = np.full(n, np.nan)
-    values["max_eta"][searched] = found.value
-    statuses["max_eta"] = np.full(n, Status.INCONCLUSIVE.value, dtype=object)
-    statuses["max_eta"][searched] = np.where(found.at_ceiling, LOWER_BOUND, found.status)
+    if found is not None:
+        values[metric][searched] = found.value
+        statuses[metric][searched] = np.where(found.at_ceiling, LOWER_BOUND, found.status)
+        known[searched] = found.decided
+    return known
 
 
 def _without_alternatives(designs: Designs, axes: Axes, method: str) -> np.ndarray:
