@@ -191,9 +191,6 @@ def assert_rows_equal_single_path(base: Problem, overrides: dict[str, Any],
     equals the single path's for that design (values to 1e-9, statuses), and at least
     ``least_decided`` of the designs were decided by the stacked path; returns where
     they were."""
-    import pandas as pd
-    import pytest
-
     from certify.batch import evaluate
     from certify.batch.fast import CHEAP_METRICS, evaluate_stacked, stackable
     from certify.overrides import with_overrides
@@ -209,12 +206,38 @@ def assert_rows_equal_single_path(base: Problem, overrides: dict[str, Any],
     for i, design in enumerate(designs):
         expected = single_path(design, cheap)
         for m in cheap:
-            got, want = df.loc[i, m], expected[m]
-            assert df.loc[i, f"{m}_status"] == want.status, (i, m)
-            if want.value is None:
-                assert pd.isna(got), (i, m)
-            elif isinstance(want.value, bool):
-                assert bool(got) == want.value, (i, m)
-            else:
-                assert float(got) == pytest.approx(want.value, rel=1e-9, abs=1e-12), (i, m)
+            assert_cell_equals(df, i, m, expected[m])
     return decided
+
+
+def assert_cell_equals(df: Any, i: int, metric: str, want: Any) -> None:
+    """Row ``i``'s ``metric`` and its status in a batch table equal the single path's
+    Value ``want``: the same status, no number where it has none, the same flag, or
+    the number to 1e-9."""
+    import pandas as pd
+    import pytest
+
+    got = df.loc[i, metric]
+    assert df.loc[i, f"{metric}_status"] == want.status, (i, metric)
+    if want.value is None:
+        assert pd.isna(got), (i, metric)
+    elif isinstance(want.value, bool):
+        assert bool(got) == want.value, (i, metric)
+    else:
+        assert float(got) == pytest.approx(want.value, rel=1e-9, abs=1e-12), (i, metric)
+
+
+def assert_metric_equals_single_path(metric: str, base: Problem, overrides: dict[str, Any],
+                                     method: str) -> np.ndarray:
+    """Every design's ``metric`` from ``certify.batch.evaluate`` equals the single
+    path's (:func:`assert_cell_equals`); returns where the stacked path decided it."""
+    from certify.batch import evaluate
+    from certify.batch.fast import evaluate_stacked
+    from certify.overrides import with_overrides
+
+    df = evaluate(base, overrides, [metric], method=method)
+    designs = [with_overrides(base, {p: v[i] for p, v in overrides.items()})
+               .with_method(method) for i in range(len(df))]
+    for i, design in enumerate(designs):
+        assert_cell_equals(df, i, metric, single_path(design, [metric])[metric])
+    return evaluate_stacked(designs, [metric]).decided

@@ -14,7 +14,12 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 import pytest
-from factories import assert_rows_equal_single_path, shipped, single_path
+from factories import (
+    assert_metric_equals_single_path,
+    assert_rows_equal_single_path,
+    shipped,
+    single_path,
+)
 
 from certify.batch import METRICS, evaluate, fast
 from certify.batch.fast import CHEAP_METRICS, box_of, evaluate_stacked, stackable
@@ -68,21 +73,11 @@ def test_one_axis_designs_equal_the_single_problem_path(stem, method):
 def test_box_area_of_many_designs_equals_the_single_problem_path(stem, method, stacked):
     # a one-axis motion's largest box is its longest certified interval, stacked; an
     # x-y motion's is the single path's conic solves
-    base = load_problem(shipped(stem))
     overrides = random_designs(39, 16) | {"disturbance.force[2]": uniform(
         np.random.default_rng(40), 0.0, 20.0, 16)}
-    df = evaluate(base, overrides, ["box_area"], method=method)
-    designs = [with_overrides(base, {p: v[i] for p, v in overrides.items()})
-               .with_method(method) for i in range(16)]
-    decided = evaluate_stacked(designs, ["box_area"]).decided
+    decided = assert_metric_equals_single_path("box_area", load_problem(shipped(stem)),
+                                               overrides, method)
     assert decided.all() if stacked else not decided.any()
-    for i, design in enumerate(designs):
-        want = single_path(design, ["box_area"])["box_area"]
-        assert df.loc[i, "box_area_status"] == want.status, i
-        if want.value is None:
-            assert pd.isna(df.loc[i, "box_area"]), i
-        else:
-            assert float(df.loc[i, "box_area"]) == pytest.approx(want.value, rel=1e-9), i
 
 
 @pytest.mark.parametrize("method", ["tight", "phase"])

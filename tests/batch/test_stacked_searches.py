@@ -9,20 +9,16 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-import pandas as pd
 import pytest
-from factories import shipped
+from factories import assert_metric_equals_single_path, shipped
 
-from certify.batch import METRICS, evaluate, searches
-from certify.batch.fast import evaluate_stacked
+from certify.batch import evaluate, searches
 from certify.batch.searches import LOWER_BOUND, largest_on_grid, largest_scales
 from certify.batch.stacked import Designs
-from certify.overrides import with_overrides
 from certify.problem import load_problem
 from certify.queries.robustness import CEILING, ETA_GRID, largest_certified
 from certify.queries.robustness import largest_on_grid as single_largest_on_grid
 from certify.shapes import Box
-from certify.workspace import certified_set
 
 F3 = load_problem(shipped("acc2004-table1-xy-F3"))
 
@@ -126,18 +122,8 @@ def table1_designs(seed, n):
 def assert_search_equals_single_path(metric, base, overrides, method, least_decided):
     """Every design's ``metric`` (a search) from ``evaluate`` equals the single path's
     to 1e-9 and in status, and at least ``least_decided`` were stacked."""
-    df = evaluate(base, overrides, [metric], method=method)
-    designs = [with_overrides(base, {p: v[i] for p, v in overrides.items()})
-               .with_method(method) for i in range(len(df))]
-    decided = evaluate_stacked(designs, [metric]).decided
+    decided = assert_metric_equals_single_path(metric, base, overrides, method)
     assert decided.mean() >= least_decided, "the stacked search was not used"
-    for i, design in enumerate(designs):
-        want = METRICS[metric](certified_set(design))
-        assert df.loc[i, f"{metric}_status"] == want.status, i
-        if want.value is None:
-            assert pd.isna(df.loc[i, metric]), i
-        else:
-            assert float(df.loc[i, metric]) == pytest.approx(want.value, rel=1e-9), i
     return decided
 
 
