@@ -417,6 +417,13 @@ def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, meth
     x-y-z), which share a start and the task region ``task``, by ``method`` (one of
     :data:`STACKED_METHODS`).  ``"excess"``, for the searches here, is the largest
     excess (m) of a condition over the task, decided however close to 0."""
+    n = len(designs)
+    if "box_area" in metrics and len(axes) > 1:
+        # a log-area maximisation per pattern (and per pair of depths for x-y-z): the
+        # single path's solves, for every design
+        return StackedValues({m: np.full(n, np.nan) for m in metrics},
+                             {m: np.full(n, Status.INCONCLUSIVE.value, dtype=object)
+                              for m in metrics}, np.zeros(n, dtype=bool))
     needed = set(metrics) | ({"certified", "min_tension"} if "pass" in metrics else set())
     answer = (_volume_values if tuple(axes) == XYZ else _values)(designs, axes, task, method,
                                                                  needed)
@@ -461,26 +468,18 @@ def _values(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
     values = {"area": union.area}
     statuses = {"area": union.status}
     shapes = [piece.shape for piece in chosen]
-    if "chebyshev_radius" in needed:
+    if {"chebyshev_radius", "box_area"} & needed:
         radius, exact = (_longest_half(shapes) if len(axes) == 1  # type: ignore[arg-type]
                          else _chebyshev(shapes, union.nonempty,  # type: ignore[arg-type]
                                          union.total))
         decided &= exact | empty | unbounded
         values["chebyshev_radius"] = np.where(empty | unbounded, np.nan, radius)
         statuses["chebyshev_radius"] = union.status
-    if "box_area" in needed:
-        if len(axes) == 1:
-            # a one-axis motion's largest box is its longest certified interval
-            # (certify.queries.largest_box), the Chebyshev radius's twice
-            half, exact = _longest_half(shapes)  # type: ignore[arg-type]
-            decided &= exact | empty | unbounded
-            values["box_area"] = np.where(empty | unbounded, np.nan, 2.0 * half)
-            statuses["box_area"] = union.status
-        else:
-            # a log-area maximisation per pattern: the single path's solves
-            decided[:] = False
-            values["box_area"] = np.full(n, np.nan)
-            statuses["box_area"] = np.full(n, Status.INCONCLUSIVE.value, dtype=object)
+        # a one-axis motion's largest box is its longest certified interval
+        # (certify.queries.largest_box), the Chebyshev radius's twice (evaluate_designs
+        # leaves any other motion's to the single path)
+        values["box_area"] = 2.0 * values["chebyshev_radius"]
+        statuses["box_area"] = union.status
     contained = np.zeros(n, dtype=bool)
     if task is not None and ({"certified", "min_tension", "excess"} & needed):
         parts = split_by_orthant(task, designs.start[0, list(axes)])
@@ -565,11 +564,6 @@ def _volume_values(designs: Designs, axes: Axes, task: TaskRegion | None, method
             Status.UNBOUNDED.value)).astype(object)
     values["chebyshev_radius"] = np.full(n, np.nan)
     statuses["chebyshev_radius"] = not_applicable.copy()
-    if "box_area" in needed:
-        # the largest box over pairs of depths: the single path's solves
-        decided[:] = False
-        values["box_area"] = np.full(n, np.nan)
-        statuses["box_area"] = np.full(n, Status.INCONCLUSIVE.value, dtype=object)
     contained = np.zeros(n, dtype=bool)
     if task is not None and ({"certified", "min_tension", "excess"} & needed):
         answer = task_answers(designs, task, method, tension="min_tension" in needed,
