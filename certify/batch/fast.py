@@ -31,7 +31,6 @@ from certify.batch.methods import (
     phase_bounds,
     tight_bounds,
     windows_apply,
-    windows_near,
 )
 from certify.batch.polygons import (
     PolygonStack,
@@ -234,7 +233,7 @@ def _phase_pieces(designs: Designs, axes: Axes) -> list[StackedPiece]:
     every = orthants(len(axes))
     layer = ~designs.ideal
     own = [phase_bounds(designs, axes, q) for q in every]
-    tried = [windows_apply(designs, axes, q) for q in every]
+    tried, near = zip(*(windows_apply(designs, axes, q) for q in every), strict=True)
     windows = [(horizontal_window_bounds(designs, axes, q, 0.0),
                 horizontal_window_bounds(designs, axes, q, np.inf)) if t.any() else None
                for q, t in zip(every, tried, strict=True)]
@@ -246,7 +245,7 @@ def _phase_pieces(designs: Designs, axes: Axes) -> list[StackedPiece]:
     pieces = stacked_pieces(designs, candidates + [b for w in windows if w for b in w])
     at = len(candidates)
     chosen = []
-    for i, q in enumerate(every):
+    for i in range(len(every)):
         best = pieces[i]
         if layer.any():
             best = _larger(best, pieces[len(every) + i], layer)
@@ -254,8 +253,7 @@ def _phase_pieces(designs: Designs, axes: Axes) -> list[StackedPiece]:
             for _ in range(2):
                 best = _larger(best, pieces[at], tried[i])
                 at += 1
-        near = windows_near(designs, axes, q)
-        chosen.append(replace(best, decided=best.decided & ~near))
+        chosen.append(replace(best, decided=best.decided & ~near[i]))
     return _with_velocity_caps(designs, axes, chosen, shapes,
                                capped_bounds=(phase_bounds, tight_bounds))
 
@@ -737,8 +735,8 @@ def _without_alternatives(designs: Designs, axes: Axes, method: str) -> np.ndarr
         binds, near = cap_binds(designs, axes, q)
         ok &= ~binds & ~near
         if method == MethodName.PHASE.value:
-            ok &= designs.ideal & ~windows_apply(designs, axes, q) & ~windows_near(
-                designs, axes, q)
+            tried, near = windows_apply(designs, axes, q)
+            ok &= designs.ideal & ~tried & ~near
     return ok
 
 

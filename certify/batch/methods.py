@@ -285,27 +285,20 @@ def reach_rows(designs: Designs, axes: Axes, sigma: Orthant,
     return A, b
 
 
-def windows_apply(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
-    """(n,): where ``phase``'s reaching-window alternatives are tried (ideal sliding),
-    λT̄ ≥ :data:`certify.bounds.methods.WINDOWS_FROM` on some moving axis, and
-    always when z moves (:func:`certify.bounds.methods.reaching_windows_bounds`)."""
+def windows_apply(designs: Designs, axes: Axes,
+                  sigma: Orthant) -> tuple[np.ndarray, np.ndarray]:
+    """(n,) each: where ``phase``'s reaching-window alternatives are tried (ideal
+    sliding), λT̄ ≥ :data:`certify.bounds.methods.WINDOWS_FROM` on some moving axis,
+    and always when z moves (:func:`certify.bounds.methods.reaching_windows_bounds`);
+    and where that test is within rounding of its threshold (the single path may
+    try them or not; counted as tried)."""
     if 2 in axes:
-        return designs.ideal.copy()
-    lam = designs.surface_slope[:, axes]
-    # within rounding of the threshold counts as tried: the caller leaves both alike
-    return designs.ideal & (np.max(lam, axis=1) * reaching_time(designs, axes, sigma)
-                            >= WINDOWS_FROM * (1 - ROUNDING))
-
-
-def windows_near(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:
-    """(n,): where :func:`windows_apply`'s test of a horizontal motion is within
-    rounding of its threshold, so that the single path may try them or not."""
-    if 2 in axes:
-        return np.zeros(len(designs), dtype=bool)
+        return designs.ideal.copy(), np.zeros(len(designs), dtype=bool)
     lam = designs.surface_slope[:, axes]
     with np.errstate(invalid="ignore"):
         value = np.max(lam, axis=1) * reaching_time(designs, axes, sigma)
-        return designs.ideal & (np.abs(value - WINDOWS_FROM) <= ROUNDING * WINDOWS_FROM)
+        near = designs.ideal & (np.abs(value - WINDOWS_FROM) <= ROUNDING * WINDOWS_FROM)
+    return designs.ideal & (value >= WINDOWS_FROM * (1 - ROUNDING)), near
 
 
 def reaching_time(designs: Designs, axes: Axes, sigma: Orthant) -> np.ndarray:

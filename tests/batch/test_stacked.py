@@ -495,7 +495,7 @@ def test_every_reaching_window_piece_is_the_single_paths_window_piece(cap_until)
         bounds = horizontal_window_bounds(stacked, (0, 1), sigma, cap_until)
         stacked_piece = fast.stacked_pieces(stacked, [bounds])[0]
         piece = stacked_piece.shape
-        tried = windows_apply(stacked, (0, 1), sigma)
+        tried, _ = windows_apply(stacked, (0, 1), sigma)
         for i, design in enumerate(designs):
             if not (stacked_piece.decided[i] and tried[i]):
                 continue
