@@ -630,7 +630,7 @@ def test_pass_weighs_every_requirement_as_check_does():
 
 
 @pytest.mark.parametrize("stem", ["acc2004-table1-xy-F3", "acc2004-table1-x-F3",
-                                  "acc2004-table1-z-F3"])
+                                  "acc2004-table1-z-F3", "acc2004-table1-xyz-F0"])
 def test_extreme_but_valid_designs_are_answered_as_the_single_path_answers_them(stem):
     # the ends of the supported ranges (docs/numerics.md): huge gains and forces,
     # the smallest mass; nothing may be certified from a coefficient that overflowed
