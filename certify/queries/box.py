@@ -168,7 +168,87 @@ def box_pattern_direct(polytopes: dict[Orthant, Polytope], start: np.ndarray,
                                 np.concatenate([np.array(rhs), cone_rhs]), exp_cones=2)
     if x is None:
         return raw, None, None
+    x = polished(np.array(rows)[:, :4], np.array(rhs), x[:4])
     return raw, x[0:2], x[2:4]
+
+
+#: The widths u − l of a box x = (l₁, l₂, u₁, u₂).
+WIDTHS = np.array([[-1.0, 0.0, 1.0, 0.0], [0.0, -1.0, 0.0, 1.0]])
+#: Rows within this (relative to the box's size) of binding at the solver's optimum
+#: are the binding rows :func:`polished` holds.
+BINDING_TOL = 1e-6
+
+
+def polished(G: np.ndarray, h: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """The solver's optimum x = (l, u) of max Σ_j log(u_j − l_j) s.t. G x ≤ h, made
+    exact to rounding where the rows binding there say where the optimum is.
+
+    An interior-point optimum is as accurate as the solver's tolerance (the box's
+    corners sit up to about 1e-10 m outside the rows, so that verifying it costs
+    up to a few 1e-9 of a small box's area).  Holding the rows B that bind at x
+    (within :data:`BINDING_TOL`) as equalities, Newton's method on
+
+    .. math::  −Eᵀ (1/w) + G_Bᵀ z = 0,\\quad G_B x = h_B,\\qquad w = E x = u − l,
+
+    (least-squares steps: a row may repeat) finds the optimum those rows make.  A
+    row whose multiplier comes out negative is released, a row the point breaks is
+    added, and Newton's method run again, a few times.  The point is kept when it is
+    a Karush–Kuhn–Tucker point of the whole problem: every row holds (to
+    rounding), every multiplier is ≥ 0; else ``x`` is returned as it came.
+    """
+    w = WIDTHS @ x
+    if not np.all(w > 0) or not np.all(np.isfinite(x)):
+        return x
+    binding = h - G @ x <= BINDING_TOL * float(np.max(w))
+    scale = 1.0 + float(np.max(np.abs(h), initial=0.0))
+    for _ in range(POLISH_ROUNDS):
+        y, z = _newton_on_rows(G[binding], h[binding], x)
+        if y is None or z is None:
+            return x
+        excess = G @ y - h
+        negative = z < -1e-9 * max(1.0, float(np.max(np.abs(z), initial=0.0)))
+        if negative.any():
+            binding[np.flatnonzero(binding)[np.argmin(z)]] = False
+        elif np.any(excess > 1e-13 * scale):
+            binding[np.argmax(excess)] = True
+        else:
+            return y
+    return x
+
+
+#: Times :func:`polished` may change the rows it holds before giving up.
+POLISH_ROUNDS = 4
+
+
+def _newton_on_rows(GB: np.ndarray, hB: np.ndarray, x: np.ndarray,
+                    ) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """The optimum of max Σ log w s.t. G_B x = h_B, and its multipliers, by Newton's
+    method from x; (None, None) when it does not converge."""
+    k = len(hB)
+    w = WIDTHS @ x
+    # in units of the box's widths, where the objective's curvature is about 1: a
+    # small box's 1/w² would otherwise swamp the rows in the least-squares steps
+    unit = np.concatenate([w, w])
+    G_unit = GB * unit
+    y = x.copy()
+    z = np.linalg.lstsq(GB.T, WIDTHS.T @ (1.0 / w), rcond=None)[0] if k else np.zeros(0)
+    for _ in range(12):
+        w = WIDTHS @ y
+        if not np.all(w > 0) or not np.all(np.isfinite(y)):
+            return None, None
+        stationarity = -WIDTHS.T @ (1.0 / w) + GB.T @ z
+        feasibility = GB @ y - hB
+        if (np.max(np.abs(stationarity * unit)) <= 1e-13
+                and np.max(np.abs(feasibility), initial=0.0)
+                <= 1e-15 * (1.0 + float(np.max(np.abs(hB), initial=0.0)))):
+            return y, z
+        kkt = np.zeros((4 + k, 4 + k))
+        kkt[:4, :4] = WIDTHS.T @ np.diag((unit[:2] / w) ** 2) @ WIDTHS
+        kkt[:4, 4:], kkt[4:, :4] = G_unit.T, G_unit
+        step = np.linalg.lstsq(kkt, -np.concatenate([stationarity * unit, feasibility]),
+                               rcond=None)[0]
+        y, z = y + unit * step[:4], z + step[4:]
+    return None, None
 
 
 def box_pattern(polytopes: dict[Orthant, Polytope], start: np.ndarray,

@@ -52,9 +52,55 @@ def test_direct_box_patterns_match_cvxpy(tight_cvxpy, stem, method):
             assert ref_lo is None
             continue
         area, ref_area = np.prod(hi - lo), np.prod(ref_hi - ref_lo)
-        assert area == pytest.approx(ref_area, rel=1e-9), sides
+        # the direct optimum is polished to rounding; cvxpy's is Clarabel's, whose box
+        # may sit 1e-10 m outside the rows (a few 1e-9 of a small box's area)
+        assert area == pytest.approx(ref_area, rel=1e-8), sides
+        assert_karush_kuhn_tucker(polytopes, region.start, sides, lo, hi)
         # a log-area optimum is flat: its corners agree to the square root of the gap
         np.testing.assert_allclose(lo, ref_lo, atol=1e-4)
+
+
+def assert_karush_kuhn_tucker(polytopes, start, sides, lo, hi):
+    """The box [lo, hi] is the pattern's optimum, certified by scipy: it meets every
+    row of its parts to rounding, and the log-area's gradient is a nonnegative
+    combination of the rows it binds (nnls), the pattern's side rows included."""
+    from scipy.optimize import nnls
+
+    from certify.queries.box import quadrants_met
+
+    rows = []
+    for j, side in enumerate(sides):
+        if side in ("below", "across"):   # hi_j ≥ start_j, lo_j ≤ start_j as needed
+            rows.append((np.eye(4)[2 + j] if side == "below" else np.eye(4)[j], start[j]))
+        if side in ("above", "across"):
+            rows.append((-(np.eye(4)[j] if side == "above" else np.eye(4)[2 + j]), -start[j]))
+    for q in quadrants_met(sides):
+        poly = polytopes[q]
+        part_lo = [start[j] if sides[j] == "across" and q[j] > 0 else None for j in range(2)]
+        part_hi = [start[j] if sides[j] == "across" and q[j] < 0 else None for j in range(2)]
+        for a, b in zip(poly.A, poly.b, strict=True):
+            g, c = np.zeros(4), float(b)
+            for j in range(2):
+                plus, minus = max(a[j], 0.0), max(-a[j], 0.0)
+                if part_hi[j] is None:
+                    g[2 + j] += plus
+                else:
+                    c -= plus * part_hi[j]
+                if part_lo[j] is None:
+                    g[j] -= minus
+                else:
+                    c += minus * part_lo[j]
+            rows.append((g, c))
+    G = np.array([g for g, _ in rows])
+    h = np.array([c for _, c in rows])
+    x = np.concatenate([lo, hi])
+    w = hi - lo
+    slack = h - G @ x
+    assert slack.min() >= -1e-12 * (1 + np.abs(h).max()), sides
+    gradient = np.concatenate([-1.0 / w, 1.0 / w])
+    binding = (slack <= 1e-9 * w.max()) & np.any(G != 0, axis=1)
+    _, residual = nnls(G[binding].T, gradient)
+    assert residual <= 1e-7 * np.abs(gradient).max(), sides
 
 
 @pytest.mark.parametrize("stem", PLANAR)
@@ -119,6 +165,48 @@ def test_direct_box_pattern_of_a_square_is_the_square():
     assert raw == "optimal"
     np.testing.assert_allclose(lo, [-1, -2], atol=1e-7)
     np.testing.assert_allclose(hi, [1, 2], atol=1e-7)
+
+
+def right_triangle(a: float, b: float, c: float) -> Polytope:
+    """{x ≥ 0, y ≥ 0, a x + b y ≤ c}: its largest box is [0, c/2a] × [0, c/2b]."""
+    return Polytope.from_rows(np.array([[-1.0, 0.0], [0.0, -1.0], [a, b]]),
+                              np.array([0.0, 0.0, c]))
+
+
+@pytest.mark.parametrize(("a", "b", "c"), [(1.0, 1.0, 1.0), (3.0, 0.2, 0.05),
+                                           (0.7, 5.0, 2e-3), (1.0, 2.0, 40.0)])
+def test_a_polished_box_is_exact_to_rounding(a, b, c):
+    # Clarabel's optimum alone sits up to about 1e-10 m off; polished on its binding
+    # rows it is the closed form to rounding
+    corner = {q: right_triangle(a, b, c) for q in itertools.product((1, -1), repeat=2)}
+    raw, lo, hi = box_pattern_direct(corner, np.zeros(2), ("above", "above"))
+    assert raw == "optimal"
+    assert np.prod(hi - lo) == pytest.approx(c * c / (4 * a * b), rel=1e-14)
+    np.testing.assert_allclose(hi, [c / (2 * a), c / (2 * b)], rtol=1e-14)
+
+
+def test_polishing_releases_a_row_that_only_nearly_binds():
+    # a fourth row 1e-9 beyond the optimal box's corner is held at first (it is within
+    # the binding tolerance), its multiplier comes out negative, and it is released
+    from certify.queries.box import BINDING_TOL, polished
+
+    G = np.array([[-1.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0],
+                  [0.0, 0.0, 1.0, 0.0]])
+    h = np.array([0.0, 0.0, 1.0, 0.5 + 1e-9])
+    assert 1e-9 < BINDING_TOL
+    near = np.array([1e-11, -1e-11, 0.5 + 3e-11, 0.5 - 2e-11])
+    x = polished(G, h, near)
+    np.testing.assert_allclose(x, [0.0, 0.0, 0.5, 0.5], atol=1e-15)
+
+
+def test_a_point_whose_binding_rows_do_not_bound_the_box_is_left_as_it_came():
+    # nothing binds at an interior point: Newton's method on the widths alone diverges
+    from certify.queries.box import polished
+
+    G = np.array([[-1.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0]])
+    h = np.array([0.0, 0.0, 1.0])
+    inside = np.array([0.1, 0.1, 0.2, 0.2])
+    assert np.array_equal(polished(G, h, inside), inside)
 
 
 @pytest.mark.parametrize("status, expected", [
