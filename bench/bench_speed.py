@@ -9,15 +9,16 @@ Prints, in one run:
 3. batch throughput (``certify.batch.evaluate``: area, chebyshev_radius, certified,
    min_tension), every design at once (``paper``, ``tight``, ``phase``; a boundary
    layer; a vertical and an x-y-z motion by each method; ``phase`` where its
-   reaching windows apply to a horizontal motion) and design by design (the
-   largest inscribed box), with as many threads as cores and
-   with one, beside a loop building one cvxpy problem per design;
+   reaching windows apply to a horizontal motion; the stacked searches; the
+   largest inscribed box by the stacked log-area solves), with as many threads
+   as cores and with one, beside a loop building one cvxpy problem per design and
+   the single path's box solves design by design;
 4. how cost grows with the number of designs, of simulated set-points and of
    reports written, with the log-log slope (1 = linear); the wall time of
    ``certify report`` on the nine seed problems, and of one validated report.
 
 Run: ``python bench/bench_speed.py [--repeat 5] [--designs 100 1000 10000 100000]
-[--per-design 10 30 100] [--set-points 100 1000 10000] [--reports 1 3 9] [--quick]``.  Byte-code is
+[--set-points 100 1000 10000] [--reports 1 3 9] [--quick]``.  Byte-code is
 compiled first (an installed package has it; ``PYTHONDONTWRITEBYTECODE`` would charge every start
 for compiling).  Timings, not assertions: nothing here fails on a slow machine.
 """
@@ -139,12 +140,12 @@ def query_costs(path: Path, repeat: int) -> None:
         print(line)
 
 
-def batch(designs: list[int], per_design: list[int]) -> None:
+def batch(designs: list[int]) -> None:
     from certify.batch import available_cores, evaluate
     from certify.batch.fast import THREAD_FROM
     from certify.overrides import with_overrides
     from certify.problem import Switching, load_problem
-    from certify.queries import contains, margin
+    from certify.queries import contains, largest_box, margin
     from certify.queries.chebyshev import chebyshev_lp
     from certify.workspace import certified_set
 
@@ -175,8 +176,9 @@ def batch(designs: list[int], per_design: list[int]) -> None:
     # the largest tolerated disturbance: a stacked search
     cases.append(("paper, max_disturbance only", problem, designs[:-1], "a stacked search"))
     cases.append(("phase, max_eta only", problem, designs[:-1], "a stacked search"))
-    # the largest inscribed box: its direct solves, one design after another
-    cases.append(("paper, box_area only", problem, per_design, "design by design"))
+    # the largest inscribed box: the stacked log-area solves
+    cases += [(f"{m}, box_area only", problem, designs[:-1], "stacked log-area solves")
+              for m in ("paper", "phase")]
     cores = available_cores()
     print(f"  (default: {cores} threads on this machine's {cores} cores, in parts of at least "
           f"{THREAD_FROM} designs; 'one thread' is workers=1)")
@@ -211,7 +213,16 @@ def batch(designs: list[int], per_design: list[int]) -> None:
         margin(region, task)
     loop = n / (time.perf_counter() - t)
     print(f"  loop building one cvxpy problem per design ({n}): {loop:9.1f} designs/s; "
-          + "; ".join(f"batch ({m}) / loop = {r / loop:.1f}" for m, r in rates.items()))
+          + "; ".join(f"batch ({m}) / loop = {r / loop:.1f}" for m, r in rates.items()
+                      if "box_area" not in m))
+    t = time.perf_counter()
+    for eta in np.linspace(0.05, 0.5, n):
+        largest_box(certified_set(problem.with_reaching_rate(float(eta))))
+    boxes = n / (time.perf_counter() - t)
+    print(f"  box_area by the single path (nine direct Clarabel solves at most, {n}): "
+          f"{boxes:9.1f} designs/s; "
+          + "; ".join(f"batch ({m}) / single path = {r / boxes:.1f}" for m, r in rates.items()
+                      if "box_area" in m))
 
 
 def simulation(set_points: list[int]) -> None:
@@ -257,8 +268,6 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--designs", type=int, nargs="+", default=[100, 1000, 10000, 100000],
                         help="batch sizes of the stacked path (paper, tight, phase)")
-    parser.add_argument("--per-design", type=int, nargs="+", default=[10, 30, 100],
-                        help="batch sizes of the design-by-design path (box_area)")
     parser.add_argument("--set-points", type=int, nargs="+", default=[100, 1000, 10000])
     parser.add_argument("--reports", type=int, nargs="+", default=[1, 3, 9],
                         help="numbers of seed problems reported at once")
@@ -267,14 +276,14 @@ def main() -> None:
     args = parser.parse_args()
     if args.quick:
         args.repeat, args.designs, args.set_points = 2, [100, 1000], [100, 300]
-        args.per_design, args.reports = [10, 30], [1, 3]
+        args.reports = [1, 3]
     compileall.compile_dir(ROOT / "certify", quiet=1)
     print(f"# certify speed: {platform.processor() or platform.machine()}, "
           f"{os.cpu_count()} cores, Python {platform.python_version()}, "
           f"numpy {np.__version__}")
     commands(args.repeat)
     queries(args.repeat)
-    batch(args.designs, args.per_design)
+    batch(args.designs)
     simulation(args.set_points)
     reports(args.reports, args.repeat)
 

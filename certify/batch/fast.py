@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from certify.batch.boxes import QuadrantPiece, largest_boxes
 from certify.batch.methods import (
     Axes,
     cap_binds,
@@ -416,9 +417,9 @@ def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, meth
     :data:`STACKED_METHODS`).  ``"excess"``, for the searches here, is the largest
     excess (m) of a condition over the task, decided however close to 0."""
     n = len(designs)
-    if "box_area" in metrics and len(axes) > 1:
-        # a log-area maximisation per pattern (and per pair of depths for x-y-z): the
-        # single path's solves, for every design
+    if "box_area" in metrics and tuple(axes) == XYZ:
+        # a log-area maximisation per pattern and pair of depths: the single path's
+        # solves, for every design
         return StackedValues({m: np.full(n, np.nan) for m in metrics},
                              {m: np.full(n, Status.INCONCLUSIVE.value, dtype=object)
                               for m in metrics}, np.zeros(n, dtype=bool))
@@ -466,7 +467,7 @@ def _values(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
     values = {"area": union.area}
     statuses = {"area": union.status}
     shapes = [piece.shape for piece in chosen]
-    if {"chebyshev_radius", "box_area"} & needed:
+    if "chebyshev_radius" in needed or ("box_area" in needed and len(axes) == 1):
         radius, exact = (_longest_half(shapes) if len(axes) == 1  # type: ignore[arg-type]
                          else _chebyshev(shapes, union.nonempty,  # type: ignore[arg-type]
                                          union.total))
@@ -474,9 +475,17 @@ def _values(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
         values["chebyshev_radius"] = np.where(empty | unbounded, np.nan, radius)
         statuses["chebyshev_radius"] = union.status
         # a one-axis motion's largest box is its longest certified interval
-        # (certify.queries.largest_box), the Chebyshev radius's twice (evaluate_designs
-        # leaves any other motion's to the single path)
-        values["box_area"] = 2.0 * values["chebyshev_radius"]
+        # (certify.queries.largest_box), the Chebyshev radius's twice
+        if len(axes) == 1:
+            values["box_area"] = 2.0 * values["chebyshev_radius"]
+            statuses["box_area"] = union.status
+    if "box_area" in needed and len(axes) == 2:
+        interior = decided & union.nonempty.any(axis=1)
+        boxes = largest_boxes(chosen[0].bounds.start, [
+            QuadrantPiece(p.bounds.quadrant, p.shape, p.rows)  # type: ignore[arg-type]
+            for p in chosen], interior)
+        decided &= boxes.decided | ~interior
+        values["box_area"] = np.where(interior, boxes.area, np.nan)
         statuses["box_area"] = union.status
     contained = np.zeros(n, dtype=bool)
     if task is not None and ({"certified", "min_tension", "excess"} & needed):

@@ -69,10 +69,10 @@ def test_one_axis_designs_equal_the_single_problem_path(stem, method):
 
 @pytest.mark.parametrize(("stem", "method", "stacked"), [
     ("acc2004-table1-x-F3", "paper", True), ("acc2004-table1-y-F0", "phase", True),
-    ("acc2004-table1-z-F3", "tight", True), ("acc2004-table1-xy-F3", "paper", False)])
+    ("acc2004-table1-z-F3", "tight", True), ("acc2004-table1-xy-F3", "paper", True)])
 def test_box_area_of_many_designs_equals_the_single_problem_path(stem, method, stacked):
     # a one-axis motion's largest box is its longest certified interval, stacked; an
-    # x-y motion's is the single path's conic solves
+    # x-y motion's by the stacked log-area solves (tests/batch/test_boxes.py)
     overrides = random_designs(39, 16) | {"disturbance.force[2]": uniform(
         np.random.default_rng(40), 0.0, 20.0, 16)}
     decided = assert_metric_equals_single_path("box_area", load_problem(shipped(stem)),
