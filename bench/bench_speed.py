@@ -179,6 +179,9 @@ def batch(designs: list[int]) -> None:
     # the largest inscribed box: the stacked log-area solves
     cases += [(f"{m}, box_area only", problem, designs[:-1], "stacked log-area solves")
               for m in ("paper", "phase")]
+    xyz = load_problem(ROOT / "problems" / "acc2004-table1-xyz-F0.toml")
+    cases.append(("tight, box_area only, x-y-z motion", xyz, designs[:-1],
+                  "stacked log-area solves, 21 depth pairs"))
     cores = available_cores()
     print(f"  (default: {cores} threads on this machine's {cores} cores, in parts of at least "
           f"{THREAD_FROM} designs; 'one thread' is workers=1)")

@@ -15,7 +15,7 @@ the smallest step that makes it certified (:func:`certify.queries.box.verified`)
 
 A design is left to the single path where a placement it solves ends neither
 solved nor shown infeasible, where a row without a box term is within rounding
-of 0, where no placement holds a box, or where no step makes the box certified.
+of 0, or where no step makes the box certified.
 """
 
 from __future__ import annotations
@@ -50,21 +50,28 @@ L, U = (0, 1), (2, 3)
 @dataclass(frozen=True)
 class QuadrantPiece:
     """One quadrant's piece of every design: its polygon (whose edges bound it) and
-    its conditions (which a box must satisfy)."""
+    its conditions A p ≤ b (n, R, 2), (n, R), which a box must satisfy, nothing of
+    the quadrant certified where ``vacuous``."""
 
     quadrant: Orthant
     polygon: PolygonStack
-    rows: StackedRows
+    A: np.ndarray
+    b: np.ndarray
+    vacuous: np.ndarray
+
+    @classmethod
+    def of(cls, quadrant: Orthant, polygon: PolygonStack, rows: StackedRows) -> QuadrantPiece:
+        return cls(quadrant, polygon, rows.A, rows.b, rows.vacuous)
 
     @property
     def empty(self) -> np.ndarray:
-        return (self.polygon.count < 3) | self.rows.vacuous
+        return (self.polygon.count < 3) | self.vacuous
 
 
 @dataclass(frozen=True)
 class Boxes:
     """Each design's largest certified box: its corners (n, 2) and area (n,), NaN where
-    there is none, and where it is decided here."""
+    there is none (no placement holds one: decided, or not decided here)."""
 
     lower: np.ndarray
     upper: np.ndarray
@@ -77,8 +84,9 @@ class Boxes:
 
 def largest_boxes(start: np.ndarray, pieces: Sequence[QuadrantPiece],
                   where: np.ndarray) -> Boxes:
-    """The largest certified box of each design ``where`` (n,) holds (whose union of
-    ``pieces`` has an interior), about its ``start`` (n, 2); the others undecided."""
+    """The largest certified box of each design ``where`` (n,) holds, in the union of
+    its ``pieces``, about its ``start`` (n, 2); the others undecided.  A design whose
+    placements are all shown to hold no box is decided, without a box."""
     n = len(start)
     by_quadrant = {p.quadrant: p for p in pieces}
     best_area = np.zeros(n)
@@ -101,11 +109,10 @@ def largest_boxes(start: np.ndarray, pieces: Sequence[QuadrantPiece],
         better = solved & (area > 0) & (area > best_area[who])
         rows = who[better]
         best_area[rows], best_lo[rows], best_hi[rows] = area[better], lo[better], hi[better]
-    has_box = best_area > 0
-    decided &= has_box
-    lo, hi, verified = _verified(start, by_quadrant, best_lo, best_hi, decided)
-    decided &= verified
-    lo[~decided] = hi[~decided] = np.nan
+    has_box = decided & (best_area > 0)
+    lo, hi, verified = _verified(start, by_quadrant, best_lo, best_hi, has_box)
+    decided &= verified | ~has_box
+    lo[~(has_box & decided)] = hi[~(has_box & decided)] = np.nan
     return Boxes(lo, hi, decided)
 
 
@@ -212,14 +219,14 @@ def _violation(start: np.ndarray, by_quadrant: dict[Orthant, QuadrantPiece],
         part_lo = np.where(sign > 0, np.maximum(lo, s), lo)
         part_hi = np.where(sign > 0, hi, np.minimum(hi, s))
         there = np.all(part_hi > part_lo, axis=1)
-        rows = by_quadrant[q].rows
-        A, b = rows.A[who], rows.b[who]
+        piece = by_quadrant[q]
+        A, b = piece.A[who], piece.b[who]
         excess = np.full(len(who), -np.inf)
         for corner in itertools.product((part_lo, part_hi), repeat=2):
             x, y = corner[0][:, 0], corner[1][:, 1]
             value = A[..., 0] * x[:, None] + A[..., 1] * y[:, None] - b
             excess = np.maximum(excess, value.max(axis=1, initial=-np.inf))
-        excess = np.where(rows.vacuous[who], np.inf, excess)
+        excess = np.where(piece.vacuous[who], np.inf, excess)
         worst = np.where(there, np.maximum(worst, excess), worst)
     return worst
 

@@ -18,6 +18,7 @@ which path computed them beyond rounding.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields, is_dataclass, replace
 from typing import Any
@@ -53,13 +54,20 @@ from certify.batch.stacked import (
     condition_rows,
 )
 from certify.batch.task import MARGIN, excess, tension_bounds, verdicts
-from certify.batch.volume import OWN_BOUNDS, XYZ, task_answers, without_depth_row
+from certify.batch.volume import (
+    OWN_BOUNDS,
+    XYZ,
+    octant_bounds,
+    task_answers,
+    without_depth_row,
+)
 from certify.batch.windows import horizontal_window_bounds, window_bounds
 from certify.bounds import CAP_WEIGHTS, orthants
 from certify.problem import Problem
+from certify.queries.box import BOX_DEPTHS, face_depths
 from certify.sets.planar import CONVEXITY_TOL
 from certify.sets.split import split_by_orthant
-from certify.sets.volume import witness_depths
+from certify.sets.volume import shown_depths, witness_depths
 from certify.shapes import TaskRegion
 from certify.tolerance import GEOMETRY_TOL
 from certify.vocabulary import MethodName, MotionKind, Status, SwitchingKind
@@ -416,13 +424,6 @@ def evaluate_designs(designs: Designs, axes: Axes, task: TaskRegion | None, meth
     x-y-z), which share a start and the task region ``task``, by ``method`` (one of
     :data:`STACKED_METHODS`).  ``"excess"``, for the searches here, is the largest
     excess (m) of a condition over the task, decided however close to 0."""
-    n = len(designs)
-    if "box_area" in metrics and tuple(axes) == XYZ:
-        # a log-area maximisation per pattern and pair of depths: the single path's
-        # solves, for every design
-        return StackedValues({m: np.full(n, np.nan) for m in metrics},
-                             {m: np.full(n, Status.INCONCLUSIVE.value, dtype=object)
-                              for m in metrics}, np.zeros(n, dtype=bool))
     needed = set(metrics) | ({"certified", "min_tension"} if "pass" in metrics else set())
     answer = (_volume_values if tuple(axes) == XYZ else _values)(designs, axes, task, method,
                                                                  needed)
@@ -482,9 +483,10 @@ def _values(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
     if "box_area" in needed and len(axes) == 2:
         interior = decided & union.nonempty.any(axis=1)
         boxes = largest_boxes(chosen[0].bounds.start, [
-            QuadrantPiece(p.bounds.quadrant, p.shape, p.rows)  # type: ignore[arg-type]
+            QuadrantPiece.of(p.bounds.quadrant, p.shape, p.rows)  # type: ignore[arg-type]
             for p in chosen], interior)
-        decided &= boxes.decided | ~interior
+        # a set with an interior and no box found is the single path's (inconclusive there)
+        decided &= (boxes.decided & np.isfinite(boxes.area)) | ~interior
         values["box_area"] = np.where(interior, boxes.area, np.nan)
         statuses["box_area"] = union.status
     contained = np.zeros(n, dtype=bool)
@@ -563,12 +565,16 @@ def _volume_values(designs: Designs, axes: Axes, task: TaskRegion | None, method
     values: dict[str, np.ndarray] = {"area": np.full(n, np.nan)}
     statuses: dict[str, np.ndarray] = {"area": not_applicable.copy()}
     decided = np.ones(n, dtype=bool)
-    if "area" in needed:
+    if {"area", "box_area"} & needed:
         found, known = _volume_status(designs, method)
         decided &= known
         statuses["area"] = np.where(~found, Status.EMPTY.value, np.where(
             np.isfinite(designs.depth_range[:, 1]), not_applicable,
             Status.UNBOUNDED.value)).astype(object)
+        if "box_area" in needed:
+            values["box_area"], statuses["box_area"], known = _volume_box_area(
+                designs, method, found, known)
+            decided &= known
     values["chebyshev_radius"] = np.full(n, np.nan)
     statuses["chebyshev_radius"] = not_applicable.copy()
     contained = np.zeros(n, dtype=bool)
@@ -584,6 +590,82 @@ def _volume_values(designs: Designs, axes: Axes, task: TaskRegion | None, method
             values["min_tension"] = answer.min_tension
             statuses["min_tension"] = answer.tension_status
     return values, statuses, decided, contained
+
+
+def _volume_box_area(designs: Designs, method: str, found: np.ndarray, known: np.ndarray,
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`certify.queries.largest_box` of x-y-z designs whose set holds a certified
+    set-point where ``found`` (decided where ``known``): the largest box over each
+    pair of :data:`~certify.queries.box.BOX_DEPTHS` depths, each pair's x-y box in
+    the slices at its faces (:func:`_box_volumes`); (volume, status, decided).  No
+    box on that grid (the single path then searches about the set's witness) is
+    the single path's."""
+    n = len(designs)
+    volume = np.full(n, np.nan)
+    status = np.full(n, Status.INCONCLUSIVE.value, dtype=object)
+    decided = np.zeros(n, dtype=bool)
+    z0 = float(designs.start[0, 2])
+    for depth_range in np.unique(designs.depth_range, axis=0):
+        mine = np.flatnonzero(np.all(designs.depth_range == depth_range, axis=1))
+        lo, hi = (float(v) for v in depth_range)
+        # a range without length holds no box of positive volume, certified or not
+        empty = (~found[mine] & known[mine]) if hi > lo else np.ones(len(mine), dtype=bool)
+        status[mine[empty]] = Status.EMPTY.value
+        decided[mine[empty]] = True
+        rows = mine[found[mine] & known[mine] & (hi > lo)]
+        if not len(rows):
+            continue
+        grid = (np.linspace(lo, hi, BOX_DEPTHS) if np.isfinite(hi)
+                else shown_depths((lo, hi), z0, BOX_DEPTHS))
+        best, ok = _box_volumes(designs.subset(rows), method, z0, grid)
+        has = ok & (best > 0)
+        volume[rows[has]] = best[has]
+        status[rows[has]] = Status.CERTIFIED.value
+        decided[rows] = has
+    return volume, status, decided
+
+
+def _box_volumes(designs: Designs, method: str, z0: float,
+                 grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The largest box volume over every pair of ``grid`` depths
+    (:func:`certify.queries.box.slice_intersection`): per x-y quadrant, the rows of
+    the faces at the pair's depths and at the start depth between them, each face
+    by the vertical octant of the part of the box it bounds, clipped together into
+    one polygon; the pair's x-y box by :func:`certify.batch.boxes.largest_boxes`.
+    (volume, decided)."""
+    n = len(designs)
+    every = octant_bounds(designs, method)
+    faces: dict[tuple[float, int], list[tuple[StackedBounds, StackedRows, np.ndarray]]] = {}
+
+    def face(depth: float, side: int) -> list[tuple[StackedBounds, StackedRows, np.ndarray]]:
+        if (depth, side) not in faces:
+            faces[depth, side] = []
+            for q in orthants(2):
+                at, room = without_depth_row(every[(*q, side)].at_depth(depth))
+                faces[depth, side].append((at, condition_rows(designs, at), room))
+        return faces[depth, side]
+
+    best = np.zeros(n)
+    decided = np.ones(n, dtype=bool)
+    for za, zb in itertools.combinations(grid.tolist(), 2):
+        sides = [(d, 1 if top >= z0 else -1)
+                 for top, bottom in itertools.pairwise(face_depths(z0, za, zb))
+                 for d in (top, bottom)]
+        pieces, settled = [], decided.copy()
+        for i, q in enumerate(orthants(2)):
+            parts = [face(d, side)[i] for d, side in sides]
+            A = np.concatenate([rows.A for _, rows, _ in parts], axis=1)
+            b = np.concatenate([rows.b for _, rows, _ in parts], axis=1)
+            vacuous = np.any([rows.vacuous | (room < 0) for _, rows, room in parts], axis=0)
+            polygon = clip(box_of(parts[0][0]), A, b)
+            for at, rows, _ in parts:
+                settled &= _settled(designs, at, rows, polygon.borderline)
+            pieces.append(QuadrantPiece(q, polygon, A, b, vacuous))
+        boxes = largest_boxes(designs.start[:, :2], pieces, settled)
+        decided &= boxes.decided
+        found = boxes.area * (zb - za)
+        best = np.where(np.isfinite(found) & (found > best), found, best)
+    return best, decided
 
 
 def _volume_status(designs: Designs, method: str) -> tuple[np.ndarray, np.ndarray]:
@@ -793,8 +875,9 @@ def _passes(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
     against the requirement, ``area`` the certified area; ``disturbance_scale`` is
     settled at its threshold as :func:`certify.requirements.scale_reaches` settles it
     (certified at required·(1 + 1e-9): passes; not certified at required: fails),
-    otherwise (its search) and ``reaching_rate`` are the single path's.  One failed
-    requirement fails the design whatever the others are.
+    ``reaching_rate`` as :func:`certify.requirements.eta_reaches` does
+    (:func:`_rate_verdicts`); otherwise (their searches) they are the single
+    path's.  One failed requirement fails the design whatever the others are.
     """
     from certify.queries.robustness import CEILING
     from certify.requirements import SHORTCUT_MARGIN
@@ -828,9 +911,15 @@ def _passes(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
             open_[rows] = ~passes & ~fail[rows]
         fails.append(fail)
         unsure.append(open_)
-        rate = ~np.isnan(req["reaching_rate"])            # its search is the single path's
-        fails.append(np.zeros(n, dtype=bool))
-        unsure.append(rate)
+        rate = req["reaching_rate"]
+        asked = ~np.isnan(rate)
+        fail, open_ = np.zeros(n, dtype=bool), asked.copy()
+        rows = np.flatnonzero(asked & ~_clear_failures(fails, unsure))
+        if len(rows):
+            fail[rows], open_[rows] = _rate_verdicts(designs, axes, rows, rate[rows],
+                                                     contained[rows], task, method)
+        fails.append(fail)
+        unsure.append(open_)
     area = values["area"]
     # no number for an unbounded set: it passes any finite requirement
     empty = statuses["area"] == Status.EMPTY.value
@@ -840,6 +929,68 @@ def _passes(designs: Designs, axes: Axes, task: TaskRegion | None, method: str,
     failed = _clear_failures(fails, unsure)
     known = failed | ~np.any(unsure, axis=0)
     return ~np.any(fails, axis=0), known
+
+
+def _rate_verdicts(designs: Designs, axes: Axes, rows: np.ndarray, required: np.ndarray,
+                   contained: np.ndarray, task: TaskRegion, method: str,
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """``requirements.reaching_rate`` of designs ``rows`` settled at its threshold as
+    :func:`certify.requirements.eta_reaches` settles it, step for step: (fails,
+    open), open where it runs the search (the single path's then) or a test on the
+    way is not decided here.  ``contained``: each design's own set contains the task.
+
+    With one η on every axis, certified: an own η inside the grid and ≥ required
+    passes; below required, required·(1 + 1e-9) certified passes (when the search
+    scans or climbs to it), required not certified fails.  Otherwise, the largest
+    grid value g ≤ required certified: required·(1 + 1e-9) certified passes,
+    required not certified fails."""
+    from certify.queries.robustness import ETA_GRID
+    from certify.requirements import SHORTCUT_MARGIN
+
+    k = len(rows)
+    passes, fails, unsure = (np.zeros(k, dtype=bool) for _ in range(3))
+    own = designs.reaching_rate[rows, 0]
+    uniform = designs.eta_uniform[rows]
+    upper = required * (1 + SHORTCUT_MARGIN)
+    first, last = float(ETA_GRID[0]), float(ETA_GRID[-1])
+
+    def certified(where: np.ndarray, eta: np.ndarray) -> np.ndarray:
+        """Certified at ``eta`` on every axis, for the designs ``where``; a verdict
+        not decided here leaves its design open."""
+        out = np.zeros(k, dtype=bool)
+        at = np.flatnonzero(where & ~unsure)
+        if len(at):
+            varied = designs.subset(rows[at]).with_reaching_rate(eta[at])
+            answer = evaluate_designs(varied, axes, task, method, ["certified"])
+            out[at] = answer.values["certified"] == 1.0
+            unsure[at] |= ~answer.decided
+        return out & ~unsure
+
+    def settle(where: np.ndarray) -> None:
+        """Above required·(1 + 1e-9) passes; else required not certified fails."""
+        up = certified(where, upper)
+        passes[where & up] = True
+        rest = where & ~up & ~unsure
+        fails[rest & ~certified(rest, required) & ~unsure] = True
+
+    # an η set on one axis alone (uniform −1) is not known here: the single path's
+    unsure |= uniform < 0
+    own_certified = (uniform == 1) & contained & ~unsure
+    climbs = own_certified & (first < own) & (own < last) & (own >= required)
+    passes |= climbs
+    below = own_certified & (own < required)
+    scans = below & (upper < last) & ((own > first) | (upper >= first))
+    settle(scans)
+    # the upper test not tried: required not certified fails
+    rest = below & ~scans & ~unsure
+    fails[rest & ~certified(rest, required) & ~unsure] = True
+    # else, about the largest grid value below required
+    left = ~passes & ~fails & ~unsure
+    index = np.searchsorted(ETA_GRID, required, side="right") - 1
+    grid = ETA_GRID[np.maximum(index, 0)]
+    near = left & (index >= 0) & (upper < last)
+    settle(near & certified(near, grid))
+    return fails, ~passes & ~fails
 
 
 def _clear_failures(fails: list[np.ndarray], unsure: list[np.ndarray]) -> np.ndarray:

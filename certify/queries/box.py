@@ -165,10 +165,16 @@ def box_pattern_direct(polytopes: dict[Orthant, Polytope], start: np.ndarray,
         cone[3 * j + 2, U[j]], cone[3 * j + 2, L[j]] = -1.0, 1.0   # s = u_j − l_j
     raw, x = solver.solve_conic(np.array([0, 0, 0, 0, -1.0, -1.0]),
                                 np.vstack([np.array(rows), cone]),
-                                np.concatenate([np.array(rhs), cone_rhs]), exp_cones=2)
+                                np.concatenate([np.array(rhs), cone_rhs]), exp_cones=2,
+                                inaccurate=True)
     if x is None:
         return raw, None, None
-    x = polished(np.array(rows)[:, :4], np.array(rhs), x[:4])
+    x, exact = polished(np.array(rows)[:, :4], np.array(rhs), x[:4])
+    if raw != "optimal":
+        # an inaccurate optimum counts only where polishing proved it one
+        if not exact:
+            return raw, None, None
+        raw = "optimal"
     return raw, x[0:2], x[2:4]
 
 
@@ -179,7 +185,7 @@ WIDTHS = np.array([[-1.0, 0.0, 1.0, 0.0], [0.0, -1.0, 0.0, 1.0]])
 BINDING_TOL = 1e-6
 
 
-def polished(G: np.ndarray, h: np.ndarray, x: np.ndarray) -> np.ndarray:
+def polished(G: np.ndarray, h: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, bool]:
     """The solver's optimum x = (l, u) of max Σ_j log(u_j − l_j) s.t. G x ≤ h, made
     exact to rounding where the rows binding there say where the optimum is.
 
@@ -194,17 +200,18 @@ def polished(G: np.ndarray, h: np.ndarray, x: np.ndarray) -> np.ndarray:
     row whose multiplier comes out negative is released, a row the point breaks is
     added, and Newton's method run again, a few times.  The point is kept when it is
     a Karush–Kuhn–Tucker point of the whole problem: every row holds (to
-    rounding), every multiplier is ≥ 0; else ``x`` is returned as it came.
+    rounding), every multiplier is ≥ 0, which proves it the optimum (the problem
+    is convex); returns (that point, True), else (``x`` as it came, False).
     """
     w = WIDTHS @ x
     if not np.all(w > 0) or not np.all(np.isfinite(x)):
-        return x
+        return x, False
     binding = h - G @ x <= BINDING_TOL * float(np.max(w))
     scale = 1.0 + float(np.max(np.abs(h), initial=0.0))
     for _ in range(POLISH_ROUNDS):
         y, z = _newton_on_rows(G[binding], h[binding], x)
         if y is None or z is None:
-            return x
+            return x, False
         excess = G @ y - h
         negative = z < -1e-9 * max(1.0, float(np.max(np.abs(z), initial=0.0)))
         if negative.any():
@@ -212,8 +219,8 @@ def polished(G: np.ndarray, h: np.ndarray, x: np.ndarray) -> np.ndarray:
         elif np.any(excess > 1e-13 * scale):
             binding[np.argmax(excess)] = True
         else:
-            return y
-    return x
+            return y, True
+    return x, False
 
 
 #: Times :func:`polished` may change the rows it holds before giving up.
@@ -403,7 +410,8 @@ def _(region: IntervalSet) -> BoxAnswer:
                      upper=np.array([span[1]]), how=how)
 
 
-def _face_depths(z0: float, za: float, zb: float) -> list[float]:
+def face_depths(z0: float, za: float, zb: float) -> list[float]:
+    """The depths of a box [za, zb]'s faces, and the start depth where it lies between."""
     return sorted({za, zb} | ({z0} if za < z0 < zb else set()))
 
 
@@ -428,7 +436,7 @@ def slice_intersection(region: VolumeSet, za: float, zb: float) -> dict[Orthant,
     by the vertical octant of the part of the box it bounds."""
     z0 = region.problem.motion.start[2]
     slices = []
-    for top, bottom in itertools.pairwise(_face_depths(z0, za, zb)):
+    for top, bottom in itertools.pairwise(face_depths(z0, za, zb)):
         # Between consecutive faces the box lies in one vertical octant, where its
         # conditions are multilinear: both faces must lie in that octant's faces.
         sigma_z = 1 if top >= z0 else -1

@@ -52,14 +52,15 @@ def solve(problem: Any) -> str:
 
 
 def solve_conic(q: np.ndarray, G: np.ndarray, h: np.ndarray, exp_cones: int = 0,
-                ) -> tuple[str, np.ndarray | None]:
+                inaccurate: bool = False) -> tuple[str, np.ndarray | None]:
     """min qᵀx s.t. G x + s = h, s ∈ R₊^m × K_exp^k, with Clarabel's own API.
 
     The last 3k rows of (G, h) are the exponential cones, each
     K_exp = cl{(a, b, c) : b > 0, b e^{a/b} ≤ c}; the rows before them are
     inequalities G x ≤ h.  Returns cvxpy's status word for Clarabel's status
     (:data:`CLARABEL_AS_CVXPY`) and x, None unless the solve is ``"optimal"``
-    with a finite x.
+    (or, with ``inaccurate``, ``"optimal_inaccurate"``: for a caller that proves
+    the point optimal itself) with a finite x.
 
     The solve asks for :data:`DIRECT_TOLERANCE` first (these problems are tiny,
     and a log-area optimum is flat, so its corners are only as accurate as the
@@ -90,7 +91,8 @@ def solve_conic(q: np.ndarray, G: np.ndarray, h: np.ndarray, exp_cones: int = 0,
         x = np.asarray(sol.x, dtype=float)
         if raw in ("optimal", "infeasible", "unbounded"):
             break
-    if raw != "optimal" or not np.all(np.isfinite(x)):
+    usable = ("optimal", "optimal_inaccurate") if inaccurate else ("optimal",)
+    if raw not in usable or not np.all(np.isfinite(x)):
         return ("optimal_non_finite" if raw == "optimal" else raw), None
     return raw, x
 

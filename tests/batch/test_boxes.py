@@ -56,7 +56,7 @@ def stacked_boxes(problems):
     pieces = method_pieces(designs, problems[0].motion.axes, str(problems[0].method))
     nonempty = np.any([p.shape.count >= 3 for p in pieces], axis=0)
     return largest_boxes(pieces[0].bounds.start, [
-        QuadrantPiece(p.bounds.quadrant, p.shape, p.rows) for p in pieces], nonempty)
+        QuadrantPiece.of(p.bounds.quadrant, p.shape, p.rows) for p in pieces], nonempty)
 
 
 @pytest.mark.parametrize("stem", XY)
@@ -104,3 +104,33 @@ def test_designs_whose_boxes_cannot_sit_across_the_start_are_decided_and_equal()
             across_infeasible.append(i)
     assert len(across_infeasible) >= 5
     assert decided[across_infeasible].all()
+
+
+def xyz_designs(seed: int, n: int) -> dict[str, list]:
+    rng = np.random.default_rng(seed)
+    return {"robot.mass": list(rng.uniform(6.0, 15.0, n)),
+            "controller.eta": list(rng.uniform(0.05, 1.0, n)),
+            "disturbance.force": [[*rng.uniform(0.0, 5.0, 2), rng.uniform(0.0, 20.0)]
+                                  for _ in range(n)]}
+
+
+@pytest.mark.parametrize(("method", "depth_range"), [
+    ("paper", None), ("tight", None), ("phase", None), ("tight", [0.9, 1.25]),
+    ("phase", [1.0, float("inf")])])
+def test_box_volume_of_xyz_designs_equals_the_single_problem_path(method, depth_range):
+    # over every pair of seven depths, the x-y box in the slices at the pair's faces
+    # (and at the start depth between them): the volume and status as the single path
+    base = load_problem(shipped("acc2004-table1-xyz-F0"))
+    n = 8
+    overrides = xyz_designs(21, n)
+    if depth_range is not None:
+        overrides["motion.depth_range"] = [depth_range] * n
+    decided = assert_metric_equals_single_path("box_area", base, overrides, method)
+    assert decided.mean() >= 0.75
+
+
+def test_an_xyz_depth_range_without_length_holds_no_box():
+    base = load_problem(shipped("acc2004-table1-xyz-F0"))
+    overrides = xyz_designs(22, 3) | {"motion.depth_range": [[1.0, 1.0]] * 3}
+    decided = assert_metric_equals_single_path("box_area", base, overrides, "tight")
+    assert decided.all()

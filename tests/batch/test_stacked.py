@@ -96,9 +96,9 @@ def test_boundary_layer_designs_equal_the_single_problem_path(stem, method):
 
 
 def vertical(stem, depth_range=None):
-    """A shipped vertical motion without its reaching-rate requirement (whose search
-    is the single path's, so ``pass`` would be answered there); ``depth_range`` to
-    bound it below."""
+    """A shipped vertical motion without its reaching-rate requirement (whose search,
+    where its threshold does not settle it, is the single path's); ``depth_range``
+    to bound it below."""
     problem = load_problem(shipped(stem))
     problem = replace(problem, requirements=replace(problem.requirements, reaching_rate=None))
     if depth_range is not None:
@@ -621,12 +621,32 @@ def test_pass_weighs_every_requirement_as_check_does():
         "requirements.min_tension": uniform(rng, 0.0, 8.0, n),
         "requirements.disturbance_scale": uniform(rng, 0.5, 6.0, n),
         "controller.eta": uniform(rng, 0.05, 0.4, n)}, least_decided=0.5)
-    # a reaching-rate requirement is the single path's (its search), unless another fails
-    overrides = {"requirements.reaching_rate": [0.05] * n,
+    # a reaching-rate requirement settled at its threshold as certify.requirements
+    # settles it: both verdicts, most designs decided here
+    overrides = {"requirements.reaching_rate": uniform(rng, 0.05, 0.6, n),
                  "controller.eta": uniform(rng, 0.05, 0.4, n)}
-    decided = assert_rows_equal_single_path(F3, overrides, least_decided=0.0)
+    decided = assert_rows_equal_single_path(F3, overrides, least_decided=0.8)
     passing = evaluate(F3, overrides, ["pass"])["pass"].to_numpy(dtype=bool)
-    assert passing.any() and not decided[passing].any()
+    assert passing[decided].any() and not passing[decided].all()
+
+
+@pytest.mark.parametrize("method", ["paper", "phase"])
+def test_a_reaching_rate_requirement_at_the_grids_values_and_ends(method):
+    # required at grid values, between them, below the grid and near its top; the
+    # own η equal to required, a hair either side of it, at a grid value, on one axis
+    # alone: every route of certify.requirements.eta_reaches, each verdict as the
+    # single path's (which check's search agrees with: tests/test_requirements.py)
+    from certify.queries.robustness import ETA_GRID
+
+    required = [float(ETA_GRID[20]), float(ETA_GRID[20]) * (1 + 1e-12), 0.3, 0.3, 0.3,
+                1e-5, float(ETA_GRID[-1]) * 0.999, float(ETA_GRID[0]), 0.05, 2.0]
+    own = [float(ETA_GRID[20]), float(ETA_GRID[20]), 0.3, 0.3 * (1 - 1e-12), 0.3 * (1 + 1e-12),
+           0.1, 0.2, float(ETA_GRID[0]), float(ETA_GRID[24]), 0.2]
+    n = len(required)
+    overrides = {"requirements.reaching_rate": required, "controller.eta": own}
+    assert_rows_equal_single_path(F3, overrides, method=method, least_decided=0.6)
+    per_axis = overrides | {"controller.eta[1]": [0.25] * n}
+    assert_rows_equal_single_path(F3, per_axis, method=method, least_decided=0.0)
 
 
 @pytest.mark.parametrize("stem", ["acc2004-table1-xy-F3", "acc2004-table1-x-F3",

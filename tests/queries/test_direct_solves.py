@@ -195,7 +195,8 @@ def test_polishing_releases_a_row_that_only_nearly_binds():
     h = np.array([0.0, 0.0, 1.0, 0.5 + 1e-9])
     assert 1e-9 < BINDING_TOL
     near = np.array([1e-11, -1e-11, 0.5 + 3e-11, 0.5 - 2e-11])
-    x = polished(G, h, near)
+    x, exact = polished(G, h, near)
+    assert exact
     np.testing.assert_allclose(x, [0.0, 0.0, 0.5, 0.5], atol=1e-15)
 
 
@@ -206,7 +207,8 @@ def test_a_point_whose_binding_rows_do_not_bound_the_box_is_left_as_it_came():
     G = np.array([[-1.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0]])
     h = np.array([0.0, 0.0, 1.0])
     inside = np.array([0.1, 0.1, 0.2, 0.2])
-    assert np.array_equal(polished(G, h, inside), inside)
+    x, exact = polished(G, h, inside)
+    assert not exact and np.array_equal(x, inside)
 
 
 @pytest.mark.parametrize("status, expected", [
@@ -227,6 +229,34 @@ def test_clarabel_statuses_in_cvxpys_words(monkeypatch, status, expected):
     assert raw == expected
     assert (x is not None) == (expected == "optimal")
     assert solver.status_of(raw) in (None, *solver.Status)
+
+
+@pytest.mark.parametrize(("point", "expected"), [
+    ([1e-9, -1e-9, 0.5 + 1e-9, 0.5 - 2e-9, -1.386, -1.386], "optimal"),
+    ([0.1, 0.1, 0.2, 0.2, -2.3, -2.3], "optimal_inaccurate")])
+def test_an_inaccurate_box_counts_only_where_polishing_proves_it_optimal(
+        monkeypatch, point, expected):
+    # Clarabel says AlmostSolved: near the optimum, polishing proves its binding rows'
+    # optimum a KKT point (optimal); inside the triangle, nothing binds and no proof
+    # is found, so the pattern stays not clean (the answer inconclusive)
+    import clarabel
+
+    class Fake:
+        def __init__(self, *args, **kwargs):
+            pass
+
+        def solve(self):
+            return SimpleNamespace(x=point, status=clarabel.SolverStatus.AlmostSolved)
+
+    monkeypatch.setattr(clarabel, "DefaultSolver", Fake)
+    triangle = right_triangle(1.0, 1.0, 1.0)
+    corner = {q: triangle for q in itertools.product((1, -1), repeat=2)}
+    raw, lo, hi = box_pattern_direct(corner, np.zeros(2), ("above", "above"))
+    assert raw == expected
+    if expected == "optimal":
+        np.testing.assert_allclose(np.concatenate([lo, hi]), [0, 0, 0.5, 0.5], atol=1e-15)
+    else:
+        assert lo is None and hi is None
 
 
 @pytest.mark.parametrize("threshold", [0.0, 1e-300, 2.0 ** -50, 3e-9, 1e-3, 0.3, 0.5, 0.7, 2.0])
