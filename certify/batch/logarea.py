@@ -116,23 +116,24 @@ def _step(G: np.ndarray, h: np.ndarray, y: np.ndarray, s: np.ndarray, z: np.ndar
     m = h.shape[1]
     w = y @ WIDTHS.T
     gradient = -(1.0 / w) @ WIDTHS
-    r_dual = gradient + np.einsum("nmk,nm->nk", G, z)
-    r_primal = np.einsum("nmk,nk->nm", G, y) + s - h
+    Gt = G.transpose(0, 2, 1)
+    r_dual = gradient + _times(Gt, z)
+    r_primal = _times(G, y) + s - h
     gap = np.einsum("nm,nm->n", s, z)
     done = ((np.abs(r_primal).max(axis=1) <= TOLERANCE)
             & (np.abs(r_dual).max(axis=1) <= TOLERANCE * (1.0 + np.abs(gradient).max(axis=1)))
             & (gap <= TOLERANCE))
     D = z / s
-    hessian = np.einsum("nmk,nm,nml->nkl", G, D, G)
+    hessian = np.matmul(Gt * D[:, None, :], G)
     curvature = 1.0 / w ** 2
     hessian += np.einsum("ja,nj,jb->nab", WIDTHS, curvature, WIDTHS)
     mu = gap / m
 
     def direction(correction: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         # correction = S⁻¹ r_c, r_c the complementarity residual aimed at
-        rhs = -r_dual - np.einsum("nmk,nm->nk", G, D * r_primal - correction)
+        rhs = -r_dual - _times(Gt, D * r_primal - correction)
         dy = _solve(hessian, rhs)
-        Gdy = np.einsum("nmk,nk->nm", G, dy)
+        Gdy = _times(G, dy)
         return dy, -r_primal - Gdy, D * (Gdy + r_primal) - correction
 
     dy, ds, dz = direction(z)
@@ -149,6 +150,12 @@ def _step(G: np.ndarray, h: np.ndarray, y: np.ndarray, s: np.ndarray, z: np.ndar
                                             _boundary(w, dy @ WIDTHS.T)])
     alpha = np.minimum(alpha, 1.0)[:, None]
     return done, (y + alpha * dy, s + alpha * ds, z + alpha * dz)
+
+
+def _times(M: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """M v for each problem: (N, a, b) times (N, b) (a batched product, faster than
+    the equivalent einsum)."""
+    return np.matmul(M, v[..., None])[..., 0]
 
 
 def _boundary(v: np.ndarray, dv: np.ndarray) -> np.ndarray:
