@@ -44,6 +44,11 @@ CONSTANT_TOL = 1e-12
 #: by this relative margin (:func:`certify.queries.box.largest_planar_box`).
 SKIP_MARGIN = 1e-9
 
+#: How far (m) inside its conditions a box is verified (:func:`_verified`).
+VERIFY_MARGIN = 1e-13
+#: The largest shrinking step of a box decided here.
+LARGEST_STEP = 2.0 ** -32
+
 L, U = (0, 1), (2, 3)
 
 
@@ -235,9 +240,17 @@ def _verified(start: np.ndarray, by_quadrant: dict[Orthant, QuadrantPiece],
               lo: np.ndarray, hi: np.ndarray, where: np.ndarray,
               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The boxes shrunk about their centres by the smallest of
-    :data:`certify.queries.solver.STEPS` that makes each certified, found by the
-    bisection of :func:`certify.queries.solver.smallest_step`; and where one below 1
-    does."""
+    :data:`certify.queries.solver.STEPS` that leaves each at least
+    :data:`VERIFY_MARGIN` inside its conditions, found by the bisection of
+    :func:`certify.queries.solver.smallest_step`; and where one of at most
+    :data:`LARGEST_STEP` does.
+
+    The margin: these rows are the stacked ones (:mod:`certify.batch.stacked`),
+    the single path's up to rounding, so a box exactly on one of them here may sit
+    a few 1e-17 m outside the single path's, whose exact test must certify it too.
+    Shrunk by more than :data:`LARGEST_STEP`, its area could differ from the single
+    path's by more than the 1e-9 the two are held to: such a design is the single
+    path's."""
     centre = 0.5 * (lo + hi)
     who = np.flatnonzero(where)
 
@@ -246,7 +259,7 @@ def _verified(start: np.ndarray, by_quadrant: dict[Orthant, QuadrantPiece],
         c = centre[rows]
         a, b = c + (lo[rows] - c) * (1 - t), c + (hi[rows] - c) * (1 - t)
         return np.all(b > a, axis=1) & (_violation(start, by_quadrant, a, b, rows)
-                                        <= CERTIFY_TOL)
+                                        <= CERTIFY_TOL - VERIFY_MARGIN)
 
     last = len(STEPS) - 1
     step = np.full(len(who), -1)
@@ -266,8 +279,7 @@ def _verified(start: np.ndarray, by_quadrant: dict[Orthant, QuadrantPiece],
         high[g[ok]] = mid[going][ok]
         low[g[~ok]] = mid[going][~ok]
     step[rest[half]] = high[half]
-    # a box certified only when shrunk by half or more is the single path's
-    good = step >= 0
+    good = (step >= 0) & (np.asarray(STEPS)[step] <= LARGEST_STEP)
     t = np.zeros(len(who))
     t[good] = np.asarray(STEPS)[step[good]]
     c = centre[who]

@@ -13,6 +13,7 @@ from certify.batch.fast import method_pieces
 from certify.batch.stacked import Designs
 from certify.overrides import with_overrides
 from certify.problem import load_problem
+from certify.queries import largest_box
 from certify.shapes import Box
 from certify.workspace import certified_set
 
@@ -134,3 +135,22 @@ def test_an_xyz_depth_range_without_length_holds_no_box():
     overrides = xyz_designs(22, 3) | {"motion.depth_range": [[1.0, 1.0]] * 3}
     decided = assert_metric_equals_single_path("box_area", base, overrides, "tight")
     assert decided.all()
+
+
+def test_a_box_on_a_row_is_certified_by_the_single_paths_own_test():
+    # found by a review: a box whose corner lay exactly on a row of the stacked
+    # conditions sat 4e-17 m outside the same row as the single path computes it;
+    # the stacked box is verified a margin inside, so the set's exact test certifies it
+    base = load_problem(shipped("illustrative-rectangular-frame-xy-F3"))
+    design = with_overrides(base, {
+        "robot.mass": 0.725878865151131, "controller.lambda": 0.0282255199911687,
+        "controller.eta": 0.016452653214121215, "controller.eta[1]": 0.16331412672292592,
+        "disturbance.force": [0.00010321588289497702, 0.000900072256284959, 0.0],
+        "certify.switching": "sampled", "certify.sample_time": 3.445273420132242e-05,
+        "certify.max_tension": 2.610791060755201}).with_method("tight")
+    boxes = stacked_boxes([design])
+    assert boxes.decided[0]
+    region = certified_set(design)
+    box = Box(tuple(zip(boxes.lower[0].tolist(), boxes.upper[0].tolist(), strict=True)))
+    assert region.violation(box) <= 0
+    assert float(boxes.area[0]) == pytest.approx(largest_box(region).area, rel=1e-9)
