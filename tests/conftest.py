@@ -73,7 +73,9 @@ def write_toml(tmp_path: Path) -> Callable[..., Path]:
 @pytest.fixture
 def inaccurate_solver(monkeypatch: pytest.MonkeyPatch) -> None:
     """Every solve, through cvxpy or directly, reports "optimal_inaccurate" (after
-    really solving)."""
+    really solving), and the largest box's fallback solver finds no optimum."""
+    from factories import no_log_area_optimum
+
     import certify.queries.solver as solver
 
     real, real_conic = solver.solve, solver.solve_conic
@@ -88,3 +90,5 @@ def inaccurate_solver(monkeypatch: pytest.MonkeyPatch) -> None:
 
     monkeypatch.setattr(solver, "solve", fake)
     monkeypatch.setattr(solver, "solve_conic", fake_conic)
+    no_log_area_optimum(monkeypatch)
+

@@ -241,3 +241,19 @@ def assert_metric_equals_single_path(metric: str, base: Problem, overrides: dict
     for i, design in enumerate(designs):
         assert_cell_equals(df, i, metric, single_path(design, [metric])[metric])
     return evaluate_stacked(designs, [metric]).decided
+
+
+def no_log_area_optimum(monkeypatch: Any) -> None:
+    """The log-area interior-point method (the largest box's fallback) finds no
+    optimum either."""
+    from dataclasses import replace
+
+    import certify.queries.logarea as logarea
+
+    real = logarea.largest_log_area
+
+    def fake(*args: Any, **kwargs: Any) -> Any:
+        found = real(*args, **kwargs)
+        return replace(found, optimal=found.optimal & False)
+
+    monkeypatch.setattr(logarea, "largest_log_area", fake)

@@ -8,7 +8,7 @@ order: across both axes first, then a placement only where the area of the
 pieces it can meet is not below the best box found (:func:`~certify.queries.box.pattern_bound`).
 Here each placement's problem is built for every design at once from the
 pieces' polygons, whose edges are the rows that bound them, and the problems of
-one placement are solved together (:func:`certify.batch.logarea.largest_log_area`),
+one placement are solved together (:func:`certify.queries.logarea.largest_log_area`),
 in the same order with the same skipping.  The best box is then verified
 against every condition of the pieces it meets and shrunk about its centre by
 the smallest step that makes it certified (:func:`certify.queries.box.verified`).
@@ -26,11 +26,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from certify.batch.logarea import largest_log_area
 from certify.batch.polygons import PolygonStack
 from certify.batch.stacked import StackedRows
 from certify.bounds import Orthant, orthants
 from certify.queries.box import SIDES, quadrants_met
+from certify.queries.logarea import largest_log_area, starting_box
 from certify.queries.solver import STEPS
 from certify.tolerance import CERTIFY_TOL
 
@@ -44,10 +44,13 @@ CONSTANT_TOL = 1e-12
 #: by this relative margin (:func:`certify.queries.box.largest_planar_box`).
 SKIP_MARGIN = 1e-9
 
-#: How far (m) inside its conditions a box is verified (:func:`_verified`).
-VERIFY_MARGIN = 1e-13
-#: The largest shrinking step of a box decided here.
-LARGEST_STEP = 2.0 ** -32
+#: How far inside its conditions a box is verified (:func:`_verified`), relative to
+#: the size of the start's coordinates (m, at least 1): ten times the largest
+#: difference between a stacked row and the single path's found so far (3e-13 m).
+VERIFY_MARGIN = 1e-12
+#: The largest shrinking step of a box decided here: its area then within 1e-9 of
+#: the single path's box, verified as exactly (its own step is 0 or a hair).
+LARGEST_STEP = 2.0 ** -31
 
 L, U = (0, 1), (2, 3)
 
@@ -76,11 +79,14 @@ class QuadrantPiece:
 @dataclass(frozen=True)
 class Boxes:
     """Each design's largest certified box: its corners (n, 2) and area (n,), NaN where
-    there is none (no placement holds one: decided, or not decided here)."""
+    there is none (no placement holds one: decided, or not decided here); and,
+    where the optimum was found but not verified here (it needed more than
+    :data:`LARGEST_STEP`), its area before verifying (NaN elsewhere)."""
 
     lower: np.ndarray
     upper: np.ndarray
     decided: np.ndarray
+    unverified: np.ndarray
 
     @property
     def area(self) -> np.ndarray:
@@ -117,8 +123,9 @@ def largest_boxes(start: np.ndarray, pieces: Sequence[QuadrantPiece],
     has_box = decided & (best_area > 0)
     lo, hi, verified = _verified(start, by_quadrant, best_lo, best_hi, has_box)
     decided &= verified | ~has_box
+    unverified = np.where(has_box & ~verified, best_area, np.nan)
     lo[~(has_box & decided)] = hi[~(has_box & decided)] = np.nan
-    return Boxes(lo, hi, decided)
+    return Boxes(lo, hi, decided, unverified)
 
 
 def _solve_pattern(start: np.ndarray, sides: tuple[str, str], met: Sequence[QuadrantPiece],
@@ -203,11 +210,7 @@ def _starting_box(start: np.ndarray, sides: tuple[str, str], met: Sequence[Quadr
         away = np.abs(poly.vertices[who] - start[:, None, :])
         reach = np.maximum(reach, np.where(poly.valid[who][..., None], away, 0.0).max(axis=1))
     scale = np.where(reach > 0, reach, 1.0)
-    lower, upper = np.empty_like(start), np.empty_like(start)
-    for j, where in enumerate(sides):
-        a, b = {"below": (-0.75, -0.25), "above": (0.25, 0.75), "across": (-0.25, 0.25)}[where]
-        lower[:, j] = start[:, j] + a * scale[:, j]
-        upper[:, j] = start[:, j] + b * scale[:, j]
+    lower, upper = starting_box(start, scale, sides)
     return start, scale, lower, upper
 
 
@@ -245,9 +248,10 @@ def _verified(start: np.ndarray, by_quadrant: dict[Orthant, QuadrantPiece],
     :func:`certify.queries.solver.smallest_step`; and where one of at most
     :data:`LARGEST_STEP` does.
 
-    The margin: these rows are the stacked ones (:mod:`certify.batch.stacked`),
-    the single path's up to rounding, so a box exactly on one of them here may sit
-    a few 1e-17 m outside the single path's, whose exact test must certify it too.
+    The margin: these rows are the stacked ones (:mod:`certify.batch.stacked`), the
+    binding corners' only, the single path's up to rounding, so a box exactly on
+    one of them here may sit outside the single path's (by 4e-17 m and 3e-13 m in
+    two designs a review found), whose exact test must certify it too.
     Shrunk by more than :data:`LARGEST_STEP`, its area could differ from the single
     path's by more than the 1e-9 the two are held to: such a design is the single
     path's."""
@@ -258,8 +262,9 @@ def _verified(start: np.ndarray, by_quadrant: dict[Orthant, QuadrantPiece],
         t = np.asarray(STEPS)[step][:, None]
         c = centre[rows]
         a, b = c + (lo[rows] - c) * (1 - t), c + (hi[rows] - c) * (1 - t)
+        margin = VERIFY_MARGIN * (1.0 + np.abs(start[rows]).max(axis=1))
         return np.all(b > a, axis=1) & (_violation(start, by_quadrant, a, b, rows)
-                                        <= CERTIFY_TOL - VERIFY_MARGIN)
+                                        <= CERTIFY_TOL - margin)
 
     last = len(STEPS) - 1
     step = np.full(len(who), -1)

@@ -646,6 +646,7 @@ def _box_volumes(designs: Designs, method: str, z0: float,
         return faces[depth, side]
 
     best = np.zeros(n)
+    pending = np.full(n, np.nan)
     decided = np.ones(n, dtype=bool)
     for za, zb in itertools.combinations(grid.tolist(), 2):
         sides = [(d, 1 if top >= z0 else -1)
@@ -662,10 +663,13 @@ def _box_volumes(designs: Designs, method: str, z0: float,
                 settled &= _settled(designs, at, rows, polygon.borderline)
             pieces.append(QuadrantPiece(q, polygon, A, b, vacuous))
         boxes = largest_boxes(designs.start[:, :2], pieces, settled)
-        decided &= boxes.decided
+        # a pair whose optimum was found but not verified here matters only if it
+        # could hold the largest box (checked at the end)
+        pending = np.fmax(pending, boxes.unverified * (zb - za))
+        decided &= boxes.decided | np.isfinite(boxes.unverified)
         found = boxes.area * (zb - za)
         best = np.where(np.isfinite(found) & (found > best), found, best)
-    return best, decided
+    return best, decided & ~(pending >= best * (1 - 1e-9))
 
 
 def _volume_status(designs: Designs, method: str) -> tuple[np.ndarray, np.ndarray]:

@@ -163,19 +163,53 @@ def box_pattern_direct(polytopes: dict[Orthant, Polytope], start: np.ndarray,
         cone[3 * j, 4 + j] = -1.0                       # s = t_j
         cone_rhs[3 * j + 1] = 1.0                       # s = 1
         cone[3 * j + 2, U[j]], cone[3 * j + 2, L[j]] = -1.0, 1.0   # s = u_j − l_j
+    # solved about the start (x = (start, start) + x'): a start far from the origin
+    # would otherwise cost the solver's absolute tolerances their meaning
+    G4 = np.array(rows)[:, :4]
+    origin = np.concatenate([start, start])
+    about = np.array(rhs) - G4 @ origin
     raw, x = solver.solve_conic(np.array([0, 0, 0, 0, -1.0, -1.0]),
                                 np.vstack([np.array(rows), cone]),
-                                np.concatenate([np.array(rhs), cone_rhs]), exp_cones=2,
+                                np.concatenate([about, cone_rhs]), exp_cones=2,
                                 inaccurate=True)
-    if x is None:
+    exact = False
+    if x is not None:
+        x, exact = polished(G4, about, x[:4])
+    if raw == "infeasible":
         return raw, None, None
-    x, exact = polished(np.array(rows)[:, :4], np.array(rhs), x[:4])
-    if raw != "optimal":
-        # an inaccurate optimum counts only where polishing proved it one
+    if raw != "optimal" and not exact:
+        # Clarabel did not end clean and its point is not proved optimal: the
+        # interior-point method of certify.queries.logarea, whose optimum counts
+        # only where polishing proves it one too
+        x, exact = _log_area_optimum(polytopes, start, sides, G4, about)
         if not exact:
             return raw, None, None
-        raw = "optimal"
+    raw = "optimal"
+    assert x is not None
+    x = origin + x
     return raw, x[0:2], x[2:4]
+
+
+def _log_area_optimum(polytopes: dict[Orthant, Polytope], start: np.ndarray,
+                      sides: tuple[str, str], G: np.ndarray,
+                      h: np.ndarray) -> tuple[np.ndarray | None, bool]:
+    """The pattern's optimum about the start by :func:`certify.queries.logarea.largest_log_area`,
+    in coordinates scaled by how far the quadrants met reach from the start, and
+    whether polishing proves it (x − (start, start), proved)."""
+    from certify.queries.logarea import largest_log_area, starting_box
+
+    reach = np.zeros(2)
+    for quadrant in quadrants_met(sides):
+        vertices = polytopes[quadrant].vertices
+        if len(vertices):
+            reach = np.maximum(reach, np.abs(vertices - start).max(axis=0))
+    scale = np.where(reach > 0, reach, 1.0)
+    lower, upper = starting_box(np.zeros(2), scale, sides)
+    found = largest_log_area(G[None], h[None], np.zeros((1, 2)), scale[None],
+                             lower[None], upper[None])
+    if not found.optimal[0]:
+        return None, False
+    return polished(G, h, np.concatenate([found.lower[0], found.upper[0]]))
 
 
 #: The widths u − l of a box x = (l₁, l₂, u₁, u₂).
@@ -196,7 +230,8 @@ def polished(G: np.ndarray, h: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, b
 
     .. math::  −Eᵀ (1/w) + G_Bᵀ z = 0,\\quad G_B x = h_B,\\qquad w = E x = u − l,
 
-    (least-squares steps: a row may repeat) finds the optimum those rows make.  A
+    (B the independent ones, tightest first: :func:`_independent`) finds the
+    optimum those rows make.  A
     row whose multiplier comes out negative is released, a row the point breaks is
     added, and Newton's method run again, a few times.  The point is kept when it is
     a Karush–Kuhn–Tucker point of the whole problem: every row holds (to
@@ -208,19 +243,35 @@ def polished(G: np.ndarray, h: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, b
         return x, False
     binding = h - G @ x <= BINDING_TOL * float(np.max(w))
     scale = 1.0 + float(np.max(np.abs(h), initial=0.0))
+    point = x
     for _ in range(POLISH_ROUNDS):
-        y, z = _newton_on_rows(G[binding], h[binding], x)
+        held = _independent(G, h - G @ point, binding)
+        y, z = _newton_on_rows(G[held], h[held], x)
         if y is None or z is None:
             return x, False
         excess = G @ y - h
         negative = z < -1e-9 * max(1.0, float(np.max(np.abs(z), initial=0.0)))
         if negative.any():
-            binding[np.flatnonzero(binding)[np.argmin(z)]] = False
+            binding[held[np.argmin(z)]] = False
         elif np.any(excess > 1e-13 * scale):
             binding[np.argmax(excess)] = True
+            point = y
         else:
             return y, True
     return x, False
+
+
+def _independent(G: np.ndarray, slack: np.ndarray, binding: np.ndarray) -> np.ndarray:
+    """The indices of the ``binding`` rows to hold: the tightest first, each only when
+    independent of those held before (at most four).  A row repeated, or repeated
+    a hair looser, would make the equalities inconsistent."""
+    held: list[int] = []
+    for r in np.flatnonzero(binding)[np.argsort(slack[binding], kind="stable")]:
+        if np.linalg.matrix_rank(G[[*held, int(r)]], tol=1e-9) > len(held):
+            held.append(int(r))
+        if len(held) == 4:
+            break
+    return np.array(held, dtype=int)
 
 
 #: Times :func:`polished` may change the rows it holds before giving up.

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from factories import no_log_area_optimum
 
 from certify.cli import main
 from certify.errors import NumericalError
@@ -194,6 +195,8 @@ def test_any_solver_exception_is_inconclusive(capsys, monkeypatch):
     import clarabel
 
     monkeypatch.setattr(clarabel, "DefaultSolver", explode)
+    # and the largest box's fallback (which would answer, proved optimal) finds nothing
+    no_log_area_optimum(monkeypatch)
     for kind in ("box",):
         code, out, _ = run(capsys, "query", kind, str(PROBLEMS / "acc2004-table1-xy-F3.toml"),
                            "--json")

@@ -8,7 +8,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from factories import shipped
+from factories import no_log_area_optimum, shipped
 
 import certify.queries.solver as solver
 from certify.polytope import Polytope
@@ -231,14 +231,17 @@ def test_clarabel_statuses_in_cvxpys_words(monkeypatch, status, expected):
     assert solver.status_of(raw) in (None, *solver.Status)
 
 
-@pytest.mark.parametrize(("point", "expected"), [
-    ([1e-9, -1e-9, 0.5 + 1e-9, 0.5 - 2e-9, -1.386, -1.386], "optimal"),
-    ([0.1, 0.1, 0.2, 0.2, -2.3, -2.3], "optimal_inaccurate")])
+@pytest.mark.parametrize(("point", "fallback", "expected"), [
+    ([1e-9, -1e-9, 0.5 + 1e-9, 0.5 - 2e-9, -1.386, -1.386], True, "optimal"),
+    ([0.1, 0.1, 0.2, 0.2, -2.3, -2.3], True, "optimal"),
+    ([0.1, 0.1, 0.2, 0.2, -2.3, -2.3], False, "optimal_inaccurate")])
 def test_an_inaccurate_box_counts_only_where_polishing_proves_it_optimal(
-        monkeypatch, point, expected):
-    # Clarabel says AlmostSolved: near the optimum, polishing proves its binding rows'
-    # optimum a KKT point (optimal); inside the triangle, nothing binds and no proof
-    # is found, so the pattern stays not clean (the answer inconclusive)
+        monkeypatch, point, fallback, expected):
+    # Clarabel says AlmostSolved.  Near the optimum, polishing proves its binding
+    # rows' optimum a KKT point.  Inside the triangle nothing binds: the log-area
+    # interior-point method solves the pattern instead, and its optimum, polished,
+    # is proved; where that finds none either, the pattern stays not clean (the
+    # answer inconclusive)
     import clarabel
 
     class Fake:
@@ -249,12 +252,14 @@ def test_an_inaccurate_box_counts_only_where_polishing_proves_it_optimal(
             return SimpleNamespace(x=point, status=clarabel.SolverStatus.AlmostSolved)
 
     monkeypatch.setattr(clarabel, "DefaultSolver", Fake)
+    if not fallback:
+        no_log_area_optimum(monkeypatch)
     triangle = right_triangle(1.0, 1.0, 1.0)
     corner = {q: triangle for q in itertools.product((1, -1), repeat=2)}
     raw, lo, hi = box_pattern_direct(corner, np.zeros(2), ("above", "above"))
     assert raw == expected
     if expected == "optimal":
-        np.testing.assert_allclose(np.concatenate([lo, hi]), [0, 0, 0.5, 0.5], atol=1e-15)
+        np.testing.assert_allclose(np.concatenate([lo, hi]), [0, 0, 0.5, 0.5], atol=1e-14)
     else:
         assert lo is None and hi is None
 

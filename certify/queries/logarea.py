@@ -68,6 +68,23 @@ class LogAreaSolve:
     iterations: int
 
 
+#: Where a starting box sits on an axis, in units of the scale from the start, for
+#: each side of it the box is placed on.
+STARTING_SIDES = {"below": (-0.75, -0.25), "above": (0.25, 0.75), "across": (-0.25, 0.25)}
+
+
+def starting_box(start: np.ndarray, scale: np.ndarray,
+                 sides: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """A box inside a side pattern's bounds to start from: per axis j a quarter to
+    three quarters of ``scale`` (..., 2) below, above or about ``start`` (..., 2)."""
+    lower, upper = np.empty_like(start), np.empty_like(start)
+    for j, where in enumerate(sides):
+        a, b = STARTING_SIDES[where]
+        lower[..., j] = start[..., j] + a * scale[..., j]
+        upper[..., j] = start[..., j] + b * scale[..., j]
+    return lower, upper
+
+
 def largest_log_area(G: np.ndarray, h: np.ndarray, origin: np.ndarray, scale: np.ndarray,
                      lower: np.ndarray, upper: np.ndarray) -> LogAreaSolve:
     """Solve every problem max Σ_j log(u_j − l_j) s.t. G x ≤ h.

@@ -1,4 +1,4 @@
-"""The stacked log-area solver (``certify.batch.logarea``) against closed forms and
+"""The stacked log-area solver (``certify.queries.logarea``) against closed forms and
 against optimality certificates computed with scipy, and its refusals: a
 problem without a box, or one it cannot solve, is undecided and leaves the others
 in its batch solved."""
@@ -10,7 +10,7 @@ import pytest
 from scipy.optimize import nnls
 from scipy.spatial import ConvexHull
 
-from certify.batch.logarea import largest_log_area
+from certify.queries.logarea import largest_log_area
 
 WIDTHS = np.array([[-1.0, 0.0, 1.0, 0.0], [0.0, -1.0, 0.0, 1.0]])
 
