@@ -218,14 +218,16 @@ def batch(designs: list[int]) -> None:
     print(f"  loop building one cvxpy problem per design ({n}): {loop:9.1f} designs/s; "
           + "; ".join(f"batch ({m}) / loop = {r / loop:.1f}" for m, r in rates.items()
                       if "box_area" not in m))
-    t = time.perf_counter()
-    for eta in np.linspace(0.05, 0.5, n):
-        largest_box(certified_set(problem.with_reaching_rate(float(eta))))
-    boxes = n / (time.perf_counter() - t)
-    print(f"  box_area by the single path (nine direct Clarabel solves at most, {n}): "
-          f"{boxes:9.1f} designs/s; "
-          + "; ".join(f"batch ({m}) / single path = {r / boxes:.1f}" for m, r in rates.items()
-                      if "box_area" in m))
+    for label, base, count, motion in (("x-y", problem, n, "x-y"), ("x-y-z", xyz, 10, "x-y-z")):
+        t = time.perf_counter()
+        for eta in np.linspace(0.05, 0.5, count):
+            largest_box(certified_set(base.with_reaching_rate(float(eta))))
+        boxes = count / (time.perf_counter() - t)
+        print(f"  {label} box_area by the single path (direct Clarabel solves, {count}): "
+              f"{boxes:9.1f} designs/s; "
+              + "; ".join(f"batch ({m}) / single path = {r / boxes:.1f}"
+                          for m, r in rates.items()
+                          if "box_area" in m and ("x-y-z" in m) == (motion == "x-y-z")))
 
 
 def simulation(set_points: list[int]) -> None:

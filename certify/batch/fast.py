@@ -638,12 +638,22 @@ def _box_volumes(designs: Designs, method: str, z0: float,
     faces: dict[tuple[float, int], list[tuple[StackedBounds, StackedRows, np.ndarray]]] = {}
 
     def face(depth: float, side: int) -> list[tuple[StackedBounds, StackedRows, np.ndarray]]:
+        """Per x-y quadrant, the octants' (side ±1) or, side 0, the x-y motion's
+        bounds at ``depth`` (the slice at the start depth), their rows and room."""
         if (depth, side) not in faces:
             faces[depth, side] = []
             for q in orthants(2):
-                at, room = without_depth_row(every[(*q, side)].at_depth(depth))
+                if side == 0:
+                    at, room = OWN_BOUNDS[method](designs, (0, 1), q), np.full(n, np.inf)
+                else:
+                    at, room = without_depth_row(every[(*q, side)].at_depth(depth))
                 faces[depth, side].append((at, condition_rows(designs, at), room))
         return faces[depth, side]
+
+    # a box holding the start depth holds set-points at exactly it, which the slice
+    # there certifies (certify.queries.box.box_violation); it holds what the octants'
+    # faces do under ideal sliding
+    layered = not designs.ideal.all()
 
     best = np.zeros(n)
     pending = np.full(n, np.nan)
@@ -652,6 +662,8 @@ def _box_volumes(designs: Designs, method: str, z0: float,
         sides = [(d, 1 if top >= z0 else -1)
                  for top, bottom in itertools.pairwise(face_depths(z0, za, zb))
                  for d in (top, bottom)]
+        if layered and za <= z0 <= zb:
+            sides.append((z0, 0))
         pieces, settled = [], decided.copy()
         for i, q in enumerate(orthants(2)):
             parts = [face(d, side)[i] for d, side in sides]

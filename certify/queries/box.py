@@ -46,7 +46,7 @@ from certify.queries.solver import SOLVED_DIRECTLY
 from certify.sets import CertifiedSet, IntervalSet, PlanarSet, VolumeSet
 from certify.shapes import Box
 from certify.tolerance import CERTIFY_TOL, CHECK_TOL
-from certify.vocabulary import Status
+from certify.vocabulary import Status, SwitchingKind
 
 #: Per axis, where the box sits relative to the start: below, above, or across it.
 SIDES = ("below", "above", "across")
@@ -242,18 +242,18 @@ def polished(G: np.ndarray, h: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, b
     if not np.all(w > 0) or not np.all(np.isfinite(x)):
         return x, False
     binding = h - G @ x <= BINDING_TOL * float(np.max(w))
-    scale = 1.0 + float(np.max(np.abs(h), initial=0.0))
     point = x
     for _ in range(POLISH_ROUNDS):
         held = _independent(G, h - G @ point, binding)
         y, z = _newton_on_rows(G[held], h[held], x)
         if y is None or z is None:
             return x, False
-        excess = G @ y - h
+        # each row broken beyond the rounding of its own terms
+        excess = (G @ y - h) / (1.0 + np.abs(h) + np.abs(G) @ np.abs(y))
         negative = z < -1e-9 * max(1.0, float(np.max(np.abs(z), initial=0.0)))
         if negative.any():
             binding[held[np.argmin(z)]] = False
-        elif np.any(excess > 1e-13 * scale):
+        elif np.any(excess > 1e-13):
             binding[np.argmax(excess)] = True
             point = y
         else:
@@ -399,11 +399,31 @@ def verified(region: CertifiedSet, lower: np.ndarray,
 
     def inside(t: float) -> bool:
         lo, hi = shrunk(t)
-        return bool(np.all(hi > lo)) and region.violation(
-            Box(tuple(zip(lo.tolist(), hi.tolist(), strict=True)))) <= CERTIFY_TOL
+        return bool(np.all(hi > lo)) and box_violation(region, lo, hi) <= CERTIFY_TOL
 
     t = solver.smallest_step(inside)
     return (None, None) if t is None or t >= 1 else shrunk(t)
+
+
+def box_violation(region: CertifiedSet, lower: np.ndarray, upper: np.ndarray) -> float:
+    """The set's exact containment test of the box [lower, upper]
+    (:meth:`~certify.sets.CertifiedSet.violation`); for an x-y-z box that holds the
+    start depth z₀ under non-ideal switching, also of its x-y face by the slice at
+    z₀ (:meth:`~certify.sets.VolumeSet.slice`), which is what certifies a set-point
+    at exactly that depth (:meth:`~certify.sets.VolumeSet.contains_points`) and,
+    there, less than the octants' faces do."""
+    worst = region.violation(Box(tuple(zip(lower.tolist(), upper.tolist(), strict=True))))
+    if isinstance(region, VolumeSet) and _holds_start_depth(region, lower[2], upper[2]):
+        face = Box(tuple(zip(lower[:2].tolist(), upper[:2].tolist(), strict=True)))
+        worst = max(worst, region.slice(region.problem.motion.start[2]).violation(face))
+    return worst
+
+
+def _holds_start_depth(region: VolumeSet, za: float, zb: float) -> bool:
+    """A box from depth ``za`` to ``zb`` holds the start depth, where the set is the
+    slice's rather than the octants' (they differ only under non-ideal switching)."""
+    z0 = region.problem.motion.start[2]
+    return region.problem.switching.kind is not SwitchingKind.IDEAL and za <= z0 <= zb
 
 
 def _answer(region: CertifiedSet, how: str, raws: list[str],
@@ -484,7 +504,9 @@ def _best_over_depths(region: VolumeSet, depths: np.ndarray,
 
 def slice_intersection(region: VolumeSet, za: float, zb: float) -> dict[Orthant, Polytope]:
     """Per x-y quadrant, the set-points certified at every face depth of [za, zb], each
-    by the vertical octant of the part of the box it bounds."""
+    by the vertical octant of the part of the box it bounds, and, where the box
+    holds the start depth under non-ideal switching, by the slice there
+    (:func:`box_violation`)."""
     z0 = region.problem.motion.start[2]
     slices = []
     for top, bottom in itertools.pairwise(face_depths(z0, za, zb)):
@@ -492,6 +514,8 @@ def slice_intersection(region: VolumeSet, za: float, zb: float) -> dict[Orthant,
         # conditions are multilinear: both faces must lie in that octant's faces.
         sigma_z = 1 if top >= z0 else -1
         slices += [region.face(top, sigma_z), region.face(bottom, sigma_z)]
+    if _holds_start_depth(region, za, zb):
+        slices.append(region.slice(z0))
     out = {}
     for q in slices[0].orthants:
         A = np.vstack([s.piece(q).polytope.A for s in slices])

@@ -163,3 +163,24 @@ def test_a_box_on_a_row_is_certified_by_the_single_paths_own_test(stem, method, 
     box = Box(tuple(zip(boxes.lower[0].tolist(), boxes.upper[0].tolist(), strict=True)))
     assert region.violation(box) <= 0
     assert float(boxes.area[0]) == pytest.approx(largest_box(region).area, rel=1e-9)
+
+
+def test_an_xyz_box_holding_the_start_depth_under_a_boundary_layer_is_certified_there():
+    # found by a review: at exactly the start depth a set-point is certified by the
+    # slice there (the x-y motion's set), which under a boundary layer holds less
+    # than the octants' faces; a box from 0.5 m to the start depth had its top
+    # corners outside it.  Both paths now ask the slice too: every corner of the box
+    # is certified point by point, and the two volumes agree
+    base = load_problem(shipped("acc2004-table1-xyz-F0"))
+    overrides = {"robot.mass": 4.746364689762483, "controller.eta": 0.11467268039736084,
+                 "controller.lambda": 0.06275815862794887,
+                 "disturbance.force": [2.83220604646231, 0.3791648962886516, 1.3610753921862186],
+                 "certify.switching": "boundary_layer",
+                 "certify.layer_width": 0.009344438283101775}
+    design = with_overrides(base, overrides).with_method("tight")
+    answer = largest_box(certified_set(design))
+    assert answer.upper is not None and answer.upper[2] == design.motion.start[2]
+    assert answer.check()
+    assert certified_set(design).contains_points(answer.as_task().sample_points(5)).all()
+    assert_metric_equals_single_path("box_area", base, {k: [v] for k, v in overrides.items()},
+                                     "tight")

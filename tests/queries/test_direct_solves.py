@@ -200,6 +200,22 @@ def test_polishing_releases_a_row_that_only_nearly_binds():
     np.testing.assert_allclose(x, [0.0, 0.0, 0.5, 0.5], atol=1e-15)
 
 
+@pytest.mark.parametrize("far", [10.0, 1e6])
+def test_a_far_redundant_row_does_not_hide_a_broken_one(far):
+    # found by a review: one tolerance for every row, scaled by the largest offset,
+    # let a point breaking u₁ ≤ 1 − 1e-8 pass when a redundant row read l₁ ≤ 1e6;
+    # each row is now judged by its own terms, so that row is added and held
+    from certify.queries.box import polished
+
+    G = np.array([[-1.0, 0, 0, 0], [0, -1.0, 0, 0], [0, 0, 1.0, 1.0], [0, 0, 1.0, 0],
+                  [1.0, 0, 0, 0]])
+    h = np.array([0.0, 0.0, 2.0, 1 - 1e-8, far])
+    x, exact = polished(G, h, np.array([0.0, 0.0, 0.9, 1.1]))
+    assert exact
+    assert np.max(G @ x - h) <= 1e-15
+    np.testing.assert_allclose(x, [0.0, 0.0, 1 - 1e-8, 1 + 1e-8], rtol=0, atol=1e-15)
+
+
 def test_a_point_whose_binding_rows_do_not_bound_the_box_is_left_as_it_came():
     # nothing binds at an interior point: Newton's method on the widths alone diverges
     from certify.queries.box import polished
