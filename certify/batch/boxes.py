@@ -239,6 +239,39 @@ def _violation(start: np.ndarray, by_quadrant: dict[Orthant, QuadrantPiece],
     return worst
 
 
+#: A row more than this (m) inside a box stays so however the box is shrunk about
+#: its centre (each row's largest value over a part's corners only falls).
+NEAR_ROW = 1e-6
+
+
+def _near_rows(start: np.ndarray, by_quadrant: dict[Orthant, QuadrantPiece],
+               lo: np.ndarray, hi: np.ndarray, who: np.ndarray) -> dict[Orthant, QuadrantPiece]:
+    """Each quadrant's conditions of the designs ``who`` (indexed as ``who``) with only
+    the rows within :data:`NEAR_ROW` of the box [lo, hi]'s part there, the others
+    replaced by rows that bind nothing."""
+    out = {}
+    s = start[who]
+    for q in orthants(2):
+        piece = by_quadrant[q]
+        A, b = piece.A[who], piece.b[who]
+        sign = np.asarray(q)
+        part_lo = np.where(sign > 0, np.maximum(lo[who], s), lo[who])
+        part_hi = np.where(sign > 0, hi[who], np.minimum(hi[who], s))
+        excess = np.full(b.shape, -np.inf)
+        for corner in itertools.product((part_lo, part_hi), repeat=2):
+            x, y = corner[0][:, 0], corner[1][:, 1]
+            excess = np.maximum(excess, A[..., 0] * x[:, None] + A[..., 1] * y[:, None] - b)
+        keep = ~(excess <= -NEAR_ROW)           # NaN kept
+        width = int(keep.sum(axis=1).max(initial=0))
+        order = np.argsort(~keep, axis=1, kind="stable")[:, :width]
+        kept = np.take_along_axis(keep, order, axis=1)
+        out[q] = QuadrantPiece(
+            q, piece.polygon,
+            np.where(kept[..., None], np.take_along_axis(A, order[..., None], axis=1), 0.0),
+            np.where(kept, np.take_along_axis(b, order, axis=1), 1.0), piece.vacuous[who])
+    return out
+
+
 def _verified(start: np.ndarray, by_quadrant: dict[Orthant, QuadrantPiece],
               lo: np.ndarray, hi: np.ndarray, where: np.ndarray,
               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -257,29 +290,32 @@ def _verified(start: np.ndarray, by_quadrant: dict[Orthant, QuadrantPiece],
     path's."""
     centre = 0.5 * (lo + hi)
     who = np.flatnonzero(where)
+    # only the rows near the box can stop a shrunk box being inside (indices into who)
+    near = _near_rows(start, by_quadrant, lo, hi, who)
+    s_w, c_w, lo_w, hi_w = start[who], centre[who], lo[who], hi[who]
 
     def inside(step: np.ndarray, rows: np.ndarray) -> np.ndarray:
         t = np.asarray(STEPS)[step][:, None]
-        c = centre[rows]
-        a, b = c + (lo[rows] - c) * (1 - t), c + (hi[rows] - c) * (1 - t)
-        margin = VERIFY_MARGIN * (1.0 + np.abs(start[rows]).max(axis=1))
-        return np.all(b > a, axis=1) & (_violation(start, by_quadrant, a, b, rows)
+        c = c_w[rows]
+        a, b = c + (lo_w[rows] - c) * (1 - t), c + (hi_w[rows] - c) * (1 - t)
+        margin = VERIFY_MARGIN * (1.0 + np.abs(s_w[rows]).max(axis=1))
+        return np.all(b > a, axis=1) & (_violation(s_w, near, a, b, rows)
                                         <= CERTIFY_TOL - margin)
 
     last = len(STEPS) - 1
     step = np.full(len(who), -1)
-    at_zero = inside(np.zeros(len(who), dtype=int), who)
+    at_zero = inside(np.zeros(len(who), dtype=int), np.arange(len(who)))
     step[at_zero] = 0
     rest = np.flatnonzero(~at_zero)
     low = np.zeros(len(rest), dtype=int)
     high = np.full(len(rest), last - 1)     # STEPS[last − 1] = 1/2
-    half = inside(high, who[rest])
+    half = inside(high, rest)
     while True:
         going = half & (high - low > 1)
         if not going.any():
             break
         mid = (low + high) // 2
-        ok = inside(mid[going], who[rest[going]])
+        ok = inside(mid[going], rest[going])
         g = np.flatnonzero(going)
         high[g[ok]] = mid[going][ok]
         low[g[~ok]] = mid[going][~ok]
