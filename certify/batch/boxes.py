@@ -103,19 +103,19 @@ def largest_boxes(start: np.ndarray, pieces: Sequence[QuadrantPiece],
     best_area = np.zeros(n)
     best_lo, best_hi = np.full((n, 2), np.nan), np.full((n, 2), np.nan)
     decided = np.asarray(where, dtype=bool).copy()
-    found = np.zeros(n)   # the best area so far, in the single path's solving order
+    # best_area: the best so far in the single path's solving order, which its
+    # skipping compares with
     for sides in [FIRST] + [p for p in PATTERNS if p != FIRST]:
         met = [by_quadrant[q] for q in quadrants_met(sides)]
         bound = np.sum([p.polygon.area for p in met], axis=0)
         possible = ~np.any([p.empty for p in met], axis=0)
-        skipped = (found > 0) & (bound < found * (1 - SKIP_MARGIN))
+        skipped = (best_area > 0) & (bound < best_area * (1 - SKIP_MARGIN))
         who = np.flatnonzero(possible & ~skipped & decided)
         if not len(who):
             continue
         lo, hi, solved, known = _solve_pattern(start[who], sides, met, who)
         decided[who[~known]] = False
         area = np.where(solved, np.prod(hi - lo, axis=1), 0.0)
-        found[who] = np.maximum(found[who], np.where(np.isfinite(area), area, 0.0))
         # the first of the largest in the patterns' order, as the single path keeps
         better = solved & (area > 0) & (area > best_area[who])
         rows = who[better]
@@ -214,27 +214,34 @@ def _starting_box(start: np.ndarray, sides: tuple[str, str], met: Sequence[Quadr
     return start, scale, lower, upper
 
 
+def _part_excess(start: np.ndarray, piece: QuadrantPiece, lo: np.ndarray, hi: np.ndarray,
+                 who: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each row's largest excess (k, R) over the corners of the part of the box
+    [lo, hi] (k, 2) in ``piece``'s quadrant, for the designs ``who``, and where that
+    part has positive area (:func:`certify.sets.split.split_by_orthant`)."""
+    s = start[who]
+    sign = np.asarray(piece.quadrant)
+    part_lo = np.where(sign > 0, np.maximum(lo, s), lo)
+    part_hi = np.where(sign > 0, hi, np.minimum(hi, s))
+    A, b = piece.A[who], piece.b[who]
+    excess = np.full(b.shape, -np.inf)
+    for corner in itertools.product((part_lo, part_hi), repeat=2):
+        x, y = corner[0][:, 0], corner[1][:, 1]
+        excess = np.maximum(excess, A[..., 0] * x[:, None] + A[..., 1] * y[:, None] - b)
+    return excess, np.all(part_hi > part_lo, axis=1)
+
+
 def _violation(start: np.ndarray, by_quadrant: dict[Orthant, QuadrantPiece],
                lo: np.ndarray, hi: np.ndarray, who: np.ndarray) -> np.ndarray:
     """The largest excess of a condition over the boxes [lo, hi] (k, 2) of the
-    designs ``who``: each box split at the start into its parts of positive area
-    (:func:`certify.sets.split.split_by_orthant`), each part's corners against its
-    quadrant's conditions (:meth:`certify.sets.base.LinearPiece.violation`)."""
+    designs ``who``: each box split at the start into its parts of positive area,
+    each part's corners against its quadrant's conditions
+    (:meth:`certify.sets.base.LinearPiece.violation`)."""
     worst = np.full(len(who), -np.inf)
-    s = start[who]
     for q in orthants(2):
-        sign = np.asarray(q)
-        part_lo = np.where(sign > 0, np.maximum(lo, s), lo)
-        part_hi = np.where(sign > 0, hi, np.minimum(hi, s))
-        there = np.all(part_hi > part_lo, axis=1)
         piece = by_quadrant[q]
-        A, b = piece.A[who], piece.b[who]
-        excess = np.full(len(who), -np.inf)
-        for corner in itertools.product((part_lo, part_hi), repeat=2):
-            x, y = corner[0][:, 0], corner[1][:, 1]
-            value = A[..., 0] * x[:, None] + A[..., 1] * y[:, None] - b
-            excess = np.maximum(excess, value.max(axis=1, initial=-np.inf))
-        excess = np.where(piece.vacuous[who], np.inf, excess)
+        excess, there = _part_excess(start, piece, lo, hi, who)
+        excess = np.where(piece.vacuous[who], np.inf, excess.max(axis=1, initial=-np.inf))
         worst = np.where(there, np.maximum(worst, excess), worst)
     return worst
 
@@ -250,17 +257,10 @@ def _near_rows(start: np.ndarray, by_quadrant: dict[Orthant, QuadrantPiece],
     the rows within :data:`NEAR_ROW` of the box [lo, hi]'s part there, the others
     replaced by rows that bind nothing."""
     out = {}
-    s = start[who]
     for q in orthants(2):
         piece = by_quadrant[q]
         A, b = piece.A[who], piece.b[who]
-        sign = np.asarray(q)
-        part_lo = np.where(sign > 0, np.maximum(lo[who], s), lo[who])
-        part_hi = np.where(sign > 0, hi[who], np.minimum(hi[who], s))
-        excess = np.full(b.shape, -np.inf)
-        for corner in itertools.product((part_lo, part_hi), repeat=2):
-            x, y = corner[0][:, 0], corner[1][:, 1]
-            excess = np.maximum(excess, A[..., 0] * x[:, None] + A[..., 1] * y[:, None] - b)
+        excess, _ = _part_excess(start, piece, lo[who], hi[who], who)
         keep = ~(excess <= -NEAR_ROW)           # NaN kept
         width = int(keep.sum(axis=1).max(initial=0))
         order = np.argsort(~keep, axis=1, kind="stable")[:, :width]

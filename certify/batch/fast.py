@@ -55,11 +55,10 @@ from certify.batch.stacked import (
 )
 from certify.batch.task import MARGIN, excess, tension_bounds, verdicts
 from certify.batch.volume import (
-    OWN_BOUNDS,
     XYZ,
     octant_bounds,
+    slice_bounds,
     task_answers,
-    without_depth_row,
 )
 from certify.batch.windows import horizontal_window_bounds, window_bounds
 from certify.bounds import CAP_WEIGHTS, orthants
@@ -638,16 +637,10 @@ def _box_volumes(designs: Designs, method: str, z0: float,
     faces: dict[tuple[float, int], list[tuple[StackedBounds, StackedRows, np.ndarray]]] = {}
 
     def face(depth: float, side: int) -> list[tuple[StackedBounds, StackedRows, np.ndarray]]:
-        """Per x-y quadrant, the octants' (side ±1) or, side 0, the x-y motion's
-        bounds at ``depth`` (the slice at the start depth), their rows and room."""
+        """:func:`certify.batch.volume.slice_bounds` with their rows, once each."""
         if (depth, side) not in faces:
-            faces[depth, side] = []
-            for q in orthants(2):
-                if side == 0:
-                    at, room = OWN_BOUNDS[method](designs, (0, 1), q), np.full(n, np.inf)
-                else:
-                    at, room = without_depth_row(every[(*q, side)].at_depth(depth))
-                faces[depth, side].append((at, condition_rows(designs, at), room))
+            faces[depth, side] = [(at, condition_rows(designs, at), room) for at, room
+                                  in slice_bounds(designs, method, depth, side, every)]
         return faces[depth, side]
 
     # a box holding the start depth holds set-points at exactly it, which the slice
@@ -709,18 +702,10 @@ def _volume_status(designs: Designs, method: str) -> tuple[np.ndarray, np.ndarra
                 continue
             some = designs.subset(rows)
             # the room the z reach row leaves at this depth, 0 ≤ b_z (none at the start)
-            room = np.full(len(rows), np.inf)
-            if depth == z0:
-                bounds = [OWN_BOUNDS[method](some, (0, 1), q) for q in orthants(2)]
-            else:
-                side = 1 if depth > z0 else -1
-                bounds = []
-                for q in orthants(2):
-                    at, room_q = without_depth_row(
-                        OWN_BOUNDS[method](some, XYZ, (*q, side)).at_depth(float(depth)))
-                    room = np.minimum(room, room_q)
-                    bounds.append(at)
-            pieces = stacked_pieces(some, bounds)
+            side = 0 if depth == z0 else 1 if depth > z0 else -1
+            bounds, rooms = zip(*slice_bounds(some, method, depth, side), strict=True)
+            room = np.minimum.reduce(rooms)
+            pieces = stacked_pieces(some, list(bounds))
             union = Union.of(pieces)
             clear = union.exact & np.all([piece.decided for piece in pieces], axis=0)
             # a depth beyond the reach: nothing certified there (the room is the single
@@ -976,18 +961,21 @@ def _rate_verdicts(designs: Designs, axes: Axes, rows: np.ndarray, required: np.
         out = np.zeros(k, dtype=bool)
         at = np.flatnonzero(where & ~unsure)
         if len(at):
-            varied = designs.subset(rows[at]).with_reaching_rate(eta[at])
-            answer = evaluate_designs(varied, axes, task, method, ["certified"])
-            out[at] = answer.values["certified"] == 1.0
-            unsure[at] |= ~answer.decided
+            verdict = _certified(designs.subset(rows[at]).with_reaching_rate(eta[at]), axes,
+                                 task, method)
+            out[at] = verdict.certified
+            unsure[at] |= ~verdict.decided
         return out & ~unsure
+
+    def fail_unless_required(where: np.ndarray) -> None:
+        """Not certified at required: fails (every certified η lies below it)."""
+        fails[where & ~certified(where, required) & ~unsure] = True
 
     def settle(where: np.ndarray) -> None:
         """Above required·(1 + 1e-9) passes; else required not certified fails."""
         up = certified(where, upper)
         passes[where & up] = True
-        rest = where & ~up & ~unsure
-        fails[rest & ~certified(rest, required) & ~unsure] = True
+        fail_unless_required(where & ~up & ~unsure)
 
     # an η set on one axis alone (uniform −1) is not known here: the single path's
     unsure |= uniform < 0
@@ -998,8 +986,7 @@ def _rate_verdicts(designs: Designs, axes: Axes, rows: np.ndarray, required: np.
     scans = below & (upper < last) & ((own > first) | (upper >= first))
     settle(scans)
     # the upper test not tried: required not certified fails
-    rest = below & ~scans & ~unsure
-    fails[rest & ~certified(rest, required) & ~unsure] = True
+    fail_unless_required(below & ~scans & ~unsure)
     # else, about the largest grid value below required
     left = ~passes & ~fails & ~unsure
     index = np.searchsorted(ETA_GRID, required, side="right") - 1
@@ -1025,7 +1012,12 @@ def _certified_at(designs: Designs, axes: Axes, rows: np.ndarray, scale: np.ndar
     """Whether ``task`` is certified for designs ``rows`` with the disturbance bound
     scale·f̂ (:func:`certify.queries.robustness.disturbance_direction`)."""
     direction = _direction(designs, axes)[rows]
-    varied = designs.subset(rows).with_force(scale[:, None] * direction)
+    return _certified(designs.subset(rows).with_force(scale[:, None] * direction), axes,
+                      task, method)
+
+
+def _certified(varied: Designs, axes: Axes, task: TaskRegion, method: str) -> _Verdict:
+    """Whether ``task`` is certified for the designs ``varied``, and where decided."""
     answer = evaluate_designs(varied, axes, task, method, ["certified"])
     return _Verdict(answer.values["certified"] == 1.0, answer.decided)
 

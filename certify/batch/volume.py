@@ -81,6 +81,25 @@ def without_depth_row(at: StackedBounds) -> tuple[StackedBounds, np.ndarray]:
             at.b_extra[:, 2])
 
 
+def slice_bounds(designs: Designs, method: str, depth: float, side: int,
+                 every: dict[Orthant, StackedBounds] | None = None,
+                 ) -> list[tuple[StackedBounds, np.ndarray]]:
+    """Per x-y quadrant, the bounds that certify (x_d, y_d) at ``depth``, and the room
+    their z reach row leaves there (:func:`without_depth_row`): side ±1, the
+    downward or upward octants' at that depth (``every``: those octants' bounds,
+    when already computed); side 0, the x-y motion's own, the slice at the start
+    depth (:meth:`certify.sets.VolumeSet.slice`), with no z row (room ∞)."""
+    out = []
+    for q in orthants(2):
+        if side == 0:
+            out.append((OWN_BOUNDS[method](designs, (0, 1), q), np.full(len(designs), np.inf)))
+        else:
+            octant = (every[(*q, side)] if every is not None
+                      else OWN_BOUNDS[method](designs, XYZ, (*q, side)))
+            out.append(without_depth_row(octant.at_depth(float(depth))))
+    return out
+
+
 def octant_bounds(designs: Designs, method: str) -> dict[Orthant, StackedBounds]:
     """The method's own bounds of every octant (``certify check`` validates each)."""
     return {q: OWN_BOUNDS[method](designs, XYZ, q) for q in orthants(3)}

@@ -39,9 +39,10 @@ import numpy as np
 from certify.bounds import Orthant
 from certify.polytope import Polytope
 from certify.problem import Problem
-from certify.queries import solver
+from certify.queries import logarea, solver
 from certify.queries.answer import Answer, as_list, as_set, no_interior
 from certify.queries.chebyshev import longest_interval
+from certify.queries.logarea import WIDTHS, starting_box
 from certify.queries.solver import SOLVED_DIRECTLY
 from certify.sets import CertifiedSet, IntervalSet, PlanarSet, VolumeSet
 from certify.shapes import Box
@@ -196,8 +197,6 @@ def _log_area_optimum(polytopes: dict[Orthant, Polytope], start: np.ndarray,
     """The pattern's optimum about the start by :func:`certify.queries.logarea.largest_log_area`,
     in coordinates scaled by how far the quadrants met reach from the start, and
     whether polishing proves it (x − (start, start), proved)."""
-    from certify.queries.logarea import largest_log_area, starting_box
-
     reach = np.zeros(2)
     for quadrant in quadrants_met(sides):
         vertices = polytopes[quadrant].vertices
@@ -205,15 +204,13 @@ def _log_area_optimum(polytopes: dict[Orthant, Polytope], start: np.ndarray,
             reach = np.maximum(reach, np.abs(vertices - start).max(axis=0))
     scale = np.where(reach > 0, reach, 1.0)
     lower, upper = starting_box(np.zeros(2), scale, sides)
-    found = largest_log_area(G[None], h[None], np.zeros((1, 2)), scale[None],
-                             lower[None], upper[None])
+    found = logarea.largest_log_area(G[None], h[None], np.zeros((1, 2)), scale[None],
+                                     lower[None], upper[None])
     if not found.optimal[0]:
         return None, False
     return polished(G, h, np.concatenate([found.lower[0], found.upper[0]]))
 
 
-#: The widths u − l of a box x = (l₁, l₂, u₁, u₂).
-WIDTHS = np.array([[-1.0, 0.0, 1.0, 0.0], [0.0, -1.0, 0.0, 1.0]])
 #: Rows within this (relative to the box's size) of binding at the solver's optimum
 #: are the binding rows :func:`polished` holds.
 BINDING_TOL = 1e-6

@@ -17,11 +17,12 @@ Karush–Kuhn–Tucker conditions
 reduced to the 4 × 4 system (∇²φ + Gᵀ Z S⁻¹ G) Δx = r, one per problem, solved
 together.  A problem ends *optimal* when its residuals and its gap sᵀz are
 within :data:`TOLERANCE` (the log-area within about that much of its optimum, so
-the area within that relative error), and otherwise *undecided*: its design is
-the single path's, Clarabel's.  A problem whose rows admit no box of positive
-width is never solved: its widths shrink toward 0 until a step is not finite
-(it has no Farkas certificate in these iterates: the objective's gradient, 1/w,
-outgrows every multiplier), and it is undecided too.
+the area within that relative error), and otherwise *undecided* (the batch then
+leaves its design to the single path, which solves it with Clarabel).  A problem
+whose rows admit no box of positive width is never solved: its widths shrink
+toward 0 until a step is not finite (it has no Farkas certificate in these
+iterates: the objective's gradient, 1/w, outgrows every multiplier), and it is
+undecided too.
 Clarabel solves the same problem to 1e-10 (:data:`certify.queries.solver.DIRECT_TOLERANCE`);
 here the gap is closed further, so the two optima agree to about that.
 
@@ -57,15 +58,12 @@ class LogAreaSolve:
     lower, upper : ndarray (N, 2)
         The box's corners (NaN unless ``optimal``).
     optimal : ndarray (N,) of bool
-        Solved; else undecided (the single path's).
-    iterations : int
-        Steps taken by the slowest problem.
+        Solved; else undecided.
     """
 
     lower: np.ndarray
     upper: np.ndarray
     optimal: np.ndarray
-    iterations: int
 
 
 #: Where a starting box sits on an axis, in units of the scale from the start, for
@@ -124,7 +122,7 @@ def largest_log_area(G: np.ndarray, h: np.ndarray, origin: np.ndarray, scale: np
         active = rows[np.all(np.isfinite(y[rows]), axis=1)]
     x = shift + size * y
     x[~optimal] = np.nan
-    return LogAreaSolve(x[:, :2], x[:, 2:], optimal, iterations)
+    return LogAreaSolve(x[:, :2], x[:, 2:], optimal)
 
 
 def _step(G: np.ndarray, h: np.ndarray, y: np.ndarray, s: np.ndarray, z: np.ndarray,
