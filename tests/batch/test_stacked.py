@@ -659,13 +659,14 @@ def test_extreme_but_valid_designs_are_answered_as_the_single_path_answers_them(
               "controller.eta": [1e6, 1e-6, 1e6, 1e-6, 1e-6],
               "disturbance.force[0]": [1e7, 0.0, 5e-324, 1e7, 1e-300]}
     base = load_problem(shipped(stem))
+    metrics = [*CHEAP, "box_area"]        # the box by the stacked log-area solves too
     for method in ("paper", "tight", "phase"):
-        df = evaluate(base, values, CHEAP, method=method)
+        df = evaluate(base, values, metrics, method=method)
         for i in range(len(df)):
             design = with_overrides(base, {p: v[i] for p, v in values.items()}).with_method(
                 method)
             region = certified_set(design)
-            for m in CHEAP:
+            for m in metrics:
                 try:
                     want = METRICS[m](region)
                 except NumericalError:
